@@ -1,0 +1,133 @@
+// roam/math.hpp — the scalar functions and fixed-size types the core is written against.
+//
+// Every core function is a template on the scalar `S` and the dimension `D`. The functions
+// below are the only way core code reaches a transcendental function: each one calls the
+// unqualified name after `using std::…`, so a user scalar (fixed point, for example) takes part
+// through argument-dependent lookup without core knowing it. No function here allocates,
+// throws or touches errno-dependent state beyond what <cmath> does.
+#ifndef ROAM_MATH_HPP_INCLUDED
+#define ROAM_MATH_HPP_INCLUDED
+
+#include <Eigen/Core>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace roam {
+
+template <typename S, int D>
+using Vector = Eigen::Matrix<S, D, 1>;
+
+template <typename S, int D>
+using Matrix = Eigen::Matrix<S, D, D>;
+
+namespace detail {
+template <typename T>
+struct identity {
+  using type = T;
+};
+}  // namespace detail
+
+/// A vector parameter that does not take part in template argument deduction, so that an
+/// Eigen expression can be passed where the scalar and dimension are known from another one.
+template <typename S, int D>
+using VectorArg = typename detail::identity<Vector<S, D>>::type;
+
+namespace math {
+
+/// π in the scalar's precision.
+template <typename S>
+constexpr S pi() {
+  return S(3.14159265358979323846264338327950288);
+}
+
+template <typename S>
+inline S sqrt(S x) {
+  using std::sqrt;
+  return sqrt(x);
+}
+template <typename S>
+inline S abs(S x) {
+  using std::abs;
+  return abs(x);
+}
+template <typename S>
+inline S sin(S x) {
+  using std::sin;
+  return sin(x);
+}
+template <typename S>
+inline S cos(S x) {
+  using std::cos;
+  return cos(x);
+}
+template <typename S>
+inline S atan2(S y, S x) {
+  using std::atan2;
+  return atan2(y, x);
+}
+template <typename S>
+inline S exp(S x) {
+  using std::exp;
+  return exp(x);
+}
+template <typename S>
+inline S pow(S x, S y) {
+  using std::pow;
+  return pow(x, y);
+}
+template <typename S>
+inline bool isfinite(S x) {
+  using std::isfinite;
+  return isfinite(x);
+}
+
+template <typename S>
+inline S min(S a, S b) {
+  return b < a ? b : a;
+}
+template <typename S>
+inline S max(S a, S b) {
+  return a < b ? b : a;
+}
+template <typename S>
+inline S clamp(S x, S lo, S hi) {
+  return x < lo ? lo : (hi < x ? hi : x);
+}
+
+/// Wraps an angle into (−π, π].
+template <typename S>
+inline S wrap_angle(S a) {
+  const S two_pi = S(2) * pi<S>();
+  // Two corrections suffice for the sums of at most three angles in (−π, π] the core forms;
+  // the loop bound keeps a pathological input from spinning.
+  for (int i = 0; i < 4 && a > pi<S>(); ++i) a -= two_pi;
+  for (int i = 0; i < 4 && a <= -pi<S>(); ++i) a += two_pi;
+  return a;
+}
+
+/// True when every coefficient is finite.
+template <typename Derived>
+inline bool all_finite(const Eigen::MatrixBase<Derived>& v) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (!isfinite(v.coeff(i))) return false;
+  }
+  return true;
+}
+
+/// Euclidean norm that neither overflows nor underflows for huge or tiny coefficients
+/// (it scales by the largest magnitude first). Used on user-supplied vectors only: unit vectors
+/// inside the algorithms use the plain norm.
+template <typename S, int D>
+inline S safe_norm(const Vector<S, D>& v) {
+  S m = S(0);
+  for (int i = 0; i < D; ++i) m = max(m, abs(v[i]));
+  if (!(m > S(0)) || !isfinite(m)) return m;
+  return m * (v / m).norm();
+}
+
+}  // namespace math
+}  // namespace roam
+
+#endif  // ROAM_MATH_HPP_INCLUDED

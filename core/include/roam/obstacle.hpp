@@ -1,0 +1,163 @@
+// roam/obstacle.hpp — star-shaped obstacles: ellipse/ellipsoid and box (cuboid), each with a
+// pose, a margin, a reference point, a velocity, and the boundary (hull) flag.
+//
+// For a position x every obstacle yields the three quantities avoidance needs
+// (`surface_at`):
+//   Γ(x)   distance value: 1 on the surface, > 1 outside, < 1 inside, growing with distance.
+//   n(x)   unit normal pointing away from the obstacle into free space (for a boundary, into
+//          the free interior of the hull).
+//   r(x)   unit reference direction, from x toward the reference point.
+// Conventions (obstacle frame x_o = Rᵀ(x − c), semi-axes a):
+//   ellipse  outside Γ = 1 + ‖x_o − s(x_o)‖ with s(x_o) = x_o/‖x_o ⊘ a‖; inside Γ = ‖x_o ⊘ a‖.
+//            The margin adds to every semi-axis (a boundary's margin subtracts: the hull
+//            shrinks). Normal ∝ R (x_o ⊘ a²); at the center, R e0.
+//   box      outside Γ = 1 + (Euclidean distance to the box) − margin, i.e. the margin rounds
+//            the box; inside (or within the margin) Γ = ‖x_o‖/(‖x_o‖ + depth), depth being the
+//            distance to the (rounded) surface. Normal: gradient of the distance outside the
+//            box core (face or corner), the face normal of the nearest face inside it. For a
+//            boundary box the margin shrinks the hull to a box of semi-axes a − margin.
+//   boundary Γ_b = 1/Γ (numeric max at Γ = 0), normal flipped.
+//   r(x)     (x_r − x)/‖x_r − x‖; at the reference point itself (1, …, 1)/√D.
+// None of this allocates; non-finite inputs propagate to a non-finite Γ, which the avoiders
+// turn into a fault.
+#ifndef ROAM_OBSTACLE_HPP_INCLUDED
+#define ROAM_OBSTACLE_HPP_INCLUDED
+
+#include "roam/math.hpp"
+
+namespace roam {
+
+enum class Shape : std::uint8_t { ellipse = 0, box = 1 };
+
+template <typename S, int D>
+struct Obstacle {
+  Shape shape = Shape::ellipse;
+  Vector<S, D> center = Vector<S, D>::Zero();
+  /// Obstacle frame → world frame.
+  Matrix<S, D> rotation = Matrix<S, D>::Identity();
+  /// Half lengths along the obstacle's axes; every one > 0.
+  Vector<S, D> semi_axes = Vector<S, D>::Ones();
+  S margin = S(0);
+  /// In the obstacle frame; must lie inside the obstacle (star-shapedness w.r.t. it).
+  Vector<S, D> reference_point = Vector<S, D>::Zero();
+  /// Linear velocity of a moving obstacle, world frame, position units per second.
+  Vector<S, D> velocity = Vector<S, D>::Zero();
+  /// Inverted obstacle: the free space is the inside (a hull, a workspace boundary).
+  bool boundary = false;
+};
+
+/// What avoidance needs to know about one obstacle at one position.
+template <typename S, int D>
+struct Surface {
+  S gamma;
+  Vector<S, D> normal;
+  Vector<S, D> reference_direction;
+};
+
+namespace detail {
+
+template <typename S>
+constexpr S gamma_max() {
+  return std::numeric_limits<S>::max();
+}
+
+// Ellipse Γ and normal in the obstacle frame.
+template <typename S, int D>
+inline void ellipse_gamma_normal(const Vector<S, D>& xo, Vector<S, D> a, S* gamma,
+                                 Vector<S, D>* normal_o) {
+  const S tiny = std::numeric_limits<S>::min();
+  for (int i = 0; i < D; ++i) a[i] = math::max(a[i], tiny);
+  const Vector<S, D> scaled = xo.cwiseQuotient(a);
+  const S pn = scaled.norm();
+  if (pn > S(1)) {
+    // ‖x_o − x_o/pn‖ = ‖x_o‖ (1 − 1/pn): the distance along the ray from the center.
+    *gamma = S(1) + xo.norm() * (S(1) - S(1) / pn);
+  } else {
+    *gamma = pn;
+  }
+  Vector<S, D> n = scaled.cwiseQuotient(a);
+  const S nn = n.norm();
+  *normal_o = nn > S(0) ? Vector<S, D>(n / nn) : Vector<S, D>(Vector<S, D>::Unit(0));
+}
+
+// Box Γ and normal in the obstacle frame; `a` are the core semi-axes, the margin rounds them.
+template <typename S, int D>
+inline void box_gamma_normal(const Vector<S, D>& xo, const Vector<S, D>& a, S margin, S* gamma,
+                             Vector<S, D>* normal_o) {
+  Vector<S, D> rel;
+  bool outside_core = false;
+  for (int i = 0; i < D; ++i) {
+    rel[i] = math::abs(xo[i]) - a[i];
+    if (rel[i] > S(0)) outside_core = true;
+  }
+  S depth;  // distance from xo to the rounded surface, for points inside it
+  if (outside_core) {
+    Vector<S, D> out = rel.cwiseMax(S(0));
+    const S dist = out.norm();
+    // Gradient of the distance to the core box: face or corner direction, with signs.
+    for (int i = 0; i < D; ++i) out[i] = xo[i] < S(0) ? -out[i] : out[i];
+    *normal_o = out / dist;
+    if (dist > margin) {
+      *gamma = S(1) + (dist - margin);
+      return;
+    }
+    depth = margin - dist;
+  } else {
+    int nearest = 0;
+    for (int i = 1; i < D; ++i) {
+      if (-rel[i] < -rel[nearest]) nearest = i;
+    }
+    *normal_o = Vector<S, D>::Zero();
+    (*normal_o)[nearest] = xo[nearest] < S(0) ? S(-1) : S(1);
+    depth = margin - rel[nearest];
+  }
+  const S r = xo.norm();
+  const S denom = r + depth;
+  *gamma = denom > S(0) ? r / denom : S(0);
+}
+
+}  // namespace detail
+
+/// Γ, normal and reference direction of `obs` at the world position `x`.
+template <typename S, int D>
+inline Surface<S, D> surface_at(const Obstacle<S, D>& obs, const Vector<S, D>& x) {
+  const Vector<S, D> xo = obs.rotation.transpose() * (x - obs.center);
+  S gamma;
+  Vector<S, D> normal_o;
+  if (obs.shape == Shape::box) {
+    if (obs.boundary) {
+      detail::box_gamma_normal<S, D>(xo, obs.semi_axes - Vector<S, D>::Constant(obs.margin), S(0),
+                                     &gamma, &normal_o);
+    } else {
+      detail::box_gamma_normal<S, D>(xo, obs.semi_axes, obs.margin, &gamma, &normal_o);
+    }
+  } else {
+    const S m = obs.boundary ? -obs.margin : obs.margin;
+    detail::ellipse_gamma_normal<S, D>(xo, obs.semi_axes + Vector<S, D>::Constant(m), &gamma,
+                                       &normal_o);
+  }
+  Surface<S, D> out;
+  out.normal = obs.rotation * normal_o;
+  if (obs.boundary) {
+    out.normal = -out.normal;
+    gamma = gamma > S(0) ? S(1) / gamma : detail::gamma_max<S>();
+  }
+  out.gamma = gamma;
+
+  const Vector<S, D> to_ref = obs.center + obs.rotation * obs.reference_point - x;
+  const S rn = to_ref.norm();
+  out.reference_direction = rn > S(0) ? Vector<S, D>(to_ref / rn)
+                                      : Vector<S, D>(Vector<S, D>::Constant(
+                                            S(1) / math::sqrt(S(D))));
+  return out;
+}
+
+/// Γ alone (same conventions as `surface_at`).
+template <typename S, int D>
+inline S gamma_at(const Obstacle<S, D>& obs, const Vector<S, D>& x) {
+  return surface_at(obs, x).gamma;
+}
+
+}  // namespace roam
+
+#endif  // ROAM_OBSTACLE_HPP_INCLUDED

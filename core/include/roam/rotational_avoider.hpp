@@ -1,0 +1,251 @@
+// roam/rotational_avoider.hpp — ROAM: obstacle avoidance by a local rotation of the dynamics.
+//
+// Given the initial velocity f (what the robot would do without obstacles) and the convergence
+// velocity c (what it must keep converging with; for linear dynamics c = f), every close
+// obstacle rotates f toward a pseudo-tangent t that leads around it, by a weight that is 1 on
+// the surface and fades with distance; the rotated directions of all obstacles are averaged in
+// directional space around f, and the speed is kept (or reduced toward zero where the output
+// would still point into an obstacle: "sticky surface"). The method is that of Huber's paper
+// and of its reference implementation, with the fixes listed in docs (argument order of the
+// rotation weight, no snapping of small rotations, no renormalization undoing the safe speed).
+//
+// Per obstacle, at x (b0 = −n points into the obstacle; for a hull r is flipped too; if then
+// r·b0 < 0, b0 is flipped):
+//   θc = log_b0(ĉ), θr = log_b0(r)
+//   w  = 1 if Γ ≤ 1; 1/Γ if |θc| ≥ R; else (1/Γ)^(1/min(q,1)^c_s) with
+//        q = |θc − θr| / min(R − |θr|, π/2), and w = 0 for q = 0 (the saddle line).
+//   t  = ĉ if |θc| ≥ R, else exp_b0(θr + s(θc − θr)) with |θr + s(θc − θr)| = R, s ≥ 1
+//        (for R > π/2 through an intermediate node at radius π/2)
+//   d  = f̂ rotated by (1 − w) toward itself and w along ĉ → b0 → t (the reference's rotation
+//        tree; in 2D: θ_out = θc + (1 − w)Δ(ĉ → f̂) + w(θt − θc)).
+// Several obstacles: out̂ = exp_f̂(Σ w_k log_f̂(d_k)) with importance weights w_k ∝ 1/(Γ_k − 1).
+//
+// Edge cases (all finite): at f = 0 (the attractor) the velocity is 0; a zero convergence
+// velocity leaves f unrotated; Γ < 1 is treated as the surface; antiparallel directions take
+// the deterministic perpendicular of `any_perpendicular`; a non-finite position or obstacle
+// parameter, or a numerical breakdown, gives zero velocity and a fault bit.
+#ifndef ROAM_ROTATIONAL_AVOIDER_HPP_INCLUDED
+#define ROAM_ROTATIONAL_AVOIDER_HPP_INCLUDED
+
+#include "roam/avoidance_weights.hpp"
+#include "roam/directional_space.hpp"
+
+namespace roam {
+
+template <typename S>
+struct RoamParams {
+  /// R: how far (in directional space, rad) the convergence direction is pulled around an
+  /// obstacle; π/2 gives tangents.
+  S convergence_radius = math::pi<S>() / S(2);
+  /// c_s > 0: smoothness of the weight behind an obstacle (toward the saddle line).
+  S smoothness = S(0.3);
+  /// Slow down to zero where the output still points into an obstacle at its surface.
+  bool sticky_surface = true;
+  S gamma_cutoff = default_gamma_cutoff<S>();
+};
+
+namespace detail {
+
+/// The rotation weight w of step 2 (see the header comment).
+template <typename S>
+inline S rotation_weight(S gamma, S conv_norm, S ref_norm, S conv_ref_distance,
+                         const RoamParams<S>& p) {
+  if (gamma <= S(1)) return S(1);
+  const S w0 = S(1) / gamma;
+  if (conv_norm >= p.convergence_radius) return w0;
+  const S radius = math::min(p.convergence_radius - ref_norm, math::pi<S>() / S(2));
+  // A reference direction outside the convergence ball (possible only for a reference point
+  // placed near the surface) leaves no room for the smoothing: use the plain distance weight.
+  if (!(radius > S(0))) return w0;
+  S q = conv_ref_distance / radius;
+  if (!(q > S(0))) return S(0);
+  q = math::min(q, S(1));
+  return math::pow(w0, S(1) / math::pow(q, p.smoothness));
+}
+
+/// Far intersection of the ray θr + s (θc − θr) with the sphere |θ| = radius; false when
+/// there is none (θr outside the sphere) or θc = θr.
+template <typename S, int D>
+inline bool far_intersection(const Vector<S, D>& theta_r, const Vector<S, D>& theta_c, S radius,
+                             Vector<S, D>* out) {
+  const Vector<S, D> d = theta_c - theta_r;
+  const S a = d.squaredNorm();
+  if (!(a > S(0))) return false;
+  const S b = S(2) * d.dot(theta_r);
+  const S c = theta_r.squaredNorm() - radius * radius;
+  const S disc = b * b - S(4) * a * c;
+  if (disc < S(0)) return false;
+  *out = theta_r + ((-b + math::sqrt(disc)) / (S(2) * a)) * d;
+  return true;
+}
+
+/// Minimal rotation taking unit a to unit b, applied to y.
+template <typename S, int D>
+inline Vector<S, D> rotate_a_to_b(const Vector<S, D>& y, const VectorArg<S, D>& a,
+                                  const VectorArg<S, D>& b) {
+  return rotate_in_plane(y, a, plane_direction(a, b), angle_between(a, b));
+}
+
+// 2D fast path of the per-obstacle rotation: signed angles from b0.
+template <typename S>
+inline Vector<S, 2> rotated_direction_2d(const Vector<S, 2>& f_hat, const Vector<S, 2>& c_hat,
+                                         const Vector<S, 2>& b0, const Vector<S, 2>& r, S gamma,
+                                         const RoamParams<S>& p) {
+  const S half_pi = math::pi<S>() / S(2);
+  const S th_c = signed_angle(b0, c_hat);
+  const S th_r = signed_angle(b0, r);
+  const S w = rotation_weight(gamma, math::abs(th_c), math::abs(th_r), math::abs(th_c - th_r), p);
+  if (!(w > S(0))) return f_hat;
+  const S side = th_c >= th_r ? S(1) : S(-1);
+  const S th_t = math::abs(th_c) >= p.convergence_radius ? th_c : side * p.convergence_radius;
+  S path_end = th_t;  // angle reached from b0 along b0 → (intermediate) → t
+  if (p.convergence_radius > half_pi) {
+    const S th_i = side * half_pi;
+    path_end = th_i + math::wrap_angle(th_t - th_i);
+  }
+  const S th_f = signed_angle(b0, f_hat);
+  const S th_out = th_c + (S(1) - w) * math::wrap_angle(th_f - th_c) + w * (path_end - th_c);
+  return rotate_by(b0, th_out);
+}
+
+// Any dimension: the composition of the reference's rotation tree, in closed form.
+template <typename S, int D>
+inline Vector<S, D> rotated_direction_nd(const Vector<S, D>& f_hat, const Vector<S, D>& c_hat,
+                                         const Vector<S, D>& b0, const Vector<S, D>& r, S gamma,
+                                         const RoamParams<S>& p) {
+  const Vector<S, D> th_c = log_map(b0, c_hat);
+  const Vector<S, D> th_r = log_map(b0, r);
+  const S w = rotation_weight(gamma, th_c.norm(), th_r.norm(), (th_c - th_r).norm(), p);
+  if (!(w > S(0))) return f_hat;
+
+  Vector<S, D> t = c_hat;
+  if (th_c.norm() < p.convergence_radius) {
+    Vector<S, D> th_t;
+    if (far_intersection(th_r, th_c, p.convergence_radius, &th_t)) t = exp_map(b0, th_t);
+  }
+  // Level 1 of the tree: the weighted tangent sum at ĉ of the ways to f̂ and to b0.
+  const Vector<S, D> p1 =
+      exp_map(c_hat, (S(1) - w) * log_map(c_hat, f_hat) + w * log_map(c_hat, b0));
+  // Deeper levels: the chain b0 → (intermediate) → t, each edge rotated by the weight w and
+  // carried along with the level above it.
+  Vector<S, D> chain;
+  Vector<S, D> th_i;
+  if (p.convergence_radius > math::pi<S>() / S(2) &&
+      far_intersection(th_r, th_c, math::pi<S>() / S(2), &th_i)) {
+    const Vector<S, D> ti = exp_map(b0, th_i);
+    const Vector<S, D> end = exp_map(ti, w * log_map(ti, t));
+    chain = rotate_in_plane(end, b0, plane_direction(b0, ti), (w - S(1)) * angle_between(b0, ti));
+  } else {
+    chain = exp_map(b0, w * log_map(b0, t));
+  }
+  return rotate_a_to_b(rotate_a_to_b(chain, b0, c_hat), c_hat, p1);
+}
+
+template <typename S, int D>
+inline Vector<S, D> rotated_direction(const Vector<S, D>& f_hat, const Vector<S, D>& c_hat,
+                                      const Surface<S, D>& s, bool boundary,
+                                      const RoamParams<S>& p) {
+  Vector<S, D> b0 = -s.normal;
+  const Vector<S, D> r = boundary ? Vector<S, D>(-s.reference_direction) : s.reference_direction;
+  if (r.dot(b0) < S(0)) b0 = -b0;
+  if constexpr (D == 2) {
+    return rotated_direction_2d(f_hat, c_hat, b0, r, s.gamma, p);
+  } else {
+    return rotated_direction_nd(f_hat, c_hat, b0, r, s.gamma, p);
+  }
+}
+
+// Speed factor without sticky surface: the reference's safe magnitude (slow down only when
+// the output points into the weighted normal, strongly near the surface).
+template <typename S, int D>
+inline S safe_speed_factor(const Vector<S, D>& out_hat, const Vector<S, D>& mean_normal,
+                           S min_gamma) {
+  const S dot = out_hat.dot(mean_normal);
+  const S nn = mean_normal.norm();
+  if (dot > S(0) || !(nn > S(0))) return S(1);
+  if (min_gamma <= S(1)) return dot < S(-1e-3) ? S(0) : S(1);
+  const S power = math::pow(nn / (min_gamma - S(1)), S(1) / S(3));
+  return math::pow(S(1) + S(0.8) * dot, power);
+}
+
+}  // namespace detail
+
+/// ROAM velocity at `x` for initial velocity `f` and convergence velocity `c`, around the
+/// obstacles in `obstacles` (at most `Capacity` of them are used).
+template <int Capacity, typename S, int D>
+inline Result<S, D> rotational_avoid(const Vector<S, D>& x, const Vector<S, D>& f,
+                                     const Vector<S, D>& c, ObstacleView<S, D> obstacles,
+                                     const RoamParams<S>& p) {
+  if (!math::all_finite(x) || !math::all_finite(f) || !math::all_finite(c)) {
+    return fault_result<S, D>(kFaultNonFiniteInput);
+  }
+  Result<S, D> res;
+  res.velocity = f;
+  if (obstacles.size() == 0) return res;
+
+  detail::CloseObstacles<S, D, Capacity> close;
+  if (!detail::collect_close(obstacles, x, p.gamma_cutoff, &close)) {
+    return fault_result<S, D>(kFaultNonFiniteInput);
+  }
+  res.status = close.status;
+  if (close.count == 0) return res;
+
+  const Vector<S, D> v_obs = detail::felt_obstacle_velocity(obstacles, close);
+  const Vector<S, D> f_rel = f - v_obs;
+  const S f_norm = math::safe_norm(f_rel);
+  if (!(f_norm > S(0))) return res;  // at rest relative to the obstacles: nothing to rotate
+  const Vector<S, D> f_hat = f_rel / f_norm;
+  const S c_norm = math::safe_norm(c);
+
+  Vector<S, D> directions[Capacity];
+  for (int k = 0; k < close.count; ++k) {
+    directions[k] = c_norm > S(0)
+                        ? detail::rotated_direction(f_hat, Vector<S, D>(c / c_norm),
+                                                    close.surface[k],
+                                                    obstacles[close.index[k]].boundary, p)
+                        : f_hat;
+  }
+  Vector<S, D> out_hat;
+  if (close.count == 1) {
+    out_hat = directions[0];  // its importance weight is 1
+  } else {
+    out_hat = weighted_directional_sum(f_hat, directions, close.weight, close.count);
+  }
+
+  S speed = f_norm;
+  if (p.sticky_surface) {
+    S min_dot = S(0);
+    int arg = -1;
+    for (int k = 0; k < close.count; ++k) {
+      const S dot = out_hat.dot(close.surface[k].normal);
+      if (dot < min_dot) {
+        min_dot = dot;
+        arg = k;
+      }
+    }
+    if (arg >= 0) speed *= S(1) + min_dot / close.surface[arg].gamma;
+  } else {
+    Vector<S, D> mean_normal = Vector<S, D>::Zero();
+    S min_gamma = close.surface[0].gamma;
+    for (int k = 0; k < close.count; ++k) {
+      mean_normal += close.weight[k] * close.surface[k].normal;
+      min_gamma = math::min(min_gamma, close.surface[k].gamma);
+    }
+    speed *= detail::safe_speed_factor(out_hat, mean_normal, min_gamma);
+  }
+  res.velocity = speed * out_hat + v_obs;
+  if (!math::all_finite(res.velocity)) return fault_result<S, D>(kFaultNonFiniteResult);
+  return res;
+}
+
+/// Same, with the capacity taken from a fixed-capacity obstacle set.
+template <typename S, int D, int N>
+inline Result<S, D> rotational_avoid(const Vector<S, D>& x, const Vector<S, D>& f,
+                                     const Vector<S, D>& c, const ObstacleSet<S, D, N>& obstacles,
+                                     const RoamParams<S>& p) {
+  return rotational_avoid<N>(x, f, c, obstacles.view(), p);
+}
+
+}  // namespace roam
+
+#endif  // ROAM_ROTATIONAL_AVOIDER_HPP_INCLUDED

@@ -1,0 +1,44 @@
+// roam/status.hpp — errors as values: every evaluation returns its velocity with status bits.
+#ifndef ROAM_STATUS_HPP_INCLUDED
+#define ROAM_STATUS_HPP_INCLUDED
+
+#include "roam/math.hpp"
+
+namespace roam {
+
+/// Status bits of one evaluation. Fault bits mean the velocity was forced to zero; the others
+/// are information about a valid, finite result.
+enum StatusBits : std::uint32_t {
+  kStatusOk = 0,
+  /// Fault: the position (or a parameter the evaluation read) was NaN or infinite.
+  kFaultNonFiniteInput = 1u << 0,
+  /// Fault: the computation broke down numerically (e.g. overflow on huge coordinates).
+  kFaultNonFiniteResult = 1u << 1,
+  /// Info: the position is inside an obstacle (or outside a hull); Γ was taken as 1 there.
+  kInfoInsideObstacle = 1u << 2,
+  /// Info: more obstacles than the evaluator's capacity; only the first ones were used.
+  kInfoCapacityExceeded = 1u << 3,
+};
+
+constexpr std::uint32_t kFaultMask = kFaultNonFiniteInput | kFaultNonFiniteResult;
+
+template <typename S, int D>
+struct Result {
+  Vector<S, D> velocity = Vector<S, D>::Zero();
+  std::uint32_t status = kStatusOk;
+
+  /// False when a fault bit is set (the velocity is then zero).
+  bool ok() const { return (status & kFaultMask) == 0; }
+};
+
+/// The zero-velocity result carrying `fault`.
+template <typename S, int D>
+inline Result<S, D> fault_result(std::uint32_t fault) {
+  Result<S, D> r;
+  r.status = fault;
+  return r;
+}
+
+}  // namespace roam
+
+#endif  // ROAM_STATUS_HPP_INCLUDED
