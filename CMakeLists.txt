@@ -25,7 +25,14 @@ if(ROAM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Before core: its install interface uses CMAKE_INSTALL_INCLUDEDIR.
+include(GNUInstallDirs)
 add_subdirectory(core)
+
+# The example scenes of examples/scenes/ built in code, shared by tests and benchmarks.
+add_library(roam_example_scenes INTERFACE)
+target_include_directories(roam_example_scenes INTERFACE ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(roam_example_scenes INTERFACE roam::core)
 
 if(ROAM_BUILD_TOOLS)
   add_subdirectory(host_tools)
@@ -41,7 +48,6 @@ if(ROAM_BUILD_BENCHMARKS)
 endif()
 
 # ---- install and export: find_package(roam) gives roam::core -------------------------------
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS roam_core EXPORT roamTargets)
 install(DIRECTORY core/include/roam DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -553,6 +553,9 @@ def main():
     parser.add_argument("--out", default=str(here), help="output directory for the CSVs")
     parser.add_argument("--compare-patches", action="store_true",
                         help="also report how many points each patch changes")
+    parser.add_argument("--no-near-parallel-fix", action="store_true",
+                        help="keep the reference's near-parallel shortcut in "
+                             "VectorRotationXd.from_directions (extra patch off)")
     parser.add_argument("--timing", action="store_true",
                         help="also time avoid() on ellipse_2d, ellipse_box_2d, ellipsoid_3d")
     args = parser.parse_args()
@@ -560,6 +563,8 @@ def main():
     ref = import_reference(args.ref_root)
     patches = Patches(ref)
     patches.enable_all()
+    if args.no_near_parallel_fix:
+        patches.set_near_parallel_fix(False)
 
     scene_files = sorted(Path(args.scenes).glob("*.json"))
     if not scene_files:

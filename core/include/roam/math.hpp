@@ -73,6 +73,11 @@ inline S exp(S x) {
   return exp(x);
 }
 template <typename S>
+inline S log(S x) {
+  using std::log;
+  return log(x);
+}
+template <typename S>
 inline S pow(S x, S y) {
   using std::pow;
   return pow(x, y);

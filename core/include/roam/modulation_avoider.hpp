@@ -45,7 +45,14 @@ inline Result<S, D> modulation_avoid(const Vector<S, D>& x, const Vector<S, D>& 
   if (!(f_norm > S(0))) return res;
   const Vector<S, D> f_hat = f_rel / f_norm;
 
+  // Only the first close.count entries are written and read; GCC's -Wmaybe-uninitialized
+  // cannot see that through the weighted sum's loop.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
   Vector<S, D> directions[Capacity];
+  Vector<S, D> single = f_hat;
   S speed = S(0);
   for (int k = 0; k < close.count; ++k) {
     const Surface<S, D>& s = close.surface[k];
@@ -61,10 +68,14 @@ inline Result<S, D> modulation_avoid(const Vector<S, D>& x, const Vector<S, D>& 
     const S mn = m.norm();
     directions[k] = mn > S(0) ? Vector<S, D>(m / mn) : f_hat;
     speed += close.weight[k] * mn;
+    if (k == 0) single = directions[0];
   }
   const Vector<S, D> out_hat =
-      close.count == 1 ? directions[0]
+      close.count == 1 ? single
                        : weighted_directional_sum(f_hat, directions, close.weight, close.count);
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
   res.velocity = (f_norm * speed) * out_hat + v_obs;
   if (!math::all_finite(res.velocity)) return fault_result<S, D>(kFaultNonFiniteResult);
   return res;

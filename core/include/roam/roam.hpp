@@ -13,11 +13,13 @@
 //
 // Headers, one concept each: math (scalar functions), pose, obstacle (Γ, normal, reference),
 // obstacle_set, linear_dynamics, directional_space, rotational_avoider (ROAM),
-// modulation_avoider (baseline), scene (a whole problem), status (errors as values).
+// modulation_avoider (baseline), scene (a whole problem), learned_model (K-Means cluster
+// models from tables), status (errors as values).
 #ifndef ROAM_ROAM_HPP_INCLUDED
 #define ROAM_ROAM_HPP_INCLUDED
 
 #include "roam/directional_space.hpp"
+#include "roam/learned_model.hpp"
 #include "roam/linear_dynamics.hpp"
 #include "roam/math.hpp"
 #include "roam/modulation_avoider.hpp"

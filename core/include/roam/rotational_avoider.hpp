@@ -57,10 +57,11 @@ inline S rotation_weight(S gamma, S conv_norm, S ref_norm, S conv_ref_distance,
   // A reference direction outside the convergence ball (possible only for a reference point
   // placed near the surface) leaves no room for the smoothing: use the plain distance weight.
   if (!(radius > S(0))) return w0;
-  S q = conv_ref_distance / radius;
+  const S q = conv_ref_distance / radius;
   if (!(q > S(0))) return S(0);
-  q = math::min(q, S(1));
-  return math::pow(w0, S(1) / math::pow(q, p.smoothness));
+  if (q >= S(1)) return w0;
+  // (1/Γ)^(1/q^c_s) = exp(−ln Γ · q^(−c_s)): two exp/log instead of two pow.
+  return math::exp(-math::log(gamma) * math::exp(-p.smoothness * math::log(q)));
 }
 
 /// Far intersection of the ray θr + s (θc − θr) with the sphere |θ| = radius; false when
@@ -90,7 +91,7 @@ inline Vector<S, D> rotate_a_to_b(const Vector<S, D>& y, const VectorArg<S, D>& 
 template <typename S>
 inline Vector<S, 2> rotated_direction_2d(const Vector<S, 2>& f_hat, const Vector<S, 2>& c_hat,
                                          const Vector<S, 2>& b0, const Vector<S, 2>& r, S gamma,
-                                         const RoamParams<S>& p) {
+                                         const RoamParams<S>& p, bool f_is_c = false) {
   const S half_pi = math::pi<S>() / S(2);
   const S th_c = signed_angle(b0, c_hat);
   const S th_r = signed_angle(b0, r);
@@ -103,8 +104,8 @@ inline Vector<S, 2> rotated_direction_2d(const Vector<S, 2>& f_hat, const Vector
     const S th_i = side * half_pi;
     path_end = th_i + math::wrap_angle(th_t - th_i);
   }
-  const S th_f = signed_angle(b0, f_hat);
-  const S th_out = th_c + (S(1) - w) * math::wrap_angle(th_f - th_c) + w * (path_end - th_c);
+  const S f_turn = f_is_c ? S(0) : math::wrap_angle(signed_angle(b0, f_hat) - th_c);
+  const S th_out = th_c + (S(1) - w) * f_turn + w * (path_end - th_c);
   return rotate_by(b0, th_out);
 }
 
@@ -112,46 +113,51 @@ inline Vector<S, 2> rotated_direction_2d(const Vector<S, 2>& f_hat, const Vector
 template <typename S, int D>
 inline Vector<S, D> rotated_direction_nd(const Vector<S, D>& f_hat, const Vector<S, D>& c_hat,
                                          const Vector<S, D>& b0, const Vector<S, D>& r, S gamma,
-                                         const RoamParams<S>& p) {
+                                         const RoamParams<S>& p, bool f_is_c = false) {
   const Vector<S, D> th_c = log_map(b0, c_hat);
   const Vector<S, D> th_r = log_map(b0, r);
   const S w = rotation_weight(gamma, th_c.norm(), th_r.norm(), (th_c - th_r).norm(), p);
   if (!(w > S(0))) return f_hat;
 
-  Vector<S, D> t = c_hat;
-  if (th_c.norm() < p.convergence_radius) {
-    Vector<S, D> th_t;
-    if (far_intersection(th_r, th_c, p.convergence_radius, &th_t)) t = exp_map(b0, th_t);
-  }
-  // Level 1 of the tree: the weighted tangent sum at ĉ of the ways to f̂ and to b0.
-  const Vector<S, D> p1 =
-      exp_map(c_hat, (S(1) - w) * log_map(c_hat, f_hat) + w * log_map(c_hat, b0));
-  // Deeper levels: the chain b0 → (intermediate) → t, each edge rotated by the weight w and
-  // carried along with the level above it.
-  Vector<S, D> chain;
+  const S conv_angle = th_c.norm();  // = angle(b0, ĉ)
+  Vector<S, D> th_t = th_c;           // t = ĉ unless the tangent construction applies
+  if (conv_angle < p.convergence_radius) far_intersection(th_r, th_c, p.convergence_radius, &th_t);
   Vector<S, D> th_i;
-  if (p.convergence_radius > math::pi<S>() / S(2) &&
-      far_intersection(th_r, th_c, math::pi<S>() / S(2), &th_i)) {
+  const bool intermediate = p.convergence_radius > math::pi<S>() / S(2) &&
+                            far_intersection(th_r, th_c, math::pi<S>() / S(2), &th_i);
+  // The chain b0 → (intermediate) → t, each edge turned by the weight w.
+  Vector<S, D> chain;
+  if (intermediate) {
     const Vector<S, D> ti = exp_map(b0, th_i);
-    const Vector<S, D> end = exp_map(ti, w * log_map(ti, t));
-    chain = rotate_in_plane(end, b0, plane_direction(b0, ti), (w - S(1)) * angle_between(b0, ti));
+    const Vector<S, D> end = exp_map(ti, w * log_map(ti, exp_map(b0, th_t)));
+    chain = rotate_in_plane(end, b0, plane_direction(b0, ti), (w - S(1)) * th_i.norm());
   } else {
-    chain = exp_map(b0, w * log_map(b0, t));
+    chain = exp_map(b0, w * th_t);  // slerp(b0, t, w): θt is already a tangent at b0
   }
-  return rotate_a_to_b(rotate_a_to_b(chain, b0, c_hat), c_hat, p1);
+  // The chain hangs below the level ĉ → {f̂ (1 − w), b0 (w)}: carry it from b0 to ĉ, then
+  // to p1 = exp_ĉ((1 − w) log_ĉ f̂ + w log_ĉ b0).
+  const Vector<S, D> to_b0 = plane_direction(c_hat, b0);  // in ĉ's tangent, toward b0
+  if (f_is_c) {
+    // p1 lies on the great circle ĉ → b0: both carries are one rotation in that plane.
+    return rotate_in_plane(chain, c_hat, to_b0, (w - S(1)) * conv_angle);
+  }
+  const Vector<S, D> lift = (S(1) - w) * log_map(c_hat, f_hat) + (w * conv_angle) * to_b0;
+  const Vector<S, D> p1 = exp_map(c_hat, lift);
+  const Vector<S, D> at_c = rotate_in_plane(chain, c_hat, to_b0, -conv_angle);
+  return rotate_a_to_b(at_c, c_hat, p1);
 }
 
 template <typename S, int D>
 inline Vector<S, D> rotated_direction(const Vector<S, D>& f_hat, const Vector<S, D>& c_hat,
                                       const Surface<S, D>& s, bool boundary,
-                                      const RoamParams<S>& p) {
+                                      const RoamParams<S>& p, bool f_is_c) {
   Vector<S, D> b0 = -s.normal;
   const Vector<S, D> r = boundary ? Vector<S, D>(-s.reference_direction) : s.reference_direction;
   if (r.dot(b0) < S(0)) b0 = -b0;
   if constexpr (D == 2) {
-    return rotated_direction_2d(f_hat, c_hat, b0, r, s.gamma, p);
+    return rotated_direction_2d(f_hat, c_hat, b0, r, s.gamma, p, f_is_c);
   } else {
-    return rotated_direction_nd(f_hat, c_hat, b0, r, s.gamma, p);
+    return rotated_direction_nd(f_hat, c_hat, b0, r, s.gamma, p, f_is_c);
   }
 }
 
@@ -197,20 +203,30 @@ inline Result<S, D> rotational_avoid(const Vector<S, D>& x, const Vector<S, D>& 
   const Vector<S, D> f_hat = f_rel / f_norm;
   const S c_norm = math::safe_norm(c);
 
+  // Only the first close.count entries are written and read; GCC's -Wmaybe-uninitialized
+  // cannot see that through the weighted sum's loop.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
   Vector<S, D> directions[Capacity];
+  Vector<S, D> single = f_hat;
+  const Vector<S, D> c_hat = c_norm > S(0) ? Vector<S, D>(c / c_norm) : f_hat;
+  const bool f_is_c = (c_hat - f_hat).isZero(S(0));  // linear dynamics without moving obstacles
   for (int k = 0; k < close.count; ++k) {
     directions[k] = c_norm > S(0)
-                        ? detail::rotated_direction(f_hat, Vector<S, D>(c / c_norm),
-                                                    close.surface[k],
-                                                    obstacles[close.index[k]].boundary, p)
+                        ? detail::rotated_direction(f_hat, c_hat, close.surface[k],
+                                                    obstacles[close.index[k]].boundary, p, f_is_c)
                         : f_hat;
+    if (k == 0) single = directions[0];
   }
-  Vector<S, D> out_hat;
-  if (close.count == 1) {
-    out_hat = directions[0];  // its importance weight is 1
-  } else {
-    out_hat = weighted_directional_sum(f_hat, directions, close.weight, close.count);
-  }
+  // A single close obstacle has importance weight 1: its direction is the result.
+  const Vector<S, D> out_hat =
+      close.count == 1 ? single
+                       : weighted_directional_sum(f_hat, directions, close.weight, close.count);
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
   S speed = f_norm;
   if (p.sticky_surface) {

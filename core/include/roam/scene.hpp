@@ -26,7 +26,7 @@ struct Scene {
 
 /// Velocity of the scene at `x`; the convergence dynamics is the initial dynamics.
 template <typename S, int D, int N>
-inline Result<S, D> evaluate(const Scene<S, D, N>& scene, const Vector<S, D>& x) {
+inline Result<S, D> evaluate(const Scene<S, D, N>& scene, const VectorArg<S, D>& x) {
   if (!math::all_finite(x)) return fault_result<S, D>(kFaultNonFiniteInput);
   const Vector<S, D> f = scene.dynamics.evaluate(x);
   switch (scene.method) {

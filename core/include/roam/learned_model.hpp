@@ -1,0 +1,255 @@
+// roam/learned_model.hpp — evaluation of a learned K-Means cluster model (the paper's motion
+// learning), from plain tables: the same code runs on the host (tables in vectors, read from a
+// model file) and on a microcontroller (tables exported as constexpr arrays).
+//
+// The model works in normalized coordinates x̂ = (x − mean) ⊘ scale. Its clusters have centers
+// c_k; the region of cluster k is its Voronoi cell cut by the ball ‖x̂ − c_k‖ ≤ region_radius.
+// Clusters form a tree toward the root, the cluster holding the attractor. At x̂ in cell k:
+//   1. reference dynamics  ĉ = (a_k − x̂)/‖a_k − x̂‖, a_k the cluster's local attractor: the
+//      global attractor for the root, else a point just across the face shared with the parent;
+//   2. learned direction   f̂ = ĉ turned by the regressed deviation θ_k(x̂) (an RBF SVR), clipped
+//      at max_deviation (< π/2); in 3D and up θ is a tangent vector in the basis of ĉ;
+//   3. transitions         ROAM with the cell as an inverted obstacle whose parent face is
+//      transparent: Γ = (R(u)/‖x̂ − c_k‖)^gamma_power, R(u) the distance from c_k to the cell
+//      boundary (parent face excluded) along u = (x̂ − c_k)/‖x̂ − c_k‖; convergence dynamics ĉ.
+//      Because a_k lies inside every non-parent half-space of the convex cell, ĉ points inward
+//      at every wall: the motion leaves a cell only through its parent face, never comes back
+//      (the parent's face toward it is a wall), and the root holds the attractor. With the
+//      deviation below π/2 and a speed bounded below away from the attractor, the distance to
+//      a_k decreases strictly in every cell: every start converges.
+//   4. speed               an RBF SVR of the demonstrated speed, clamped to [min, max] and
+//      faded to zero within fade_radius of the attractor.
+// Outside every region the direction turns from ĉ (at the region border, continuous with the
+// inside) to the nearest center (over shell_width), so the motion returns into the regions.
+// Velocities come out in physical units: v = speed · normalize(scale ⊙ direction).
+#ifndef ROAM_LEARNED_MODEL_HPP_INCLUDED
+#define ROAM_LEARNED_MODEL_HPP_INCLUDED
+
+#include "roam/rotational_avoider.hpp"
+
+namespace roam {
+
+/// Version of the table layout below. Model files and generated headers carry it; bump it on
+/// any change of meaning or layout.
+constexpr std::uint32_t kModelSchemaVersion = 1;
+
+/// A learned model as plain tables (K clusters, D dimensions). Arrays are row-major; the
+/// regressors of cluster k are k·D + o for output o (o < D − 1: deviation, o = D − 1: speed).
+template <typename S, int D>
+struct LearnedModel {
+  std::uint32_t schema_version = kModelSchemaVersion;
+  int cluster_count = 0;
+  const S* position_mean = nullptr;    // [D]
+  const S* position_scale = nullptr;   // [D], > 0
+  const S* attractor = nullptr;        // [D], normalized
+  const S* centers = nullptr;          // [K][D], normalized
+  const std::int32_t* parent = nullptr;  // [K], −1 for the root
+  const S* local_attractor = nullptr;  // [K][D], normalized
+  S region_radius = S(1);              // normalized units
+  S shell_width = S(1);                // normalized units
+  S gamma_power = S(1);
+  S max_deviation = S(0.4) * math::pi<S>();
+  S min_speed = S(0);                  // physical units per second
+  S max_speed = S(0);
+  S fade_radius = S(0);                // normalized units
+  const std::uint32_t* sv_begin = nullptr;  // [K·D + 1] offsets into the support vectors
+  const S* support_vectors = nullptr;       // [total][D], normalized positions
+  const S* sv_coefficients = nullptr;       // [total]
+  const S* svr_bias = nullptr;              // [K·D]
+  const S* svr_gamma = nullptr;             // [K·D], RBF exp(−γ‖x̂ − s‖²)
+};
+
+/// Status bit of a learned evaluation: the position is outside every region of influence.
+constexpr std::uint32_t kInfoOutsideRegions = 1u << 4;
+
+/// One learned evaluation: velocity, the region's reference (convergence) velocity of the same
+/// speed, and the cluster the position belongs to.
+template <typename S, int D>
+struct LearnedSample {
+  Vector<S, D> velocity = Vector<S, D>::Zero();
+  Vector<S, D> convergence = Vector<S, D>::Zero();
+  int cluster = -1;
+  std::uint32_t status = kStatusOk;
+  bool ok() const { return (status & kFaultMask) == 0; }
+};
+
+namespace detail {
+
+template <typename S, int D>
+inline Vector<S, D> row(const S* table, int i) {
+  return Eigen::Map<const Vector<S, D>>(table + static_cast<std::ptrdiff_t>(i) * D);
+}
+
+/// RBF support vector regression, output `o` of cluster `k`.
+template <typename S, int D>
+inline S svr_value(const LearnedModel<S, D>& m, int k, int o, const Vector<S, D>& xn) {
+  const int idx = k * D + o;
+  const S g = m.svr_gamma[idx];
+  S sum = m.svr_bias[idx];
+  for (std::uint32_t i = m.sv_begin[idx]; i < m.sv_begin[idx + 1]; ++i) {
+    const S d2 = (xn - row<S, D>(m.support_vectors, int(i))).squaredNorm();
+    sum += m.sv_coefficients[i] * math::exp(-g * d2);
+  }
+  return sum;
+}
+
+/// The cell of cluster k as an inverted obstacle at xn (parent face transparent).
+template <typename S, int D>
+inline Surface<S, D> cell_surface(const LearnedModel<S, D>& m, int k, const Vector<S, D>& xn) {
+  const Vector<S, D> c = row<S, D>(m.centers, k);
+  const Vector<S, D> rel = xn - c;
+  const S rho = rel.norm();
+  Surface<S, D> s;
+  if (!(rho > S(0))) {  // at the center: as far from every wall as it gets
+    s.gamma = gamma_max<S>();
+    s.normal = Vector<S, D>::Unit(0);
+    s.reference_direction = Vector<S, D>::Unit(0);
+    return s;
+  }
+  const Vector<S, D> u = rel / rho;
+  S reach = m.region_radius;
+  Vector<S, D> wall_outward = u;  // the ball, unless a face is nearer along u
+  for (int j = 0; j < m.cluster_count; ++j) {
+    if (j == k || j == m.parent[k]) continue;
+    const Vector<S, D> to_j = row<S, D>(m.centers, j) - c;
+    const S dist = to_j.norm();
+    if (!(dist > S(0))) continue;
+    const S along = u.dot(to_j);  // = cos · dist
+    if (!(along > S(0))) continue;
+    const S t = S(0.5) * dist * dist / along;  // ray parameter where it meets the mid-plane
+    if (t < reach) {
+      reach = t;
+      wall_outward = to_j / dist;
+    }
+  }
+  s.gamma = math::pow(reach / rho, m.gamma_power);
+  s.normal = -wall_outward;  // into the free interior of the cell
+  s.reference_direction = -u;
+  return s;
+}
+
+template <typename S, int D>
+inline Vector<S, D> to_physical_direction(const LearnedModel<S, D>& m, const Vector<S, D>& d) {
+  const Vector<S, D> v = d.cwiseProduct(Eigen::Map<const Vector<S, D>>(m.position_scale));
+  const S n = v.norm();
+  return n > S(0) ? Vector<S, D>(v / n) : Vector<S, D>::Zero();
+}
+
+}  // namespace detail
+
+/// Checks counts, offsets and values of a model's tables (not their learning quality).
+template <typename S, int D>
+inline bool model_is_valid(const LearnedModel<S, D>& m) {
+  if (m.schema_version != kModelSchemaVersion || m.cluster_count < 1) return false;
+  if (!m.position_mean || !m.position_scale || !m.attractor || !m.centers || !m.parent ||
+      !m.local_attractor || !m.sv_begin || !m.svr_bias || !m.svr_gamma) {
+    return false;
+  }
+  for (int i = 0; i < D; ++i) {
+    if (!(m.position_scale[i] > S(0)) || !math::isfinite(m.position_mean[i])) return false;
+  }
+  int roots = 0;
+  for (int k = 0; k < m.cluster_count; ++k) {
+    const int p = m.parent[k];
+    if (p < -1 || p >= m.cluster_count || p == k) return false;
+    if (p == -1) ++roots;
+  }
+  if (roots != 1) return false;
+  if (m.sv_begin[0] != 0) return false;
+  for (int i = 0; i < m.cluster_count * D; ++i) {
+    if (m.sv_begin[i + 1] < m.sv_begin[i]) return false;
+  }
+  if (m.sv_begin[m.cluster_count * D] > 0 && (!m.support_vectors || !m.sv_coefficients)) {
+    return false;
+  }
+  return m.region_radius > S(0) && m.shell_width > S(0) && m.gamma_power > S(0) &&
+         m.max_deviation > S(0) && m.max_deviation < math::pi<S>() / S(2) &&
+         m.min_speed > S(0) && m.max_speed >= m.min_speed && m.fade_radius > S(0);
+}
+
+/// The learned velocity at the physical position x.
+template <typename S, int D>
+inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const VectorArg<S, D>& x) {
+  LearnedSample<S, D> out;
+  if (!math::all_finite(x)) {
+    out.status = kFaultNonFiniteInput;
+    return out;
+  }
+  const Vector<S, D> xn = (x - Eigen::Map<const Vector<S, D>>(m.position_mean))
+                              .cwiseQuotient(Eigen::Map<const Vector<S, D>>(m.position_scale));
+  // Nearest center: the Voronoi cell.
+  int k = 0;
+  S best = (xn - detail::row<S, D>(m.centers, 0)).squaredNorm();
+  for (int j = 1; j < m.cluster_count; ++j) {
+    const S d2 = (xn - detail::row<S, D>(m.centers, j)).squaredNorm();
+    if (d2 < best) {
+      best = d2;
+      k = j;
+    }
+  }
+  out.cluster = k;
+  const Vector<S, D> a = detail::row<S, D>(m.attractor, 0);
+  const S to_attractor = (xn - a).norm();
+  S speed = math::clamp(detail::svr_value(m, k, D - 1, xn), m.min_speed, m.max_speed);
+  if (to_attractor < m.fade_radius) speed *= to_attractor / m.fade_radius;
+
+  const Vector<S, D> target = detail::row<S, D>(m.local_attractor, k);
+  Vector<S, D> c_dir = target - xn;
+  S c_norm = c_dir.norm();
+  if (!(c_norm > S(0))) {
+    if (m.parent[k] < 0) return out;  // at the attractor: at rest
+    c_dir = detail::row<S, D>(m.centers, m.parent[k]) - detail::row<S, D>(m.centers, k);
+    c_norm = c_dir.norm();
+  }
+  const Vector<S, D> c_hat = c_dir / c_norm;
+
+  Vector<S, D> dir;
+  const S rho = math::sqrt(best);
+  if (rho > m.region_radius) {
+    // Outside the regions: from ĉ at the border toward the center, over the shell.
+    out.status |= kInfoOutsideRegions;
+    const Vector<S, D> inward = (detail::row<S, D>(m.centers, k) - xn) / rho;
+    const S blend = math::min(S(1), (rho - m.region_radius) / m.shell_width);
+    dir = exp_map(c_hat, blend * log_map(c_hat, inward));
+  } else {
+    Vector<S, D> f_hat;
+    if constexpr (D == 2) {
+      const S th = math::clamp(detail::svr_value(m, k, 0, xn), -m.max_deviation, m.max_deviation);
+      f_hat = rotate_by(c_hat, th);
+    } else {
+      const Matrix<S, D> basis = orthogonal_basis(c_hat);
+      Vector<S, D> tangent = Vector<S, D>::Zero();
+      for (int o = 0; o < D - 1; ++o) tangent += detail::svr_value(m, k, o, xn) * basis.col(o + 1);
+      const S tn = tangent.norm();
+      if (tn > m.max_deviation) tangent *= m.max_deviation / tn;
+      f_hat = exp_map(c_hat, tangent);
+    }
+    RoamParams<S> cell;  // R = π/2: at every wall the output is ĉ, which points inward
+    dir = detail::rotated_direction(f_hat, c_hat, detail::cell_surface(m, k, xn), true, cell,
+                                    false);
+  }
+  out.velocity = speed * detail::to_physical_direction(m, dir);
+  out.convergence = speed * detail::to_physical_direction(m, c_hat);
+  if (!math::all_finite(out.velocity) || !math::all_finite(out.convergence)) {
+    LearnedSample<S, D> bad;
+    bad.status = kFaultNonFiniteResult;
+    return bad;
+  }
+  return out;
+}
+
+/// The learned field with extra obstacles: ROAM with the learned velocity as initial dynamics
+/// and the region's reference velocity as convergence dynamics.
+template <int Capacity, typename S, int D>
+inline Result<S, D> evaluate(const LearnedModel<S, D>& m, ObstacleView<S, D> obstacles,
+                             const RoamParams<S>& p, const VectorArg<S, D>& x) {
+  const LearnedSample<S, D> l = evaluate_learned(m, x);
+  if (!l.ok()) return fault_result<S, D>(l.status);
+  Result<S, D> r = rotational_avoid<Capacity>(x, l.velocity, l.convergence, obstacles, p);
+  r.status |= l.status;
+  return r;
+}
+
+}  // namespace roam
+
+#endif  // ROAM_LEARNED_MODEL_HPP_INCLUDED

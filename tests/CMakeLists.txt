@@ -1,0 +1,12 @@
+find_package(doctest REQUIRED)
+
+# One doctest runner per area; every one is registered with ctest (CI reads ctest's summary).
+add_subdirectory(unit)
+if(ROAM_BUILD_TOOLS)
+  add_subdirectory(host_tools)
+endif()
+
+# roam installs and exports: a downstream project finds roam::core with find_package(roam).
+add_test(NAME install_find_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)

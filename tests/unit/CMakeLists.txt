@@ -1,0 +1,26 @@
+# Core unit and property tests, in double and float.
+add_executable(roam-core-tests
+  main.cpp
+  test_directional_space.cpp
+  test_obstacle.cpp
+  test_rotational_avoider.cpp
+  test_modulation_avoider.cpp
+  test_properties.cpp
+  test_reference.cpp
+  test_edge_cases.cpp)
+target_link_libraries(roam-core-tests PRIVATE roam::core roam_example_scenes doctest::doctest roam_warnings)
+target_compile_definitions(roam-core-tests PRIVATE ROAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME core COMMAND roam-core-tests)
+
+# No heap in an evaluation: replacement operator new / malloc count, and Eigen's own check.
+add_executable(roam-no-heap-test test_no_heap.cpp)
+target_link_libraries(roam-no-heap-test PRIVATE roam::core roam_example_scenes doctest::doctest roam_warnings)
+target_compile_definitions(roam-no-heap-test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+add_test(NAME no_heap COMMAND roam-no-heap-test)
+
+# The core must build with exceptions and RTTI off, as on a microcontroller.
+add_executable(roam-freestanding-check freestanding_check.cpp)
+target_link_libraries(roam-freestanding-check PRIVATE roam::core roam_example_scenes roam_warnings)
+target_compile_options(roam-freestanding-check PRIVATE -fno-exceptions -fno-rtti)
+target_compile_definitions(roam-freestanding-check PRIVATE EIGEN_NO_MALLOC EIGEN_NO_IO)
+add_test(NAME freestanding_build COMMAND roam-freestanding-check)
