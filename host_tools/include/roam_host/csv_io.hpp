@@ -1,0 +1,47 @@
+// roam_host/csv_io.hpp — point lists in, field samples out, as plain CSV.
+//
+// Input: a header that is exactly `x,y` (2D) or `x,y,z` (3D), then one point per row of
+// finite numbers. Trailing blank lines are allowed; a CR before the newline and a UTF-8 BOM are
+// tolerated (spreadsheet exports). Errors are InputError `file:line: what`.
+// Output: any header, then rows printed with %.17g, which reads back to the same double.
+#ifndef ROAM_HOST_CSV_IO_HPP_INCLUDED
+#define ROAM_HOST_CSV_IO_HPP_INCLUDED
+
+#include <cstddef>
+#include <filesystem>
+#include <istream>
+#include <string>
+#include <vector>
+
+namespace roam_host {
+
+/// Rows of `columns` numbers each, stored row-major.
+struct NumberTable {
+  int columns = 0;
+  std::vector<double> values;
+
+  std::size_t rows() const {
+    return columns > 0 ? values.size() / static_cast<std::size_t>(columns) : 0;
+  }
+  const double* row(std::size_t i) const {
+    return values.data() + i * static_cast<std::size_t>(columns);
+  }
+};
+
+/// "x,y" or "x,y,z".
+std::string points_header(int dimension);
+
+/// The points of a CSV file of `dimension` (2 or 3) columns.
+NumberTable read_points_csv(const std::filesystem::path& file, int dimension);
+/// Same, from a stream; `source` names it in messages.
+NumberTable parse_points_csv(std::istream& in, const std::string& source, int dimension);
+
+/// Header line, then one line per row, numbers as %.17g.
+std::string format_csv(const std::vector<std::string>& header, const NumberTable& table);
+/// `format_csv` to `file`, atomically. `table.columns` must equal `header.size()`.
+void write_csv(const std::filesystem::path& file, const std::vector<std::string>& header,
+               const NumberTable& table);
+
+}  // namespace roam_host
+
+#endif  // ROAM_HOST_CSV_IO_HPP_INCLUDED

@@ -1,0 +1,136 @@
+// roam field — the avoided velocity at given points (a CSV list, or a 2D grid), as CSV.
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "cli_options.hpp"
+#include "commands.hpp"
+#include "roam_host/csv_io.hpp"
+#include "roam_host/errors.hpp"
+#include "roam_host/scene_io.hpp"
+
+namespace roam_cli {
+
+namespace {
+
+struct FieldOptions {
+  std::string scene;
+  std::string points;
+  std::string grid;
+  std::string out;
+  std::string method;
+};
+
+struct FieldCounts {
+  std::size_t points = 0;
+  std::size_t faults = 0;
+  std::size_t inside = 0;
+};
+
+// NX×NY points spanning [XMIN, XMAX]×[YMIN, YMAX] corners included, x varying fastest.
+roam_host::NumberTable grid_points(const std::string& text) {
+  const std::string option = "--grid";
+  const std::vector<double> v =
+      parse_number_list(text, option, {"XMIN", "XMAX", "YMIN", "YMAX", "NX", "NY"});
+  constexpr double kMaxPoints = 1e8;  // beyond this the CSV alone would be gigabytes
+  const auto count = [&](double n, const char* name) {
+    if (!(n >= 2 && n == std::floor(n) && n <= kMaxPoints)) {
+      throw roam_host::InputError(option + ": " + name + " must be an integer >= 2 (got \"" + text +
+                                  "\")");
+    }
+    return static_cast<std::size_t>(n);
+  };
+  const std::size_t nx = count(v[4], "NX");
+  const std::size_t ny = count(v[5], "NY");
+  if (!(v[0] < v[1] && v[2] < v[3])) {
+    throw roam_host::InputError(option + ": needs XMIN < XMAX and YMIN < YMAX (got \"" + text +
+                                "\")");
+  }
+  if (static_cast<double>(nx) * static_cast<double>(ny) > kMaxPoints) {
+    throw roam_host::InputError(option + ": too many points (NX*NY at most 1e8)");
+  }
+  roam_host::NumberTable points;
+  points.columns = 2;
+  points.values.reserve(2 * nx * ny);
+  for (std::size_t j = 0; j < ny; ++j) {
+    for (std::size_t i = 0; i < nx; ++i) {
+      points.values.push_back(v[0] +
+                              (v[1] - v[0]) * static_cast<double>(i) / static_cast<double>(nx - 1));
+      points.values.push_back(v[2] +
+                              (v[3] - v[2]) * static_cast<double>(j) / static_cast<double>(ny - 1));
+    }
+  }
+  return points;
+}
+
+// Positions and velocities side by side: x, y[, z], vx, vy[, vz].
+template <int D>
+roam_host::NumberTable evaluate_at(const roam_host::Scene<D>& scene,
+                                   const roam_host::NumberTable& points, FieldCounts* counts) {
+  roam_host::NumberTable out;
+  out.columns = 2 * D;
+  out.values.reserve(points.rows() * 2 * D);
+  for (std::size_t r = 0; r < points.rows(); ++r) {
+    const roam::Vector<double, D> x = Eigen::Map<const roam::Vector<double, D>>(points.row(r));
+    const roam::Result<double, D> result = roam::evaluate(scene, x);
+    ++counts->points;
+    if (!result.ok()) ++counts->faults;  // the velocity is then zero, as core returns it
+    if (result.status & roam::kInfoInsideObstacle) ++counts->inside;
+    for (int i = 0; i < D; ++i) out.values.push_back(x[i]);
+    for (int i = 0; i < D; ++i) out.values.push_back(result.velocity[i]);
+  }
+  return out;
+}
+
+void run_field(const FieldOptions& opts) {
+  if (opts.points.empty() == opts.grid.empty()) {
+    throw roam_host::InputError("roam field: give exactly one of --points and --grid");
+  }
+  roam_host::AnyScene scene = roam_host::load_scene(opts.scene);
+  apply_method_option(scene, opts.method);
+  const int dimension = roam_host::dimension_of(scene);
+
+  roam_host::NumberTable points;
+  if (!opts.grid.empty()) {
+    if (dimension != 2) {
+      throw roam_host::InputError("--grid: " + opts.scene + " is a " + std::to_string(dimension) +
+                                  "D scene; --grid is for 2D scenes, use --points");
+    }
+    points = grid_points(opts.grid);
+  } else {
+    points = roam_host::read_points_csv(opts.points, dimension);
+  }
+
+  FieldCounts counts;
+  const roam_host::NumberTable samples = std::visit(
+      [&](const auto& s) {
+        constexpr int D = std::decay_t<decltype(s.dynamics.attractor)>::RowsAtCompileTime;
+        return evaluate_at<D>(s, points, &counts);
+      },
+      scene);
+  std::vector<std::string> header = {"x", "y", "vx", "vy"};
+  if (dimension == 3) header = {"x", "y", "z", "vx", "vy", "vz"};
+  roam_host::write_csv(opts.out, header, samples);
+
+  std::cerr << "roam field: " << counts.points << " points, " << counts.faults << " faults, "
+            << counts.inside << " inside obstacles\n";
+}
+
+}  // namespace
+
+void add_field_command(CLI::App& roam) {
+  auto opts = std::make_shared<FieldOptions>();
+  CLI::App* cmd = roam.add_subcommand(
+      "field", "Velocity of the avoided dynamics at points; CSV x,y[,z],vx,vy[,vz]");
+  cmd->add_option("--scene", opts->scene, "Scene file (JSON)")->required();
+  cmd->add_option("--points", opts->points, "CSV of points, header x,y or x,y,z");
+  cmd->add_option("--grid", opts->grid, "2D grid instead of --points: XMIN,XMAX,YMIN,YMAX,NX,NY");
+  cmd->add_option("--out", opts->out, "Output CSV")->required();
+  add_method_option(cmd, &opts->method);
+  cmd->callback([opts] { run_field(*opts); });
+}
+
+}  // namespace roam_cli

@@ -1,0 +1,24 @@
+// commands.hpp — the subcommands of `roam`.
+//
+// Each subcommand lives in its own cmd_<name>.cpp, which defines add_<name>_command: it
+// creates the subcommand on the `roam` app with its options and a callback that runs it.
+// Callbacks report what the user got wrong by throwing roam_host::InputError; main.cpp turns
+// that into `roam: error: …` and exit code 2. To add a command: write cmd_<name>.cpp, declare
+// its function here, append it to kCommands, and list the file in host_tools/CMakeLists.txt.
+#ifndef ROAM_CLI_COMMANDS_HPP_INCLUDED
+#define ROAM_CLI_COMMANDS_HPP_INCLUDED
+
+#include <CLI/CLI.hpp>
+
+namespace roam_cli {
+
+void add_field_command(CLI::App& roam);
+void add_plot_command(CLI::App& roam);
+
+using AddCommand = void (*)(CLI::App& roam);
+/// In the order `roam --help` lists them.
+inline constexpr AddCommand kCommands[] = {add_field_command, add_plot_command};
+
+}  // namespace roam_cli
+
+#endif  // ROAM_CLI_COMMANDS_HPP_INCLUDED

@@ -1,0 +1,696 @@
+#include "roam_host/demonstrations.hpp"
+
+#include <matio.h>
+#include <zlib.h>
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string_view>
+#include <system_error>
+
+#include "roam_host/errors.hpp"
+
+namespace roam_host {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// ---- shared helpers ----------------------------------------------------------------------------
+
+[[noreturn]] void fail(const std::string& source, const std::string& what) {
+  throw InputError(source + ": " + what);
+}
+
+[[noreturn]] void fail_at(const std::string& source, std::size_t line, const std::string& what) {
+  throw InputError(source + ":" + std::to_string(line) + ": " + what);
+}
+
+// %.17g: two different doubles never print the same (matters for "t not increasing").
+std::string number_text(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", value);
+  return buffer;
+}
+
+void check_subsample(int subsample) {
+  if (subsample < 1) {
+    throw InputError("subsample must be at least 1 (got " + std::to_string(subsample) + ")");
+  }
+}
+
+// Samples 0, s, 2s, … of n.
+std::size_t subsampled_count(std::size_t n, int subsample) {
+  const auto s = static_cast<std::size_t>(subsample);
+  return (n + s - 1) / s;
+}
+
+// Missing files and directories get their own message instead of the reader's vaguer one (a
+// directory even "opens" as a stream on Linux and fails only on the first read).
+void require_regular_file(const std::string& path) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (status.type() == fs::file_type::not_found) fail(path, "no such file");
+  if (status.type() == fs::file_type::directory) fail(path, "is a directory, not a file");
+}
+
+// ---- MAT-file integrity ------------------------------------------------------------------------
+
+// Inflates one miCOMPRESSED element to its end, output discarded: only zlib's own checks
+// (valid codes, the Adler-32 of the whole stream) matter. Empty string when it is intact.
+std::string zlib_stream_problem(const std::vector<unsigned char>& compressed) {
+  z_stream stream{};
+  if (inflateInit(&stream) != Z_OK) return "zlib: cannot start";
+  std::vector<unsigned char> scratch(1 << 16);
+  stream.next_in = const_cast<unsigned char*>(compressed.data());  // zlib's API is not const
+  stream.avail_in = static_cast<uInt>(compressed.size());
+  int status = Z_OK;
+  while (status == Z_OK) {
+    stream.next_out = scratch.data();
+    stream.avail_out = static_cast<uInt>(scratch.size());
+    status = inflate(&stream, Z_NO_FLUSH);
+  }
+  std::string problem;
+  if (status == Z_BUF_ERROR) {
+    problem = "the compressed stream stops before its end";  // input used up: cut short
+  } else if (status != Z_STREAM_END) {
+    problem = std::string("zlib: ") + (stream.msg != nullptr ? stream.msg : zError(status));
+  }
+  inflateEnd(&stream);
+  return problem;
+}
+
+// The integrity of a MATLAB v5 file, checked before libmatio sees it. libmatio reads a damaged
+// file without complaint: after a cut or a garbled stretch of compressed data, the rest comes
+// back as empty cells and missing fields, or — when the damage falls into a field we do not
+// read, such as the last demo's `acc` — goes unnoticed. Worse, a garbled byte can inflate to
+// plausible numbers. So: walk the top-level data elements (8-byte tag: type, byte count), which
+// finds every cut, and inflate each compressed one completely, whose Adler-32 finds every
+// garbled byte. It costs one extra decompression of a ~350 kB file.
+// A v7.3 (HDF5) file is left to libmatio; MAT v4 files, which have no header, are refused here:
+// they cannot hold the `demos` cell array, and libmatio's v4 fallback "opens" any small file.
+void check_mat_file_integrity(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "cannot open");
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) fail(path, "cannot read its size (" + ec.message() + ")");
+  if (size == 0) fail(path, "empty file, not a MAT-file");
+
+  constexpr std::size_t kHeaderSize = 128;  // 116 text, 8 subsystem offset, 2 version, 2 endian
+  std::array<unsigned char, kHeaderSize> header{};
+  const std::string not_mat = "not a MATLAB v5 MAT-file (";
+  if (size < kHeaderSize) {
+    fail(path, not_mat + std::to_string(size) + " bytes, shorter than the 128-byte MAT-file header)");
+  }
+  if (!in.read(reinterpret_cast<char*>(header.data()), kHeaderSize)) fail(path, "read failed");
+  // The endian indicator is the 16-bit value 'M'<<8 | 'I' as the writer stored it.
+  bool swapped = false;
+  if (header[126] == 'M' && header[127] == 'I') {
+    swapped = true;
+  } else if (!(header[126] == 'I' && header[127] == 'M')) {
+    fail(path, not_mat + "no MAT-file header)");
+  }
+  const auto u16 = [&](std::size_t at) {
+    return static_cast<unsigned>(swapped ? header[at] << 8 | header[at + 1]
+                                         : header[at] | header[at + 1] << 8);
+  };
+  const unsigned version = u16(124);
+  if (version == 0x0200) return;  // v7.3: HDF5 from byte 512 on, libmatio's business
+  if (version != 0x0100) {
+    fail(path, not_mat + "unknown MAT-file version 0x" + [&] {
+           char hex[8];
+           std::snprintf(hex, sizeof hex, "%04x", version);
+           return std::string(hex);
+         }() + ")");
+  }
+
+  std::uintmax_t offset = kHeaderSize;
+  while (offset < size) {
+    std::array<unsigned char, 8> tag{};
+    if (size - offset < tag.size()) {
+      fail(path, "truncated or damaged MAT-file: it ends inside the data element tag at byte " +
+                     std::to_string(offset));
+    }
+    in.seekg(static_cast<std::streamoff>(offset));
+    if (!in.read(reinterpret_cast<char*>(tag.data()), tag.size())) fail(path, "read failed");
+    const auto u32 = [&](std::size_t at) {
+      std::uint32_t value = 0;
+      for (std::size_t i = 0; i < 4; ++i) {
+        const std::size_t byte = swapped ? at + 3 - i : at + i;
+        value |= static_cast<std::uint32_t>(tag[byte]) << (8 * i);
+      }
+      return value;
+    };
+    const std::uint32_t type = u32(0);
+    // A "small data element" packs type and size into the first 4 bytes, data into the next 4.
+    const std::uintmax_t length = (type >> 16) != 0 ? 8 : 8 + std::uintmax_t{u32(4)};
+    if (length > size - offset) {
+      fail(path, "truncated or damaged MAT-file: the data element at byte " +
+                     std::to_string(offset) + " runs to byte " + std::to_string(offset + length) +
+                     ", but the file has only " + std::to_string(size) + " bytes");
+    }
+    if (type == MAT_T_COMPRESSED) {
+      std::vector<unsigned char> compressed(static_cast<std::size_t>(length - tag.size()));
+      if (!in.read(reinterpret_cast<char*>(compressed.data()),
+                   static_cast<std::streamsize>(compressed.size()))) {
+        fail(path, "read failed");
+      }
+      const std::string problem = zlib_stream_problem(compressed);
+      if (!problem.empty()) {
+        fail(path, "damaged MAT-file: the compressed data element at byte " +
+                       std::to_string(offset) + " does not decompress (" + problem + ")");
+      }
+    }
+    offset += length;
+  }
+}
+
+// ---- libmatio ----------------------------------------------------------------------------------
+
+// RAII for libmatio handles, so that every error path (all of them throw) frees them. Only
+// top-level variables are owned: cells and struct fields belong to their parent variable.
+struct MatCloser {
+  void operator()(mat_t* mat) const { Mat_Close(mat); }
+};
+struct MatVarFreer {
+  void operator()(matvar_t* var) const { Mat_VarFree(var); }
+};
+using MatFile = std::unique_ptr<mat_t, MatCloser>;
+using MatVar = std::unique_ptr<matvar_t, MatVarFreer>;
+
+const char* class_name(matio_classes c) {
+  switch (c) {
+    case MAT_C_EMPTY: return "empty";
+    case MAT_C_CELL: return "cell";
+    case MAT_C_STRUCT: return "struct";
+    case MAT_C_OBJECT: return "object";
+    case MAT_C_CHAR: return "char";
+    case MAT_C_SPARSE: return "sparse";
+    case MAT_C_DOUBLE: return "double";
+    case MAT_C_SINGLE: return "single";
+    case MAT_C_INT8: return "int8";
+    case MAT_C_UINT8: return "uint8";
+    case MAT_C_INT16: return "int16";
+    case MAT_C_UINT16: return "uint16";
+    case MAT_C_INT32: return "int32";
+    case MAT_C_UINT32: return "uint32";
+    case MAT_C_INT64: return "int64";
+    case MAT_C_UINT64: return "uint64";
+    case MAT_C_FUNCTION: return "function";
+    case MAT_C_OPAQUE: return "opaque";
+  }
+  return "unknown";
+}
+
+std::string dims_text(const matvar_t& var) {
+  if (var.rank <= 0 || var.dims == nullptr) return "0×0";
+  std::string text;
+  for (int i = 0; i < var.rank; ++i) {
+    if (i > 0) text += "×";
+    text += std::to_string(var.dims[i]);
+  }
+  return text;
+}
+
+// "3×1000 double", "1×1 struct", "complex 2×1000 double", …
+std::string describe(const matvar_t* var) {
+  if (var == nullptr || var->class_type == MAT_C_EMPTY) {
+    return "nothing (is the file truncated or damaged?)";
+  }
+  std::string kind = var->isLogical ? "logical" : class_name(var->class_type);
+  return (var->isComplex ? "complex " : "") + dims_text(*var) + " " + kind;
+}
+
+bool has_shape(const matvar_t& var, std::size_t rows, std::size_t columns) {
+  return var.rank == 2 && var.dims != nullptr && var.dims[0] == rows && var.dims[1] == columns;
+}
+
+/// A real double matrix of `rows` × n as libmatio read it (column-major).
+struct DoubleMatrix {
+  const double* data = nullptr;
+  std::size_t columns = 0;
+};
+
+// `where` is e.g. "demos{3}.pos"; `expected` e.g. "a 2×N double matrix".
+DoubleMatrix double_matrix(const std::string& source, const std::string& where,
+                           const matvar_t* var, std::size_t rows, const std::string& expected) {
+  const bool is_real_double = var != nullptr && var->class_type == MAT_C_DOUBLE &&
+                              var->isComplex == 0 && var->isLogical == 0;
+  if (!is_real_double || var->rank != 2 || var->dims == nullptr || var->dims[0] != rows) {
+    fail(source, where + ": expected " + expected + ", got " + describe(var));
+  }
+  DoubleMatrix matrix;
+  matrix.columns = var->dims[1];
+  const std::size_t count = rows * matrix.columns;
+  if (count == 0) return matrix;
+  // The data must be there and really be doubles (libmatio converts on read; a variable it
+  // failed to read has no data).
+  if (var->data == nullptr || var->data_type != MAT_T_DOUBLE ||
+      var->nbytes < count * sizeof(double)) {
+    fail(source, where + ": " + dims_text(*var) +
+                     " double without its data (is the file truncated or damaged?)");
+  }
+  matrix.data = static_cast<const double*>(var->data);
+  return matrix;
+}
+
+void require_finite(const std::string& source, const std::string& where,
+                    const DoubleMatrix& matrix, std::size_t rows) {
+  for (std::size_t k = 0; k < matrix.columns; ++k) {
+    for (std::size_t r = 0; r < rows; ++r) {
+      const double value = matrix.data[k * rows + r];
+      if (!std::isfinite(value)) {
+        fail(source, where + "(" + std::to_string(r + 1) + "," + std::to_string(k + 1) +
+                         "): not finite (" + number_text(value) + ")");
+      }
+    }
+  }
+}
+
+// The names of the top-level variables, for the "no variable demos" message.
+std::string variable_names(mat_t* mat) {
+  std::string names;
+  if (Mat_Rewind(mat) != 0) return names;
+  while (MatVar var{Mat_VarReadNextInfo(mat)}) {
+    if (!names.empty()) names += ", ";
+    names += var->name != nullptr ? var->name : "(unnamed)";
+  }
+  return names;
+}
+
+// Every number goes in as the little-endian bytes of its bit pattern (a double's IEEE-754 bits),
+// whatever the host's byte order, so every host computes the same hash.
+class Fnv1a64 {
+ public:
+  void add(std::uint64_t value) {
+    for (int i = 0; i < 8; ++i) {
+      hash_ ^= (value >> (8 * i)) & 0xFFu;
+      hash_ *= 1099511628211ull;
+    }
+  }
+  void add(double value) {
+    std::uint64_t bits = 0;
+    static_assert(sizeof bits == sizeof value, "IEEE-754 binary64 expected");
+    std::memcpy(&bits, &value, sizeof bits);
+    add(bits);
+  }
+  void add(const std::vector<double>& values) {
+    for (double v : values) add(v);
+  }
+  std::uint64_t value() const { return hash_; }
+
+ private:
+  std::uint64_t hash_ = 14695981039346656037ull;
+};
+
+// ---- CSV ---------------------------------------------------------------------------------------
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) {
+    s.remove_suffix(1);
+  }
+  return s;
+}
+
+std::vector<std::string_view> split_cells(std::string_view text) {
+  std::vector<std::string_view> cells;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    if (comma == std::string_view::npos) {
+      cells.push_back(trim(text.substr(start)));
+      return cells;
+    }
+    cells.push_back(trim(text.substr(start, comma - start)));
+    start = comma + 1;
+  }
+}
+
+// from_chars refuses the leading '+' that strtod and spreadsheets write ("+-1" stays refused).
+const char* skip_plus(std::string_view text) {
+  const bool plus = text.size() >= 2 && text[0] == '+' && text[1] != '-';
+  return plus ? text.data() + 1 : text.data();
+}
+
+// Names the column in messages: `column 3 (x): not a number "abc"`.
+std::string column_text(std::size_t column, std::string_view name) {
+  return "column " + std::to_string(column + 1) + " (" + std::string(name) + "): ";
+}
+
+long long parse_demo_id(std::string_view cell, const std::string& source, std::size_t line) {
+  const std::string where = column_text(0, "demo");
+  if (cell.empty()) fail_at(source, line, where + "empty cell");
+  long long id = 0;
+  const char* end = cell.data() + cell.size();
+  const auto result = std::from_chars(skip_plus(cell), end, id);
+  if (result.ec != std::errc() || result.ptr != end) {
+    fail_at(source, line, where + "demo id must be an integer (got \"" + std::string(cell) + "\")");
+  }
+  return id;
+}
+
+double parse_number(std::string_view cell, const std::string& source, std::size_t line,
+                    std::size_t column, std::string_view name) {
+  const std::string where = column_text(column, name);
+  if (cell.empty()) fail_at(source, line, where + "empty cell");
+  double value = 0.0;
+  const char* end = cell.data() + cell.size();
+  const auto result = std::from_chars(skip_plus(cell), end, value);
+  if (result.ec == std::errc::result_out_of_range) {
+    fail_at(source, line, where + "number out of range \"" + std::string(cell) + "\"");
+  }
+  if (result.ec != std::errc() || result.ptr != end) {
+    fail_at(source, line, where + "not a number \"" + std::string(cell) + "\"");
+  }
+  if (!std::isfinite(value)) {
+    fail_at(source, line, where + "must be finite (got \"" + std::string(cell) + "\")");
+  }
+  return value;
+}
+
+struct CsvLayout {
+  int dimension = 0;
+  bool has_velocity = false;
+  std::vector<std::string> columns;
+};
+
+// The four accepted headers.
+const std::vector<CsvLayout>& csv_layouts() {
+  static const std::vector<CsvLayout> layouts = {
+      {2, false, {"demo", "t", "x", "y"}},
+      {3, false, {"demo", "t", "x", "y", "z"}},
+      {2, true, {"demo", "t", "x", "y", "vx", "vy"}},
+      {3, true, {"demo", "t", "x", "y", "z", "vx", "vy", "vz"}},
+  };
+  return layouts;
+}
+
+const CsvLayout& csv_layout_of(std::string_view header, const std::string& source) {
+  const std::vector<std::string_view> cells = split_cells(header);
+  for (const CsvLayout& layout : csv_layouts()) {
+    if (cells.size() != layout.columns.size()) continue;
+    bool same = true;
+    for (std::size_t i = 0; i < cells.size() && same; ++i) same = cells[i] == layout.columns[i];
+    if (same) return layout;
+  }
+  fail_at(source, 1,
+          "header must be \"demo,t,x,y[,z]\" or \"demo,t,x,y[,z],vx,vy[,vz]\" (2D or 3D "
+          "demonstrations; got \"" +
+              std::string(header) + "\")");
+}
+
+// A demo being read: its rows so far and where they started.
+struct CsvDemo {
+  long long id = 0;
+  std::size_t first_line = 0;
+  Demonstration samples;
+};
+
+// Checks a complete demo, computes velocities if the file had none, subsamples. The rows of a
+// demo are contiguous and blank lines only trail, so row i is on line first_line + i.
+Demonstration finish_csv_demo(CsvDemo demo, const CsvLayout& layout, const std::string& source,
+                              int subsample) {
+  const std::size_t n = demo.samples.size();
+  const auto dim = static_cast<std::size_t>(layout.dimension);
+  const std::string name = "demo " + std::to_string(demo.id);
+  if (n < 2) {
+    fail_at(source, demo.first_line,
+            name + " has a single row (a demonstration needs at least 2 samples)");
+  }
+  if (!layout.has_velocity) {
+    // Forward differences; the last sample's velocity stays zero, as in the LASA files.
+    std::vector<double>& v = demo.samples.velocity;
+    const std::vector<double>& p = demo.samples.position;
+    const std::vector<double>& t = demo.samples.t;
+    v.assign(n * dim, 0.0);
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      for (std::size_t d = 0; d < dim; ++d) {
+        v[i * dim + d] = (p[(i + 1) * dim + d] - p[i * dim + d]) / (t[i + 1] - t[i]);
+        if (!std::isfinite(v[i * dim + d])) {
+          fail_at(source, demo.first_line + i,
+                  name + ": the velocity to the next row is not finite (time step " +
+                      number_text(t[i + 1] - t[i]) + " too small?)");
+        }
+      }
+    }
+  }
+  const std::size_t kept = subsampled_count(n, subsample);
+  if (kept < 2) {
+    fail_at(source, demo.first_line,
+            name + ": its " + std::to_string(n) + " samples leave " + std::to_string(kept) +
+                " after subsampling by " + std::to_string(subsample) + " (need at least 2)");
+  }
+  if (subsample == 1) return std::move(demo.samples);
+  Demonstration out;
+  const auto step = static_cast<std::size_t>(subsample);
+  for (std::size_t i = 0; i < n; i += step) {
+    out.t.push_back(demo.samples.t[i]);
+    for (std::size_t d = 0; d < dim; ++d) {
+      out.position.push_back(demo.samples.position[i * dim + d]);
+      out.velocity.push_back(demo.samples.velocity[i * dim + d]);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+// ---- DemonstrationSet --------------------------------------------------------------------------
+
+std::uint64_t DemonstrationSet::hash() const {
+  Fnv1a64 h;
+  h.add(static_cast<std::uint64_t>(dimension));
+  h.add(static_cast<std::uint64_t>(demos.size()));
+  for (const Demonstration& demo : demos) {
+    h.add(static_cast<std::uint64_t>(demo.size()));
+    h.add(demo.t);
+    h.add(demo.position);
+    h.add(demo.velocity);
+  }
+  return h.value();
+}
+
+// ---- LASA --------------------------------------------------------------------------------------
+
+DemonstrationSet load_lasa(const std::string& path, const std::vector<int>& demos, int subsample) {
+  check_subsample(subsample);
+  require_regular_file(path);
+  check_mat_file_integrity(path);
+
+  const MatFile mat{Mat_Open(path.c_str(), MAT_ACC_RDONLY)};
+  if (!mat) fail(path, "libmatio cannot open it as a MAT-file (damaged header?)");
+  const MatVar cells{Mat_VarRead(mat.get(), "demos")};
+  if (!cells) {
+    const std::string names = variable_names(mat.get());
+    fail(path, "no variable \"demos\" (" +
+                   (names.empty() ? std::string("the file holds no readable variables")
+                                  : "the file holds: " + names) +
+                   "); expected a LASA handwriting file");
+  }
+  if (cells->class_type != MAT_C_CELL || cells->rank != 2 || cells->dims == nullptr ||
+      cells->dims[0] != 1 || cells->dims[1] == 0) {
+    fail(path, "demos: expected a 1×N cell array, got " + describe(cells.get()));
+  }
+  const std::size_t available = cells->dims[1];
+
+  std::vector<int> selected = demos;
+  if (selected.empty()) {
+    for (std::size_t i = 1; i <= available; ++i) selected.push_back(static_cast<int>(i));
+  }
+  std::vector<bool> seen(available, false);
+  for (int index : selected) {
+    if (index < 1 || static_cast<std::size_t>(index) > available) {
+      fail(path, "demo " + std::to_string(index) + " out of range: the file has " +
+                     std::to_string(available) + " demos (1.." + std::to_string(available) + ")");
+    }
+    if (seen[static_cast<std::size_t>(index - 1)]) {
+      fail(path, "demo " + std::to_string(index) + " selected twice");
+    }
+    seen[static_cast<std::size_t>(index - 1)] = true;
+  }
+
+  DemonstrationSet set;
+  set.dimension = 2;
+  set.source = path;
+  const std::size_t dim = 2;
+  const auto step = static_cast<std::size_t>(subsample);
+  for (int index : selected) {
+    const std::string name = "demos{" + std::to_string(index) + "}";
+    matvar_t* cell = Mat_VarGetCell(cells.get(), index - 1);  // owned by `cells`
+    if (cell == nullptr || cell->class_type != MAT_C_STRUCT || !has_shape(*cell, 1, 1)) {
+      fail(path, name + ": expected a 1×1 struct, got " + describe(cell));
+    }
+    const auto field = [&](const char* field_name) {
+      return Mat_VarGetStructFieldByName(cell, field_name, 0);  // owned by `cells`
+    };
+    const DoubleMatrix pos =
+        double_matrix(path, name + ".pos", field("pos"), dim, "a 2×N double matrix");
+    const DoubleMatrix vel =
+        double_matrix(path, name + ".vel", field("vel"), dim, "a 2×N double matrix");
+    const DoubleMatrix t = double_matrix(path, name + ".t", field("t"), 1, "a 1×N double vector");
+    const std::string columns = std::to_string(pos.columns);
+    if (vel.columns != pos.columns) {
+      fail(path, name + ".vel: expected 2×" + columns + " like " + name + ".pos, got 2×" +
+                     std::to_string(vel.columns));
+    }
+    if (t.columns != pos.columns) {
+      fail(path, name + ".t: expected 1×" + columns + " like " + name + ".pos, got 1×" +
+                     std::to_string(t.columns));
+    }
+    require_finite(path, name + ".pos", pos, dim);
+    require_finite(path, name + ".vel", vel, dim);
+    require_finite(path, name + ".t", t, 1);
+    for (std::size_t k = 1; k < t.columns; ++k) {
+      if (!(t.data[k] > t.data[k - 1])) {
+        fail(path, name + ".t(" + std::to_string(k + 1) + "): not increasing (t(" +
+                       std::to_string(k) + ") = " + number_text(t.data[k - 1]) + ", t(" +
+                       std::to_string(k + 1) + ") = " + number_text(t.data[k]) + ")");
+      }
+    }
+    const std::size_t kept = subsampled_count(pos.columns, subsample);
+    if (kept < 2) {
+      fail(path, name + ": its " + columns + " samples leave " + std::to_string(kept) +
+                     " after subsampling by " + std::to_string(subsample) + " (need at least 2)");
+    }
+
+    // Column-major 2×n is already row-major [n][2]: sample k is data[2k], data[2k+1].
+    Demonstration demo;
+    demo.t.reserve(kept);
+    demo.position.reserve(kept * dim);
+    demo.velocity.reserve(kept * dim);
+    for (std::size_t k = 0; k < pos.columns; k += step) {
+      demo.t.push_back(t.data[k]);
+      for (std::size_t d = 0; d < dim; ++d) {
+        demo.position.push_back(pos.data[k * dim + d]);
+        demo.velocity.push_back(vel.data[k * dim + d]);
+      }
+    }
+    set.demos.push_back(std::move(demo));
+  }
+  return set;
+}
+
+// ---- CSV ---------------------------------------------------------------------------------------
+
+DemonstrationSet parse_demonstration_csv(std::istream& in, const std::string& source,
+                                         int subsample) {
+  check_subsample(subsample);
+  DemonstrationSet set;
+  set.source = source;
+  const CsvLayout* layout = nullptr;
+
+  std::map<long long, std::size_t> finished;  // demo id → the last line of its rows
+  CsvDemo current;
+  bool reading = false;  // `current` holds rows
+  std::size_t previous_line = 0;
+  std::size_t first_blank_line = 0;  // a blank line is fine only if nothing follows it
+  std::string raw;
+  std::size_t line = 0;
+  while (std::getline(in, raw)) {
+    ++line;
+    std::string_view text = raw;
+    if (line == 1 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+    text = trim(text);
+    if (line == 1) {
+      layout = &csv_layout_of(text, source);
+      set.dimension = layout->dimension;
+      continue;
+    }
+    if (text.empty()) {
+      if (first_blank_line == 0) first_blank_line = line;
+      continue;
+    }
+    if (first_blank_line != 0) fail_at(source, first_blank_line, "blank line between rows");
+
+    const std::vector<std::string_view> cells = split_cells(text);
+    if (cells.size() != layout->columns.size()) {
+      fail_at(source, line,
+              "expected " + std::to_string(layout->columns.size()) + " columns like the header (got " +
+                  std::to_string(cells.size()) + ")");
+    }
+    const long long id = parse_demo_id(cells[0], source, line);
+    std::vector<double> values(cells.size(), 0.0);
+    for (std::size_t c = 1; c < cells.size(); ++c) {
+      values[c] = parse_number(cells[c], source, line, c, layout->columns[c]);
+    }
+
+    if (!reading || id != current.id) {
+      if (reading) {
+        finished[current.id] = previous_line;
+        set.demos.push_back(finish_csv_demo(std::move(current), *layout, source, subsample));
+      }
+      const auto earlier = finished.find(id);
+      if (earlier != finished.end()) {
+        fail_at(source, line,
+                "demo " + std::to_string(id) + " again: its rows ended on line " +
+                    std::to_string(earlier->second) + " (a demo's rows must be contiguous)");
+      }
+      current = CsvDemo{};
+      current.id = id;
+      current.first_line = line;
+      reading = true;
+    } else if (!(values[1] > current.samples.t.back())) {
+      fail_at(source, line,
+              "t must increase within demo " + std::to_string(id) + " (" +
+                  number_text(values[1]) + " after " + number_text(current.samples.t.back()) +
+                  " on line " + std::to_string(previous_line) + ")");
+    }
+    const auto dim = static_cast<std::size_t>(layout->dimension);
+    current.samples.t.push_back(values[1]);
+    for (std::size_t d = 0; d < dim; ++d) {
+      current.samples.position.push_back(values[2 + d]);
+      if (layout->has_velocity) current.samples.velocity.push_back(values[2 + dim + d]);
+    }
+    previous_line = line;
+  }
+  if (in.bad()) fail(source, "read failed");
+  if (line == 0) fail_at(source, 1, "empty file, expected a header such as \"demo,t,x,y\"");
+  if (!reading) fail(source, "no demonstration rows after the header");
+  set.demos.push_back(finish_csv_demo(std::move(current), *layout, source, subsample));
+  return set;
+}
+
+DemonstrationSet load_demonstration_csv(const std::string& path, int subsample) {
+  check_subsample(subsample);
+  require_regular_file(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "cannot open");
+  return parse_demonstration_csv(in, path, subsample);
+}
+
+// ---- --demos -----------------------------------------------------------------------------------
+
+std::vector<int> parse_demo_list(const std::string& text) {
+  const auto failure = [&](const std::string& what) {
+    throw InputError("--demos: " + what + " (expected 1-based demo numbers such as 1,2,5, got \"" +
+                     text + "\")");
+  };
+  if (trim(text).empty()) failure("no demo numbers");
+  std::vector<int> list;
+  for (const std::string_view item : split_cells(text)) {
+    if (item.empty()) failure("empty item");
+    int value = 0;
+    const char* end = item.data() + item.size();
+    const auto result = std::from_chars(skip_plus(item), end, value);
+    if (result.ec != std::errc() || result.ptr != end) {
+      failure("\"" + std::string(item) + "\" is not a demo number");
+    }
+    if (value < 1) failure("demo numbers start at 1 (got " + std::to_string(value) + ")");
+    for (int earlier : list) {
+      if (earlier == value) failure("demo " + std::to_string(value) + " listed twice");
+    }
+    list.push_back(value);
+  }
+  return list;
+}
+
+}  // namespace roam_host

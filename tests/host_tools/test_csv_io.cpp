@@ -1,0 +1,123 @@
+// CSV points in (errors name file:line), field samples out (%.17g round trip, atomic writes).
+#include <doctest/doctest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+#include "roam_host/atomic_file.hpp"
+#include "roam_host/csv_io.hpp"
+#include "roam_host/errors.hpp"
+
+namespace fs = std::filesystem;
+using roam_host::InputError;
+using roam_host::NumberTable;
+
+namespace {
+
+NumberTable parse(const std::string& text, int dimension) {
+  std::istringstream in(text);
+  return roam_host::parse_points_csv(in, "in.csv", dimension);
+}
+
+std::string error_of(const std::string& text, int dimension) {
+  try {
+    (void)parse(text, dimension);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A fresh, empty directory for one test case.
+fs::path scratch_directory(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("roam-host-tests-" + std::to_string(::getpid()) + "-" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("points are read row by row") {
+  const NumberTable t = parse("x,y\n1,2\n-3.5,4e-3\n+1, 2 \n", 2);
+  REQUIRE(t.rows() == 3);
+  CHECK(t.row(0)[0] == 1.0);
+  CHECK(t.row(1)[0] == -3.5);
+  CHECK(t.row(1)[1] == 4e-3);
+  CHECK(t.row(2)[0] == 1.0);  // a leading + and spaces around a cell are accepted
+  CHECK(t.row(2)[1] == 2.0);
+
+  const NumberTable t3 = parse("x,y,z\r\n1,2,3\r\n\r\n\n", 3);  // CRLF, trailing blank lines
+  REQUIRE(t3.rows() == 1);
+  CHECK(t3.row(0)[2] == 3.0);
+
+  CHECK(parse("x,y\n", 2).rows() == 0);                   // a header alone: no points, not an error
+  CHECK(parse("\xEF\xBB\xBFx,y\n1,1\n", 2).rows() == 1);  // UTF-8 BOM of spreadsheet exports
+}
+
+TEST_CASE("bad CSV input names file and line") {
+  CHECK(error_of("x,y,z\n1,2,3\n", 2).rfind("in.csv:1: header must be \"x,y\" for a 2D scene", 0) ==
+        0);
+  CHECK(error_of("x,y\n1,2\n", 3).rfind("in.csv:1: header must be \"x,y,z\"", 0) == 0);
+  CHECK(error_of("", 2).rfind("in.csv:1: empty file", 0) == 0);
+  CHECK(error_of("x,y\n1,2\n3\n", 2) == "in.csv:3: expected 2 columns (got 1)");
+  CHECK(error_of("x,y\n1,2\n3,4,5\n", 2) == "in.csv:3: expected 2 columns (got 3)");
+  CHECK(error_of("x,y\n1,2\n3,abc\n", 2) == "in.csv:3: column 2: not a number \"abc\"");
+  CHECK(error_of("x,y\n1.5x,2\n", 2) == "in.csv:2: column 1: not a number \"1.5x\"");
+  CHECK(error_of("x,y\n1,\n", 2) == "in.csv:2: column 2: empty cell");
+  CHECK(error_of("x,y\nnan,1\n", 2) == "in.csv:2: column 1: must be finite (got \"nan\")");
+  CHECK(error_of("x,y\n1,-inf\n", 2) == "in.csv:2: column 2: must be finite (got \"-inf\")");
+  CHECK(error_of("x,y\n1e999,1\n", 2) == "in.csv:2: column 1: number out of range \"1e999\"");
+  CHECK(error_of("x,y\n1,2\n\n3,4\n", 2) == "in.csv:3: blank line between rows");
+  CHECK(error_of("x,y\n+-1,2\n", 2) == "in.csv:2: column 1: not a number \"+-1\"");
+}
+
+TEST_CASE("a missing points file is an error naming it") {
+  CHECK_THROWS_WITH_AS((void)roam_host::read_points_csv("/nonexistent/in.csv", 2),
+                       doctest::Contains("/nonexistent/in.csv: cannot open"), InputError);
+}
+
+TEST_CASE("written numbers read back exactly") {
+  NumberTable t;
+  t.columns = 2;
+  t.values = {0.1, -1.0 / 3.0, 1e-300, 123456789.123456789};
+  const std::string text = roam_host::format_csv({"x", "y"}, t);
+  CHECK(text.rfind("x,y\n0.10000000000000001,-0.33333333333333331\n", 0) == 0);
+  const NumberTable back = parse(text, 2);
+  CHECK(back.values == t.values);
+}
+
+TEST_CASE("outputs are written whole or not at all") {
+  const fs::path dir = scratch_directory("atomic");
+  NumberTable t;
+  t.columns = 2;
+  t.values = {1.0, 2.0};
+
+  const fs::path out = dir / "out.csv";
+  roam_host::write_csv(out, {"x", "y"}, t);
+  CHECK(roam_host::read_text_file(out) == "x,y\n1,2\n");
+
+  // A writer that fails leaves the previous file and no temporary behind.
+  CHECK_THROWS_AS(roam_host::write_file_atomically(out,
+                                                   [](const fs::path& temporary) {
+                                                     roam_host::write_text_file_atomically(
+                                                         temporary, "partial");
+                                                     throw InputError("disk full");
+                                                   }),
+                  InputError);
+  CHECK(roam_host::read_text_file(out) == "x,y\n1,2\n");
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    CAPTURE(entry.path().string());
+    ++files;
+  }
+  CHECK(files == 1);
+
+  CHECK_THROWS_WITH_AS(roam_host::write_csv(dir / "missing" / "out.csv", {"x", "y"}, t),
+                       doctest::Contains("does not exist"), InputError);
+  fs::remove_all(dir);
+}
