@@ -9,8 +9,8 @@ ROAM_PACKAGES=(
   cmake g++ make pkg-config
   # core
   libeigen3-dev
-  # host tools
-  nlohmann-json3-dev libcli11-dev libcairo2-dev
+  # host tools: scene/model files, CLI, plots; learning (K-Means, SVR) and LASA .mat files
+  nlohmann-json3-dev libcli11-dev libcairo2-dev libopencv-core-dev libsvm-dev libmatio-dev
   # tests and benchmarks
   doctest-dev libbenchmark-dev
 )

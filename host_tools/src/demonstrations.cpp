@@ -52,6 +52,15 @@ std::size_t subsampled_count(std::size_t n, int subsample) {
   return (n + s - 1) / s;
 }
 
+// Empty when the `n` samples of a demo, subsampled, leave enough; else what is wrong.
+std::string too_few_samples(std::size_t n, int subsample) {
+  const std::size_t kept = subsampled_count(n, subsample);
+  if (kept >= 2) return "";
+  if (subsample == 1) return "has " + std::to_string(n) + " sample(s), needs at least 2";
+  return std::to_string(n) + " samples, subsampled by " + std::to_string(subsample) + ", leave " +
+         std::to_string(kept) + " (need at least 2)";
+}
+
 // Missing files and directories get their own message instead of the reader's vaguer one (a
 // directory even "opens" as a stream on Linux and fails only on the first read).
 void require_regular_file(const std::string& path) {
@@ -222,15 +231,30 @@ std::string dims_text(const matvar_t& var) {
 
 // "3×1000 double", "1×1 struct", "complex 2×1000 double", …
 std::string describe(const matvar_t* var) {
-  if (var == nullptr || var->class_type == MAT_C_EMPTY) {
-    return "nothing (is the file truncated or damaged?)";
-  }
+  if (var == nullptr) return "nothing";
+  if (var->class_type == MAT_C_EMPTY) return "an empty value";
   std::string kind = var->isLogical ? "logical" : class_name(var->class_type);
   return (var->isComplex ? "complex " : "") + dims_text(*var) + " " + kind;
 }
 
 bool has_shape(const matvar_t& var, std::size_t rows, std::size_t columns) {
   return var.rank == 2 && var.dims != nullptr && var.dims[0] == rows && var.dims[1] == columns;
+}
+
+// Mat_VarGetCell and Mat_VarGetStructFieldByName trust their argument: given a cell array
+// without its cells, or a struct without its fields or field names — as libmatio may read them
+// from a damaged uncompressed file, which no checksum protects — they dereference NULL. These
+// say whether the containers are whole before anything is looked up in them.
+bool cells_present(const matvar_t& cells) { return cells.data != nullptr; }
+
+bool struct_fields_present(matvar_t& var) {
+  const unsigned count = Mat_VarGetNumberOfFields(&var);
+  char* const* names = Mat_VarGetStructFieldnames(&var);
+  if (count == 0 || names == nullptr || var.data == nullptr) return false;
+  for (unsigned i = 0; i < count; ++i) {
+    if (names[i] == nullptr) return false;
+  }
+  return true;
 }
 
 /// A real double matrix of `rows` × n as libmatio read it (column-major).
@@ -242,7 +266,8 @@ struct DoubleMatrix {
 // `where` is e.g. "demos{3}.pos"; `expected` e.g. "a 2×N double matrix".
 DoubleMatrix double_matrix(const std::string& source, const std::string& where,
                            const matvar_t* var, std::size_t rows, const std::string& expected) {
-  const bool is_real_double = var != nullptr && var->class_type == MAT_C_DOUBLE &&
+  if (var == nullptr) fail(source, where + ": missing (expected " + expected + ")");
+  const bool is_real_double = var->class_type == MAT_C_DOUBLE &&
                               var->isComplex == 0 && var->isLogical == 0;
   if (!is_real_double || var->rank != 2 || var->dims == nullptr || var->dims[0] != rows) {
     fail(source, where + ": expected " + expected + ", got " + describe(var));
@@ -252,7 +277,7 @@ DoubleMatrix double_matrix(const std::string& source, const std::string& where,
   const std::size_t count = rows * matrix.columns;
   if (count == 0) return matrix;
   // The data must be there and really be doubles (libmatio converts on read; a variable it
-  // failed to read has no data).
+  // failed to read has no data — the integrity check should have caught that already).
   if (var->data == nullptr || var->data_type != MAT_T_DOUBLE ||
       var->nbytes < count * sizeof(double)) {
     fail(source, where + ": " + dims_text(*var) +
@@ -443,12 +468,8 @@ Demonstration finish_csv_demo(CsvDemo demo, const CsvLayout& layout, const std::
       }
     }
   }
-  const std::size_t kept = subsampled_count(n, subsample);
-  if (kept < 2) {
-    fail_at(source, demo.first_line,
-            name + ": its " + std::to_string(n) + " samples leave " + std::to_string(kept) +
-                " after subsampling by " + std::to_string(subsample) + " (need at least 2)");
-  }
+  const std::string too_few = too_few_samples(n, subsample);
+  if (!too_few.empty()) fail_at(source, demo.first_line, name + ": " + too_few);
   if (subsample == 1) return std::move(demo.samples);
   Demonstration out;
   const auto step = static_cast<std::size_t>(subsample);
@@ -501,6 +522,10 @@ DemonstrationSet load_lasa(const std::string& path, const std::vector<int>& demo
     fail(path, "demos: expected a 1×N cell array, got " + describe(cells.get()));
   }
   const std::size_t available = cells->dims[1];
+  if (!cells_present(*cells)) {
+    fail(path, "demos: a 1×" + std::to_string(available) +
+                   " cell array without its cells (is the file damaged?)");
+  }
 
   std::vector<int> selected = demos;
   if (selected.empty()) {
@@ -529,6 +554,9 @@ DemonstrationSet load_lasa(const std::string& path, const std::vector<int>& demo
     if (cell == nullptr || cell->class_type != MAT_C_STRUCT || !has_shape(*cell, 1, 1)) {
       fail(path, name + ": expected a 1×1 struct, got " + describe(cell));
     }
+    if (!struct_fields_present(*cell)) {
+      fail(path, name + ": a struct without fields (is the file damaged?)");
+    }
     const auto field = [&](const char* field_name) {
       return Mat_VarGetStructFieldByName(cell, field_name, 0);  // owned by `cells`
     };
@@ -556,11 +584,9 @@ DemonstrationSet load_lasa(const std::string& path, const std::vector<int>& demo
                        std::to_string(k + 1) + ") = " + number_text(t.data[k]) + ")");
       }
     }
+    const std::string too_few = too_few_samples(pos.columns, subsample);
+    if (!too_few.empty()) fail(path, name + ": " + too_few);
     const std::size_t kept = subsampled_count(pos.columns, subsample);
-    if (kept < 2) {
-      fail(path, name + ": its " + columns + " samples leave " + std::to_string(kept) +
-                     " after subsampling by " + std::to_string(subsample) + " (need at least 2)");
-    }
 
     // Column-major 2×n is already row-major [n][2]: sample k is data[2k], data[2k+1].
     Demonstration demo;

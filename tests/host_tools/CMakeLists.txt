@@ -3,6 +3,7 @@
 add_executable(roam-host-tests
   test_main.cpp
   test_csv_io.cpp
+  test_metrics.cpp
   test_plot.cpp
   test_scene_io.cpp)
 target_link_libraries(roam-host-tests PRIVATE roam_host roam_example_scenes doctest::doctest

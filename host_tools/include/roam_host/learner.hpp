@@ -10,6 +10,7 @@
 
 namespace roam_host {
 
+// Defaults chosen on the LASA benchmark (docs: README, "Motion learning").
 struct LearnOptions {
   int clusters = 0;            // 0: automatic choice
   int min_clusters = 3;        // range searched by the automatic choice
@@ -18,13 +19,14 @@ struct LearnOptions {
   int kmeans_attempts = 5;     // k-means++ restarts
   double weight_position = 1.0, weight_direction = 2.0, weight_sequence = 3.0;
   double max_deviation = 0.4 * 3.14159265358979323846;  // φ_max
-  double auto_clip_tolerance = 0.01;  // automatic K: fraction of samples beyond φ_max allowed
-  double gamma_power = 3.0;    // exponent of the cells' Γ (sharper: learned deviation kept longer)
-  int max_training_points = 300;      // per cluster and regressor (keeps the SVR small)
-  double svr_epsilon_rad = 0.04;      // deviation tube
-  double svr_epsilon_speed = 0.05;    // speed tube, relative to the median speed
-  double svr_c = 10.0;
-  double svr_length_scale = 0.6;      // RBF length scale, relative to the cluster's spread
+  double auto_clip_tolerance = 0.05;  // automatic K: fraction of samples beyond φ_max allowed
+  double gamma_power = 25.0;   // exponent of the cells' Γ (sharper: learned deviation kept longer)
+  int max_training_points = 80;       // per cluster and regressor (keeps the SVR small)
+  double svr_epsilon_rad = 0.12;      // deviation tube, rad
+  double svr_epsilon_speed = 0.12;    // speed tube, relative to the median speed
+  double svr_c = 3.0;
+  double svr_length_scale = 1.0;      // RBF length scale, relative to the cluster's spread
+  double min_speed_fraction = 0.15;   // speed floor away from the attractor, × median speed
 };
 
 /// Learns a model; InputError when the demonstrations cannot make one (e.g. all at rest).
