@@ -34,8 +34,10 @@ add_library(roam_example_scenes INTERFACE)
 target_include_directories(roam_example_scenes INTERFACE ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(roam_example_scenes INTERFACE roam::core)
 
+include(cmake/RoamModel.cmake)
 if(ROAM_BUILD_TOOLS)
   add_subdirectory(host_tools)
+  add_subdirectory(codegen)
 endif()
 
 if(ROAM_BUILD_TESTS)
@@ -49,7 +51,12 @@ endif()
 
 # ---- install and export: find_package(roam) gives roam::core -------------------------------
 include(CMakePackageConfigHelpers)
-install(TARGETS roam_core EXPORT roamTargets)
+if(ROAM_BUILD_TOOLS)
+  # The exporter comes along so that roam_add_model works from an installed roam.
+  install(TARGETS roam_core roam EXPORT roamTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+else()
+  install(TARGETS roam_core EXPORT roamTargets)
+endif()
 install(DIRECTORY core/include/roam DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT roamTargets NAMESPACE roam:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/roam)
 configure_package_config_file(cmake/roamConfig.cmake.in ${PROJECT_BINARY_DIR}/roamConfig.cmake
@@ -57,7 +64,5 @@ configure_package_config_file(cmake/roamConfig.cmake.in ${PROJECT_BINARY_DIR}/ro
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/roamConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
 install(FILES ${PROJECT_BINARY_DIR}/roamConfig.cmake ${PROJECT_BINARY_DIR}/roamConfigVersion.cmake
+              cmake/RoamModel.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/roam)
-if(ROAM_BUILD_TOOLS)
-  install(TARGETS roam RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-endif()

@@ -5,7 +5,8 @@ find_package(nlohmann_json 3.2 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
-pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)  # GLOBAL: the tests link it too
+find_package(ZLIB REQUIRED)  # the LASA loader checks compressed elements itself before matio reads them
 
 # Debian's libopencv-core-dev and libsvm-dev ship no CMake package files: find them directly.
 find_path(OPENCV_CORE_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
@@ -32,7 +33,7 @@ add_library(roam_host STATIC
 target_include_directories(roam_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(roam_host PUBLIC roam::core
-                                PRIVATE nlohmann_json::nlohmann_json PkgConfig::CAIRO PkgConfig::MATIO
+                                PRIVATE nlohmann_json::nlohmann_json PkgConfig::CAIRO PkgConfig::MATIO ZLIB::ZLIB
                                         roam_opencv_core roam_libsvm roam_warnings)
 target_compile_features(roam_host PUBLIC cxx_std_17)
 
@@ -40,9 +41,11 @@ target_compile_features(roam_host PUBLIC cxx_std_17)
 add_executable(roam
   src/main.cpp
   src/cli_options.cpp
+  src/cmd_export.cpp
   src/cmd_field.cpp
   src/cmd_lasa_bench.cpp
   src/cmd_learn.cpp
-  src/cmd_plot.cpp)
-target_link_libraries(roam PRIVATE roam_host CLI11::CLI11 roam_warnings)
+  src/cmd_plot.cpp
+  src/cmd_rollout.cpp)
+target_link_libraries(roam PRIVATE roam_host roam_codegen CLI11::CLI11 roam_warnings)
 target_compile_definitions(roam PRIVATE ROAM_VERSION="${PROJECT_VERSION}")

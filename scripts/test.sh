@@ -15,4 +15,4 @@ echo "== ASan + UBSan build"
 cmake --preset sanitize > /dev/null
 cmake --build --preset sanitize
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --preset sanitize
+  LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp ctest --preset sanitize

@@ -4,6 +4,7 @@ find_package(doctest REQUIRED)
 add_subdirectory(unit)
 if(ROAM_BUILD_TOOLS)
   add_subdirectory(host_tools)
+  add_subdirectory(export)
 endif()
 
 # roam installs and exports: a downstream project finds roam::core with find_package(roam).

@@ -1,15 +1,20 @@
-// roam field — the avoided velocity at given points (a CSV list, or a 2D grid), as CSV.
+// roam field — the avoided velocity at given points (a CSV list, or a 2D grid), as CSV: of a
+// scene's own dynamics (--scene), or of a learned model (--model) with a scene's obstacles.
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "cli_options.hpp"
 #include "commands.hpp"
+#include "model_field.hpp"
 #include "roam_host/csv_io.hpp"
 #include "roam_host/errors.hpp"
+#include "roam_host/model.hpp"
 #include "roam_host/scene_io.hpp"
 
 namespace roam_cli {
@@ -17,6 +22,7 @@ namespace roam_cli {
 namespace {
 
 struct FieldOptions {
+  std::string model;
   std::string scene;
   std::string points;
   std::string grid;
@@ -28,6 +34,7 @@ struct FieldCounts {
   std::size_t points = 0;
   std::size_t faults = 0;
   std::size_t inside = 0;
+  std::size_t outside_regions = 0;  // learned models only
 };
 
 // NX×NY points spanning [XMIN, XMAX]×[YMIN, YMAX] corners included, x varying fastest.
@@ -66,57 +73,91 @@ roam_host::NumberTable grid_points(const std::string& text) {
   return points;
 }
 
-// Positions and velocities side by side: x, y[, z], vx, vy[, vz].
-template <int D>
-roam_host::NumberTable evaluate_at(const roam_host::Scene<D>& scene,
-                                   const roam_host::NumberTable& points, FieldCounts* counts) {
+// Positions and velocities side by side: x, y[, z], vx, vy[, vz]. `field(x)` gives a
+// roam::Result (zero velocity on a fault, as core returns it).
+template <int D, typename Field>
+roam_host::NumberTable evaluate_at(const Field& field, const roam_host::NumberTable& points,
+                                   FieldCounts* counts) {
   roam_host::NumberTable out;
   out.columns = 2 * D;
   out.values.reserve(points.rows() * 2 * D);
   for (std::size_t r = 0; r < points.rows(); ++r) {
     const roam::Vector<double, D> x = Eigen::Map<const roam::Vector<double, D>>(points.row(r));
-    const roam::Result<double, D> result = roam::evaluate(scene, x);
+    const roam::Result<double, D> result = field(x);
     ++counts->points;
-    if (!result.ok()) ++counts->faults;  // the velocity is then zero, as core returns it
+    if (!result.ok()) ++counts->faults;
     if (result.status & roam::kInfoInsideObstacle) ++counts->inside;
+    if (result.status & roam::kInfoOutsideRegions) ++counts->outside_regions;
     for (int i = 0; i < D; ++i) out.values.push_back(x[i]);
     for (int i = 0; i < D; ++i) out.values.push_back(result.velocity[i]);
   }
   return out;
 }
 
+roam_host::NumberTable input_points(const FieldOptions& opts, int dimension,
+                                    const std::string& what) {
+  if (!opts.grid.empty()) {
+    if (dimension != 2) {
+      throw roam_host::InputError("--grid: " + what + " is " + std::to_string(dimension) +
+                                  "D; --grid is for 2D, use --points");
+    }
+    return grid_points(opts.grid);
+  }
+  return roam_host::read_points_csv(opts.points, dimension);
+}
+
 void run_field(const FieldOptions& opts) {
+  if (opts.model.empty() && opts.scene.empty()) {
+    throw roam_host::InputError("roam field: give --model or --scene");
+  }
   if (opts.points.empty() == opts.grid.empty()) {
     throw roam_host::InputError("roam field: give exactly one of --points and --grid");
   }
-  roam_host::AnyScene scene = roam_host::load_scene(opts.scene);
-  apply_method_option(scene, opts.method);
-  const int dimension = roam_host::dimension_of(scene);
-
-  roam_host::NumberTable points;
-  if (!opts.grid.empty()) {
-    if (dimension != 2) {
-      throw roam_host::InputError("--grid: " + opts.scene + " is a " + std::to_string(dimension) +
-                                  "D scene; --grid is for 2D scenes, use --points");
-    }
-    points = grid_points(opts.grid);
-  } else {
-    points = roam_host::read_points_csv(opts.points, dimension);
+  std::optional<roam_host::AnyScene> scene;
+  if (!opts.scene.empty()) {
+    scene = roam_host::load_scene(opts.scene);
+    apply_method_option(*scene, opts.method);
+  } else if (!opts.method.empty()) {
+    throw roam_host::InputError("--method: needs --scene (the obstacles it applies to)");
   }
 
   FieldCounts counts;
-  const roam_host::NumberTable samples = std::visit(
-      [&](const auto& s) {
-        constexpr int D = std::decay_t<decltype(s.dynamics.attractor)>::RowsAtCompileTime;
-        return evaluate_at<D>(s, points, &counts);
-      },
-      scene);
+  roam_host::NumberTable samples;
+  int dimension = 0;
+  if (!opts.model.empty()) {
+    const roam_host::ModelData model = roam_host::read_model_file(opts.model);
+    dimension = model.dimension;
+    if (scene) roam_host::check_scene_for_model(*scene, dimension, opts.scene);
+    const roam_host::NumberTable points = input_points(opts, dimension, opts.model);
+    const auto run = [&](auto dim) {
+      constexpr int D = decltype(dim)::value;
+      const roam_host::Scene<D>* obstacles = scene ? &std::get<roam_host::Scene<D>>(*scene) : nullptr;
+      samples = evaluate_at<D>(roam_host::ModelField<D>(model, obstacles), points, &counts);
+    };
+    if (dimension == 2) {
+      run(std::integral_constant<int, 2>{});
+    } else {
+      run(std::integral_constant<int, 3>{});
+    }
+  } else {
+    dimension = roam_host::dimension_of(*scene);
+    const roam_host::NumberTable points = input_points(opts, dimension, opts.scene);
+    samples = std::visit(
+        [&](const auto& s) {
+          constexpr int D = std::decay_t<decltype(s.dynamics.attractor)>::RowsAtCompileTime;
+          return evaluate_at<D>([&s](const roam::Vector<double, D>& x) { return roam::evaluate(s, x); },
+                                points, &counts);
+        },
+        *scene);
+  }
   std::vector<std::string> header = {"x", "y", "vx", "vy"};
   if (dimension == 3) header = {"x", "y", "z", "vx", "vy", "vz"};
   roam_host::write_csv(opts.out, header, samples);
 
   std::cerr << "roam field: " << counts.points << " points, " << counts.faults << " faults, "
-            << counts.inside << " inside obstacles\n";
+            << counts.inside << " inside obstacles";
+  if (!opts.model.empty()) std::cerr << ", " << counts.outside_regions << " outside the regions";
+  std::cerr << "\n";
 }
 
 }  // namespace
@@ -124,8 +165,17 @@ void run_field(const FieldOptions& opts) {
 void add_field_command(CLI::App& roam) {
   auto opts = std::make_shared<FieldOptions>();
   CLI::App* cmd = roam.add_subcommand(
-      "field", "Velocity of the avoided dynamics at points; CSV x,y[,z],vx,vy[,vz]");
-  cmd->add_option("--scene", opts->scene, "Scene file (JSON)")->required();
+      "field", "Velocity at points of a scene's avoided dynamics, or of a learned model with a "
+               "scene's obstacles; CSV x,y[,z],vx,vy[,vz]");
+  cmd->footer(
+      "Give --scene alone for the scene's own dynamics, or --model (with an optional --scene) "
+      "for the learned field. With --model the scene only adds its obstacles and its "
+      "`avoidance` parameters (avoided by rotation; method none leaves them out); its "
+      "`dynamics` is ignored and its dimension must be the model's. A fault (e.g. a "
+      "non-finite point) gives a zero velocity and is counted in the summary on stderr.\n");
+  cmd->add_option("--model", opts->model, "Learned model file (JSON, from roam learn)");
+  cmd->add_option("--scene", opts->scene,
+                  "Scene file (JSON): the dynamics to evaluate, or with --model extra obstacles");
   cmd->add_option("--points", opts->points, "CSV of points, header x,y or x,y,z");
   cmd->add_option("--grid", opts->grid, "2D grid instead of --points: XMIN,XMAX,YMIN,YMAX,NX,NY");
   cmd->add_option("--out", opts->out, "Output CSV")->required();

@@ -14,13 +14,16 @@ namespace roam_cli {
 
 void add_learn_command(CLI::App& roam);
 void add_field_command(CLI::App& roam);
+void add_rollout_command(CLI::App& roam);
 void add_plot_command(CLI::App& roam);
 void add_lasa_bench_command(CLI::App& roam);
+void add_export_command(CLI::App& roam);
 
 using AddCommand = void (*)(CLI::App& roam);
 /// In the order `roam --help` lists them.
-inline constexpr AddCommand kCommands[] = {add_learn_command, add_field_command, add_plot_command,
-                                            add_lasa_bench_command};
+inline constexpr AddCommand kCommands[] = {add_learn_command, add_field_command,
+                                            add_rollout_command, add_plot_command,
+                                            add_lasa_bench_command, add_export_command};
 
 }  // namespace roam_cli
 

@@ -3,6 +3,7 @@
 #include <matio.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string_view>
@@ -73,8 +75,10 @@ void require_regular_file(const std::string& path) {
 // ---- MAT-file integrity ------------------------------------------------------------------------
 
 // Inflates one miCOMPRESSED element to its end, output discarded: only zlib's own checks
-// (valid codes, the Adler-32 of the whole stream) matter. Empty string when it is intact.
-std::string zlib_stream_problem(const std::vector<unsigned char>& compressed) {
+// (valid codes, the Adler-32 of the whole stream) and the inflated size matter. Empty string
+// when it is intact.
+std::string zlib_stream_problem(const std::vector<unsigned char>& compressed,
+                                std::uintmax_t& inflated_size) {
   z_stream stream{};
   if (inflateInit(&stream) != Z_OK) return "zlib: cannot start";
   std::vector<unsigned char> scratch(1 << 16);
@@ -92,6 +96,7 @@ std::string zlib_stream_problem(const std::vector<unsigned char>& compressed) {
   } else if (status != Z_STREAM_END) {
     problem = std::string("zlib: ") + (stream.msg != nullptr ? stream.msg : zError(status));
   }
+  inflated_size = stream.total_out;
   inflateEnd(&stream);
   return problem;
 }
@@ -101,11 +106,13 @@ std::string zlib_stream_problem(const std::vector<unsigned char>& compressed) {
 // back as empty cells and missing fields, or — when the damage falls into a field we do not
 // read, such as the last demo's `acc` — goes unnoticed. Worse, a garbled byte can inflate to
 // plausible numbers. So: walk the top-level data elements (8-byte tag: type, byte count), which
-// finds every cut, and inflate each compressed one completely, whose Adler-32 finds every
-// garbled byte. It costs one extra decompression of a ~350 kB file.
+// finds every cut, and inflate each compressed one completely: invalid codes and the Adler-32
+// of the whole stream catch garbled bytes. It costs one extra decompression of a ~350 kB file.
 // A v7.3 (HDF5) file is left to libmatio; MAT v4 files, which have no header, are refused here:
 // they cannot hold the `demos` cell array, and libmatio's v4 fallback "opens" any small file.
-void check_mat_file_integrity(const std::string& path) {
+// Returns the most bytes any one variable of the file holds (inflated), the bound of
+// check_claimed_sizes; for v7.3 files, no bound.
+std::uintmax_t check_mat_file_integrity(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open");
   std::error_code ec;
@@ -117,7 +124,8 @@ void check_mat_file_integrity(const std::string& path) {
   std::array<unsigned char, kHeaderSize> header{};
   const std::string not_mat = "not a MATLAB v5 MAT-file (";
   if (size < kHeaderSize) {
-    fail(path, not_mat + std::to_string(size) + " bytes, shorter than the 128-byte MAT-file header)");
+    fail(path,
+         not_mat + std::to_string(size) + " bytes, shorter than the 128-byte MAT-file header)");
   }
   if (!in.read(reinterpret_cast<char*>(header.data()), kHeaderSize)) fail(path, "read failed");
   // The endian indicator is the 16-bit value 'M'<<8 | 'I' as the writer stored it.
@@ -132,15 +140,16 @@ void check_mat_file_integrity(const std::string& path) {
                                          : header[at] | header[at + 1] << 8);
   };
   const unsigned version = u16(124);
-  if (version == 0x0200) return;  // v7.3: HDF5 from byte 512 on, libmatio's business
+  if (version == 0x0200) {  // v7.3: HDF5 from byte 512 on, libmatio's business
+    return std::numeric_limits<std::uintmax_t>::max();
+  }
   if (version != 0x0100) {
-    fail(path, not_mat + "unknown MAT-file version 0x" + [&] {
-           char hex[8];
-           std::snprintf(hex, sizeof hex, "%04x", version);
-           return std::string(hex);
-         }() + ")");
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "%04x", version);
+    fail(path, not_mat + "unknown MAT-file version 0x" + hex + ")");
   }
 
+  std::uintmax_t largest = 0;
   std::uintmax_t offset = kHeaderSize;
   while (offset < size) {
     std::array<unsigned char, 8> tag{};
@@ -172,14 +181,19 @@ void check_mat_file_integrity(const std::string& path) {
                    static_cast<std::streamsize>(compressed.size()))) {
         fail(path, "read failed");
       }
-      const std::string problem = zlib_stream_problem(compressed);
+      std::uintmax_t inflated = 0;
+      const std::string problem = zlib_stream_problem(compressed, inflated);
       if (!problem.empty()) {
         fail(path, "damaged MAT-file: the compressed data element at byte " +
                        std::to_string(offset) + " does not decompress (" + problem + ")");
       }
+      largest = std::max(largest, inflated);
+    } else {
+      largest = std::max(largest, length);
     }
     offset += length;
   }
+  return largest;
 }
 
 // ---- libmatio ----------------------------------------------------------------------------------
@@ -197,24 +211,42 @@ using MatVar = std::unique_ptr<matvar_t, MatVarFreer>;
 
 const char* class_name(matio_classes c) {
   switch (c) {
-    case MAT_C_EMPTY: return "empty";
-    case MAT_C_CELL: return "cell";
-    case MAT_C_STRUCT: return "struct";
-    case MAT_C_OBJECT: return "object";
-    case MAT_C_CHAR: return "char";
-    case MAT_C_SPARSE: return "sparse";
-    case MAT_C_DOUBLE: return "double";
-    case MAT_C_SINGLE: return "single";
-    case MAT_C_INT8: return "int8";
-    case MAT_C_UINT8: return "uint8";
-    case MAT_C_INT16: return "int16";
-    case MAT_C_UINT16: return "uint16";
-    case MAT_C_INT32: return "int32";
-    case MAT_C_UINT32: return "uint32";
-    case MAT_C_INT64: return "int64";
-    case MAT_C_UINT64: return "uint64";
-    case MAT_C_FUNCTION: return "function";
-    case MAT_C_OPAQUE: return "opaque";
+    case MAT_C_EMPTY:
+      return "empty";
+    case MAT_C_CELL:
+      return "cell";
+    case MAT_C_STRUCT:
+      return "struct";
+    case MAT_C_OBJECT:
+      return "object";
+    case MAT_C_CHAR:
+      return "char";
+    case MAT_C_SPARSE:
+      return "sparse";
+    case MAT_C_DOUBLE:
+      return "double";
+    case MAT_C_SINGLE:
+      return "single";
+    case MAT_C_INT8:
+      return "int8";
+    case MAT_C_UINT8:
+      return "uint8";
+    case MAT_C_INT16:
+      return "int16";
+    case MAT_C_UINT16:
+      return "uint16";
+    case MAT_C_INT32:
+      return "int32";
+    case MAT_C_UINT32:
+      return "uint32";
+    case MAT_C_INT64:
+      return "int64";
+    case MAT_C_UINT64:
+      return "uint64";
+    case MAT_C_FUNCTION:
+      return "function";
+    case MAT_C_OPAQUE:
+      return "opaque";
   }
   return "unknown";
 }
@@ -241,20 +273,94 @@ bool has_shape(const matvar_t& var, std::size_t rows, std::size_t columns) {
   return var.rank == 2 && var.dims != nullptr && var.dims[0] == rows && var.dims[1] == columns;
 }
 
+// The number of elements the dimensions claim; false if it overflows.
+bool element_count(const matvar_t& var, std::uintmax_t& count) {
+  count = 1;
+  if (var.rank > 0 && var.dims == nullptr) return false;
+  for (int i = 0; i < var.rank; ++i) {
+    const std::uintmax_t extent = var.dims[i];
+    if (extent != 0 && count > std::numeric_limits<std::uintmax_t>::max() / extent) return false;
+    count *= extent;
+  }
+  return true;
+}
+
+// Whether `var.data` holds `pointers` child pointers, as cells and structs keep their children.
+bool child_pointers_present(const matvar_t& var, std::uintmax_t pointers) {
+  return var.data != nullptr && var.nbytes / sizeof(matvar_t*) >= pointers;
+}
+
 // Mat_VarGetCell and Mat_VarGetStructFieldByName trust their argument: given a cell array
 // without its cells, or a struct without its fields or field names — as libmatio may read them
 // from a damaged uncompressed file, which no checksum protects — they dereference NULL. These
 // say whether the containers are whole before anything is looked up in them.
-bool cells_present(const matvar_t& cells) { return cells.data != nullptr; }
+bool cells_present(const matvar_t& cells) {
+  std::uintmax_t count = 0;
+  return element_count(cells, count) && child_pointers_present(cells, count);
+}
 
 bool struct_fields_present(matvar_t& var) {
-  const unsigned count = Mat_VarGetNumberOfFields(&var);
+  const unsigned fields = Mat_VarGetNumberOfFields(&var);
   char* const* names = Mat_VarGetStructFieldnames(&var);
-  if (count == 0 || names == nullptr || var.data == nullptr) return false;
-  for (unsigned i = 0; i < count; ++i) {
+  std::uintmax_t count = 0;
+  if (fields == 0 || names == nullptr || !element_count(var, count)) return false;
+  if (count > std::numeric_limits<std::uintmax_t>::max() / fields) return false;
+  if (!child_pointers_present(var, count * fields)) return false;
+  for (unsigned i = 0; i < fields; ++i) {
     if (names[i] == nullptr) return false;
   }
   return true;
+}
+
+// libmatio allocates what a variable's dimensions claim before it reads the data, so in an
+// uncompressed file (no checksum) one damaged dimension makes it allocate gigabytes and hand
+// back uninitialised numbers. Walked on the header-only tree of Mat_VarReadInfo: every element
+// stored takes at least one byte, so no variable may claim more elements than `limit`, the
+// bytes of the largest data element of the file.
+void check_claimed_sizes(const std::string& path, matvar_t& var, const std::string& where,
+                         std::uintmax_t limit) {
+  if (var.rank < 0 || (var.rank > 0 && var.dims == nullptr)) {
+    fail(path, "damaged MAT-file: " + where + " has no dimensions");
+  }
+  std::uintmax_t elements = 1;
+  bool too_many = false;
+  for (int i = 0; i < var.rank; ++i) {
+    const std::uintmax_t extent = var.dims[i];
+    if (extent != 0 && elements > limit / extent) {
+      too_many = true;
+    } else {
+      elements *= extent;
+    }
+  }
+  if (!too_many && var.class_type == MAT_C_STRUCT) {
+    const unsigned fields = Mat_VarGetNumberOfFields(&var);
+    too_many = fields != 0 && elements > limit / fields;
+  }
+  if (too_many || elements > limit) {
+    fail(path, "damaged MAT-file: " + where + " claims to be " + dims_text(var) + " " +
+                   class_name(var.class_type) + ", more than the file's " + std::to_string(limit) +
+                   " bytes of data can hold");
+  }
+  if (var.class_type == MAT_C_CELL && cells_present(var)) {
+    for (std::uintmax_t i = 0; i < elements; ++i) {
+      matvar_t* cell = static_cast<matvar_t**>(var.data)[i];
+      if (cell != nullptr) {
+        check_claimed_sizes(path, *cell, where + "{" + std::to_string(i + 1) + "}", limit);
+      }
+    }
+  } else if (var.class_type == MAT_C_STRUCT && struct_fields_present(var)) {
+    const unsigned fields = Mat_VarGetNumberOfFields(&var);
+    char* const* names = Mat_VarGetStructFieldnames(&var);
+    for (std::uintmax_t i = 0; i < elements; ++i) {
+      for (unsigned f = 0; f < fields; ++f) {
+        matvar_t* field = static_cast<matvar_t**>(var.data)[i * fields + f];
+        const std::string index = elements == 1 ? "" : "(" + std::to_string(i + 1) + ")";
+        if (field != nullptr) {
+          check_claimed_sizes(path, *field, where + index + "." + names[f], limit);
+        }
+      }
+    }
+  }
 }
 
 /// A real double matrix of `rows` × n as libmatio read it (column-major).
@@ -264,11 +370,11 @@ struct DoubleMatrix {
 };
 
 // `where` is e.g. "demos{3}.pos"; `expected` e.g. "a 2×N double matrix".
-DoubleMatrix double_matrix(const std::string& source, const std::string& where,
-                           const matvar_t* var, std::size_t rows, const std::string& expected) {
+DoubleMatrix double_matrix(const std::string& source, const std::string& where, const matvar_t* var,
+                           std::size_t rows, const std::string& expected) {
   if (var == nullptr) fail(source, where + ": missing (expected " + expected + ")");
-  const bool is_real_double = var->class_type == MAT_C_DOUBLE &&
-                              var->isComplex == 0 && var->isLogical == 0;
+  const bool is_real_double =
+      var->class_type == MAT_C_DOUBLE && var->isComplex == 0 && var->isLogical == 0;
   if (!is_real_double || var->rank != 2 || var->dims == nullptr || var->dims[0] != rows) {
     fail(source, where + ": expected " + expected + ", got " + describe(var));
   }
@@ -287,8 +393,8 @@ DoubleMatrix double_matrix(const std::string& source, const std::string& where,
   return matrix;
 }
 
-void require_finite(const std::string& source, const std::string& where,
-                    const DoubleMatrix& matrix, std::size_t rows) {
+void require_finite(const std::string& source, const std::string& where, const DoubleMatrix& matrix,
+                    std::size_t rows) {
   for (std::size_t k = 0; k < matrix.columns; ++k) {
     for (std::size_t r = 0; r < rows; ++r) {
       const double value = matrix.data[k * rows + r];
@@ -470,8 +576,11 @@ Demonstration finish_csv_demo(CsvDemo demo, const CsvLayout& layout, const std::
   }
   const std::string too_few = too_few_samples(n, subsample);
   if (!too_few.empty()) fail_at(source, demo.first_line, name + ": " + too_few);
+  demo.samples.end_position.assign(demo.samples.position.end() - std::ptrdiff_t(dim),
+                                   demo.samples.position.end());
   if (subsample == 1) return std::move(demo.samples);
   Demonstration out;
+  out.end_position = demo.samples.end_position;
   const auto step = static_cast<std::size_t>(subsample);
   for (std::size_t i = 0; i < n; i += step) {
     out.t.push_back(demo.samples.t[i]);
@@ -505,10 +614,14 @@ std::uint64_t DemonstrationSet::hash() const {
 DemonstrationSet load_lasa(const std::string& path, const std::vector<int>& demos, int subsample) {
   check_subsample(subsample);
   require_regular_file(path);
-  check_mat_file_integrity(path);
+  const std::uintmax_t limit = check_mat_file_integrity(path);
 
   const MatFile mat{Mat_Open(path.c_str(), MAT_ACC_RDONLY)};
   if (!mat) fail(path, "libmatio cannot open it as a MAT-file (damaged header?)");
+  // Headers first (no data): they must not claim more than the file holds.
+  if (const MatVar info{Mat_VarReadInfo(mat.get(), "demos")}) {
+    check_claimed_sizes(path, *info, "demos", limit);
+  }
   const MatVar cells{Mat_VarRead(mat.get(), "demos")};
   if (!cells) {
     const std::string names = variable_names(mat.get());
@@ -590,6 +703,7 @@ DemonstrationSet load_lasa(const std::string& path, const std::vector<int>& demo
 
     // Column-major 2×n is already row-major [n][2]: sample k is data[2k], data[2k+1].
     Demonstration demo;
+    demo.end_position.assign(pos.data + (pos.columns - 1) * dim, pos.data + pos.columns * dim);
     demo.t.reserve(kept);
     demo.position.reserve(kept * dim);
     demo.velocity.reserve(kept * dim);
@@ -640,8 +754,8 @@ DemonstrationSet parse_demonstration_csv(std::istream& in, const std::string& so
     const std::vector<std::string_view> cells = split_cells(text);
     if (cells.size() != layout->columns.size()) {
       fail_at(source, line,
-              "expected " + std::to_string(layout->columns.size()) + " columns like the header (got " +
-                  std::to_string(cells.size()) + ")");
+              "expected " + std::to_string(layout->columns.size()) +
+                  " columns like the header (got " + std::to_string(cells.size()) + ")");
     }
     const long long id = parse_demo_id(cells[0], source, line);
     std::vector<double> values(cells.size(), 0.0);
@@ -666,9 +780,9 @@ DemonstrationSet parse_demonstration_csv(std::istream& in, const std::string& so
       reading = true;
     } else if (!(values[1] > current.samples.t.back())) {
       fail_at(source, line,
-              "t must increase within demo " + std::to_string(id) + " (" +
-                  number_text(values[1]) + " after " + number_text(current.samples.t.back()) +
-                  " on line " + std::to_string(previous_line) + ")");
+              "t must increase within demo " + std::to_string(id) + " (" + number_text(values[1]) +
+                  " after " + number_text(current.samples.t.back()) + " on line " +
+                  std::to_string(previous_line) + ")");
     }
     const auto dim = static_cast<std::size_t>(layout->dimension);
     current.samples.t.push_back(values[1]);

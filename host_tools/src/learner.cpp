@@ -62,7 +62,8 @@ Prepared<D> prepare(const DemonstrationSet& set) {
       sum += x;
       sq += x.cwiseProduct(x);
     }
-    end += Eigen::Map<const Vec<D>>(&d.position[(d.size() - 1) * D]);
+    end += d.end_position.size() == std::size_t(D) ? Vec<D>(Eigen::Map<const Vec<D>>(d.end_position.data()))
+                                                   : Vec<D>(Eigen::Map<const Vec<D>>(&d.position[(d.size() - 1) * D]));
   }
   p.mean = sum / double(total);
   const Vec<D> var = (sq / double(total) - p.mean.cwiseProduct(p.mean)).cwiseMax(0.0);

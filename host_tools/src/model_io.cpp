@@ -147,7 +147,17 @@ ModelData read_model_file(const std::string& path) {
   for (std::size_t i = 0; i < demos.array_size(); ++i) m.training.demos.push_back(int(demos.element(i).integer()));
   m.training.subsample = int(t.member("subsample").integer());
   m.training.clusters_option = t.member("clusters").string();
-  m.training.seed = std::uint64_t(t.member("seed").integer());
+  {
+    // Any uint64 is a valid seed; JSON integers above 2^63 are read as unsigned.
+    const JsonNode seed = t.member("seed");
+    if (seed.json().is_number_unsigned()) {
+      m.training.seed = seed.json().get<std::uint64_t>();
+    } else {
+      const long long v = seed.integer();
+      if (v < 0) seed.fail("must be >= 0");
+      m.training.seed = std::uint64_t(v);
+    }
+  }
   m.training.samples = int(t.member("samples").integer());
   m.training.clipped_fraction = t.member("clipped_fraction").number();
   m.training.training_time_s = t.member("training_time_s").number();

@@ -5,12 +5,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <numeric>
+#include <stdexcept>
 #include <string>
 
+#include "model_field.hpp"
 #include "roam_host/atomic_file.hpp"
 #include "roam_host/errors.hpp"
+#include "roam_host/metrics.hpp"
 
 namespace roam_host {
 
@@ -124,12 +128,55 @@ PlotRange widened_to_aspect(PlotRange r, double aspect) {
   return r;
 }
 
+PlotRange bounding_union(const PlotRange& a, const PlotRange& b) {
+  return PlotRange{std::min(a.xmin, b.xmin), std::max(a.xmax, b.xmax), std::min(a.ymin, b.ymin),
+                   std::max(a.ymax, b.ymax)};
+}
+
+PlotRange obstacle_box(const Obstacle2& obs) {
+  const Vec2 e = half_extent(obs);
+  return PlotRange{obs.center[0] - e[0], obs.center[0] + e[0], obs.center[1] - e[1],
+                   obs.center[1] + e[1]};
+}
+
+// ---- the field drawn ------------------------------------------------------------------------
+
+// A planar field as the layers below need it: its velocity, where lines must stop (inside the
+// obstacles), and the attractor lines end at.
+struct PlanarField {
+  std::function<roam::Result<double, 2>(const Vec2&)> velocity;
+  const Scene2d* obstacles = nullptr;  // may be null: nothing blocks
+  Vec2 attractor = Vec2::Zero();
+
+  bool blocked(const Vec2& x) const {
+    return obstacles != nullptr && inside_any_obstacle(*obstacles, x);
+  }
+};
+
+PlanarField scene_field(const Scene2d& scene) {
+  return PlanarField{[&scene](const Vec2& x) { return roam::evaluate(scene, x); }, &scene,
+                     scene.dynamics.attractor};
+}
+
+Vec2 physical_attractor_2d(const ModelData& model) {
+  const std::vector<double> a = model.physical_attractor();
+  return Vec2(a[0], a[1]);
+}
+
+// The learned field; `model` and `scene` must outlive it.
+PlanarField model_field(const ModelData& model, const Scene2d* scene) {
+  const ModelField<2> field(model, scene);
+  return PlanarField{[field](const Vec2& x) { return field(x); }, field.obstacles(),
+                     physical_attractor_2d(model)};
+}
+
 // ---- streamlines ----------------------------------------------------------------------------
 
 class StreamlineTracer {
  public:
-  StreamlineTracer(const Scene2d& scene, const PlotRange& range, const StreamlineOptions& options)
-      : scene_(scene),
+  StreamlineTracer(const PlanarField& field, const PlotRange& range,
+                   const StreamlineOptions& options)
+      : field_(field),
         range_(range),
         options_(options),
         cells_x_(std::max(options.seeds_x, 1)),
@@ -165,10 +212,10 @@ class StreamlineTracer {
       for (int i = 0; i < cells_x_; ++i) {
         const Vec2 seed(range_.xmin + (i + 0.5) * range_.width() / cells_x_,
                         range_.ymin + (j + 0.5) * range_.height() / cells_y_);
-        if (!inside_any_obstacle(scene_, seed)) seeds.push_back(seed);
+        if (!field_.blocked(seed)) seeds.push_back(seed);
       }
     }
-    const Vec2 attractor = scene_.dynamics.attractor;
+    const Vec2 attractor = field_.attractor;
     std::stable_sort(seeds.begin(), seeds.end(), [&](const Vec2& a, const Vec2& b) {
       return (a - attractor).squaredNorm() > (b - attractor).squaredNorm();
     });
@@ -200,7 +247,7 @@ class StreamlineTracer {
 
   // Unit direction of the field (times `sign`) at x; false where there is none to follow.
   bool direction(const Vec2& x, double sign, Vec2* out) const {
-    const roam::Result<double, 2> r = roam::evaluate(scene_, x);
+    const roam::Result<double, 2> r = field_.velocity(x);
     if (!r.ok()) return false;
     const double speed = r.velocity.norm();
     if (!(speed > 1e-12)) return false;
@@ -213,7 +260,9 @@ class StreamlineTracer {
     Polyline points;
     Vec2 x = seed;
     std::size_t cell = cell_of(seed);
-    const Vec2& attractor = scene_.dynamics.attractor;
+    const Vec2& attractor = field_.attractor;
+    Vec2 previous_step = Vec2::Zero();
+    double previous_turn = 0.0;
     for (int k = 0; k < options_.max_steps; ++k) {
       Vec2 d1;
       Vec2 d2;
@@ -222,12 +271,22 @@ class StreamlineTracer {
       // The direction turning by more than 60° within one step means a singular point (the
       // saddle behind an obstacle, say): stop rather than zigzag across it.
       if (d1.dot(d2) < 0.5) break;
+      // Turning left and right by turns, several degrees a step, means the line rides a line
+      // where the field jumps (a learned model's cell border outside its regions, say).
+      const double turn = previous_step[0] * d2[1] - previous_step[1] * d2[0];  // sin of it
+      constexpr double kZigzag = 0.1;  // about 6°
+      if (std::abs(turn) > kZigzag && std::abs(previous_turn) > kZigzag &&
+          turn * previous_turn < 0.0) {
+        break;
+      }
+      previous_turn = turn;
+      previous_step = d2;
       const Vec2 next = x + step_ * d2;
       if (!range_.contains(next[0], next[1])) {
         points.push_back(next);  // cut at the axes box when drawn
         break;
       }
-      if (inside_any_obstacle(scene_, next)) break;
+      if (field_.blocked(next)) break;
       if (sign > 0 && (next - attractor).norm() < step_) {
         points.push_back(attractor);
         break;
@@ -261,7 +320,7 @@ class StreamlineTracer {
     return line;
   }
 
-  const Scene2d& scene_;
+  const PlanarField& field_;
   PlotRange range_;
   StreamlineOptions options_;
   int cells_x_;
@@ -269,6 +328,91 @@ class StreamlineTracer {
   std::vector<int> owner_;  // per cell: the line that crossed it first, or kFree
   double step_ = 0.0;
 };
+
+// ---- geometry of a learned model ------------------------------------------------------------
+
+Vec2 table_row(const std::vector<double>& table, int i) {
+  return Vec2(table[static_cast<std::size_t>(2 * i)], table[static_cast<std::size_t>(2 * i + 1)]);
+}
+
+// Normalized → physical coordinates: x = mean + scale ⊙ x̂.
+Vec2 to_physical(const ModelData& model, const Vec2& normalized) {
+  return table_row(model.position_mean, 0) +
+         normalized.cwiseProduct(table_row(model.position_scale, 0));
+}
+
+// Where the ray from center k along the unit vector u leaves region k (normalized
+// coordinates), and what it hits there: the face toward cluster j, or the ball (−1).
+struct RegionHit {
+  double reach;
+  int wall;
+};
+
+RegionHit region_hit(const ModelData& model, int k, const Vec2& u) {
+  const Vec2 c = table_row(model.centers, k);
+  RegionHit hit{model.region_radius, -1};
+  for (int j = 0; j < model.cluster_count; ++j) {
+    if (j == k) continue;
+    const Vec2 to_j = table_row(model.centers, j) - c;
+    const double along = u.dot(to_j);
+    if (!(along > 0.0)) continue;
+    const double t = 0.5 * to_j.squaredNorm() / along;  // where the ray meets the mid-line
+    if (t < hit.reach) hit = RegionHit{t, j};
+  }
+  return hit;
+}
+
+// The region's border in normalized coordinates, around its center by angle. The region is
+// convex and holds its center, so each angle meets the border once; where what the border is
+// made of changes between two samples, the corner is found by bisection and inserted exactly.
+std::vector<Vec2> region_outline_normalized(const ModelData& model, int k) {
+  constexpr int kSamples = 720;
+  const Vec2 c = table_row(model.centers, k);
+  const auto at = [&](double angle) {
+    const Vec2 u(std::cos(angle), std::sin(angle));
+    const RegionHit hit = region_hit(model, k, u);
+    return std::make_pair(Vec2(c + hit.reach * u), hit.wall);
+  };
+  std::vector<Vec2> points;
+  points.reserve(kSamples + 16);
+  double previous_angle = 0.0;
+  std::pair<Vec2, int> previous = at(0.0);
+  if (previous.second < 0) points.push_back(previous.first);
+  for (int i = 1; i <= kSamples; ++i) {
+    const double angle = 2.0 * kPi * i / kSamples;
+    const std::pair<Vec2, int> current = at(angle);
+    if (current.second != previous.second) {
+      double lo = previous_angle;
+      double hi = angle;
+      for (int b = 0; b < 50; ++b) {
+        const double mid = 0.5 * (lo + hi);
+        (at(mid).second == previous.second ? lo : hi) = mid;
+      }
+      points.push_back(at(lo).first);  // the corner, up to 1e-15 rad
+    }
+    // A straight face needs no points between its corners; the ball's arcs do.
+    if (current.second < 0 && i < kSamples) points.push_back(current.first);
+    previous = current;
+    previous_angle = angle;
+  }
+  if (points.size() < 3) {  // a whole circle (one cluster) or a degenerate cell
+    points.clear();
+    for (int i = 0; i < kSamples; ++i) points.push_back(at(2.0 * kPi * i / kSamples).first);
+  }
+  return points;
+}
+
+PlotRange regions_box(const ModelData& model) {
+  PlotRange box{1e300, -1e300, 1e300, -1e300};
+  for (int k = 0; k < model.cluster_count; ++k) {
+    const Vec2 c = table_row(model.centers, k);
+    const Vec2 r = Vec2::Constant(model.region_radius);
+    const Vec2 lo = to_physical(model, c - r);
+    const Vec2 hi = to_physical(model, c + r);
+    box = bounding_union(box, PlotRange{lo[0], hi[0], lo[1], hi[1]});
+  }
+  return box;
+}
 
 // ---- drawing --------------------------------------------------------------------------------
 
@@ -279,6 +423,12 @@ constexpr Rgb kObstacleFill{0.84, 0.84, 0.84};
 constexpr Rgb kObstacleEdge{0.30, 0.30, 0.30};
 constexpr Rgb kStreamline{0.05, 0.17, 0.50};
 constexpr Rgb kQuiver{0.62, 0.66, 0.74};
+constexpr Rgb kRegionFill{0.925, 0.945, 0.985};
+constexpr Rgb kRegionEdge{0.50, 0.56, 0.68};
+constexpr Rgb kTree{0.10, 0.10, 0.10};
+constexpr Rgb kDemoTrained{0.95, 0.55, 0.08};
+constexpr Rgb kDemoOther{0.60, 0.60, 0.60};
+constexpr Rgb kRollout{0.84, 0.09, 0.11};
 constexpr Rgb kBlack{0.0, 0.0, 0.0};
 constexpr Rgb kWhite{1.0, 1.0, 1.0};
 
@@ -365,11 +515,20 @@ void arrowhead(cairo_t* cr, double x, double y, double dx, double dy, double len
   cairo_fill(cr);
 }
 
-void draw_streamlines(cairo_t* cr, const Frame& f, const std::vector<Polyline>& lines) {
+struct LineStyle {
+  Rgb color;
+  double width;
+};
+constexpr LineStyle kSceneStreamlines{kStreamline, 1.0};
+// Under demonstrations and rollouts the field steps back a little.
+constexpr LineStyle kModelStreamlines{{0.24, 0.38, 0.66}, 0.85};
+
+void draw_streamlines(cairo_t* cr, const Frame& f, const std::vector<Polyline>& lines,
+                      const LineStyle& style) {
   constexpr double kArrowLength = 8.0;
   constexpr double kArrowHalfWidth = 3.2;
-  set_color(cr, kStreamline);
-  cairo_set_line_width(cr, 1.0);
+  set_color(cr, style.color);
+  cairo_set_line_width(cr, style.width);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   for (const Polyline& line : lines) {
     std::vector<double> xs(line.size());
@@ -403,7 +562,7 @@ void draw_streamlines(cairo_t* cr, const Frame& f, const std::vector<Polyline>& 
   }
 }
 
-void draw_quiver(cairo_t* cr, const Frame& f, const Scene2d& scene) {
+void draw_quiver(cairo_t* cr, const Frame& f, const PlanarField& field) {
   constexpr double kArrowSpacingPixels = 26.0;
   const int columns =
       std::max(2, static_cast<int>(f.range.width() * f.scale / kArrowSpacingPixels));
@@ -415,8 +574,8 @@ void draw_quiver(cairo_t* cr, const Frame& f, const Scene2d& scene) {
     for (int i = 0; i < columns; ++i) {
       const Vec2 x(f.range.xmin + (i + 0.5) * cell,
                    f.range.ymin + (j + 0.5) * f.range.height() / rows);
-      if (inside_any_obstacle(scene, x)) continue;
-      const roam::Result<double, 2> r = roam::evaluate(scene, x);
+      if (field.blocked(x)) continue;
+      const roam::Result<double, 2> r = field.velocity(x);
       const double speed = r.velocity.norm();
       if (!r.ok() || !(speed > 0.0)) continue;
       const double half = 0.3 * cell * f.scale;
@@ -449,6 +608,110 @@ void draw_attractor(cairo_t* cr, const Frame& f, const Vec2& attractor) {
   set_color(cr, kWhite);
   cairo_set_line_width(cr, 0.8);
   cairo_stroke(cr);
+}
+
+void polyline_path(cairo_t* cr, const Frame& f, const Polyline& line) {
+  cairo_new_path(cr);
+  for (const Vec2& p : line) cairo_line_to(cr, f.px(p[0]), f.py(p[1]));
+}
+
+void draw_regions_fill(cairo_t* cr, const Frame& f, const std::vector<Polyline>& outlines) {
+  set_color(cr, kRegionFill);
+  for (const Polyline& outline : outlines) {
+    polygon_path(cr, f, outline);
+    cairo_fill(cr);
+  }
+}
+
+void draw_region_borders(cairo_t* cr, const Frame& f, const std::vector<Polyline>& outlines) {
+  set_color(cr, kRegionEdge);
+  cairo_set_line_width(cr, 0.9);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  for (const Polyline& outline : outlines) {
+    polygon_path(cr, f, outline);
+    cairo_stroke(cr);
+  }
+}
+
+void draw_demonstrations(cairo_t* cr, const Frame& f,
+                         const std::vector<PlotDemonstration>& demonstrations) {
+  cairo_set_line_width(cr, 1.3);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  for (const bool trained : {false, true}) {  // the training demonstrations on top
+    set_color(cr, trained ? kDemoTrained : kDemoOther);
+    for (const PlotDemonstration& demo : demonstrations) {
+      if (demo.trained != trained || demo.path.size() < 2) continue;
+      polyline_path(cr, f, demo.path);
+      cairo_stroke(cr);
+    }
+  }
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+}
+
+void draw_rollouts(cairo_t* cr, const Frame& f, const std::vector<Polyline>& rollouts) {
+  set_color(cr, kRollout);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  for (const Polyline& path : rollouts) {
+    if (path.empty()) continue;
+    cairo_set_line_width(cr, 1.4);
+    polyline_path(cr, f, path);
+    cairo_stroke(cr);
+    cairo_new_path(cr);  // the start, as a small open circle
+    cairo_arc(cr, f.px(path[0][0]), f.py(path[0][1]), 3.2, 0.0, 2.0 * kPi);
+    cairo_set_line_width(cr, 1.3);
+    cairo_stroke(cr);
+  }
+}
+
+// The cluster tree: a thin arrow from each center to its local attractor.
+void draw_tree(cairo_t* cr, const Frame& f, const ModelData& model) {
+  set_color(cr, kTree);
+  cairo_set_line_width(cr, 1.1);
+  for (int k = 0; k < model.cluster_count; ++k) {
+    const Vec2 from = to_physical(model, table_row(model.centers, k));
+    const Vec2 to = to_physical(model, table_row(model.local_attractor, k));
+    const double x0 = f.px(from[0]);
+    const double y0 = f.py(from[1]);
+    const double x1 = f.px(to[0]);
+    const double y1 = f.py(to[1]);
+    const double length = std::hypot(x1 - x0, y1 - y0);
+    if (!(length > 8.0)) continue;
+    const double dx = (x1 - x0) / length;
+    const double dy = (y1 - y0) / length;
+    cairo_move_to(cr, x0, y0);
+    cairo_line_to(cr, x1 - 6.0 * dx, y1 - 6.0 * dy);
+    cairo_stroke(cr);
+    arrowhead(cr, x1, y1, dx, dy, 7.0, 2.8);
+  }
+}
+
+void draw_centers(cairo_t* cr, const Frame& f, const ModelData& model) {
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 10.0);
+  for (int k = 0; k < model.cluster_count; ++k) {
+    const Vec2 c = to_physical(model, table_row(model.centers, k));
+    const double x = f.px(c[0]);
+    const double y = f.py(c[1]);
+    cairo_new_path(cr);
+    cairo_arc(cr, x, y, 2.6, 0.0, 2.0 * kPi);
+    set_color(cr, kBlack);
+    cairo_fill(cr);
+    // The index above right of the dot, on a white halo so that lines do not hide it.
+    const std::string label = std::to_string(k);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, label.c_str(), &e);
+    const double tx = x + 3.5 - e.x_bearing;
+    const double ty = y - 3.5;
+    cairo_move_to(cr, tx, ty);
+    cairo_text_path(cr, label.c_str());
+    set_color(cr, kWhite);
+    cairo_set_line_width(cr, 2.5);
+    cairo_stroke(cr);
+    cairo_move_to(cr, tx, ty);
+    set_color(cr, kTree);
+    cairo_show_text(cr, label.c_str());
+  }
 }
 
 // Tick spacing of 1, 2 or 5 times a power of ten giving about `target` ticks over `span`.
@@ -526,37 +789,9 @@ struct ContextDeleter {
   void operator()(cairo_t* c) const { cairo_destroy(c); }
 };
 
-}  // namespace
+// ---- the picture ----------------------------------------------------------------------------
 
-PlotRange default_plot_range(const Scene2d& scene) {
-  PlotRange box{scene.dynamics.attractor[0], scene.dynamics.attractor[0],
-                scene.dynamics.attractor[1], scene.dynamics.attractor[1]};
-  bool has_hull = false;
-  for (const Obstacle2& obs : scene.obstacles) has_hull = has_hull || obs.boundary;
-  bool first = has_hull;  // with a hull the box is the hulls' alone
-  for (const Obstacle2& obs : scene.obstacles) {
-    if (has_hull && !obs.boundary) continue;
-    const Vec2 e = half_extent(obs);
-    const PlotRange b{obs.center[0] - e[0], obs.center[0] + e[0], obs.center[1] - e[1],
-                      obs.center[1] + e[1]};
-    if (first) {
-      box = b;
-      first = false;
-    } else {
-      box = PlotRange{std::min(box.xmin, b.xmin), std::max(box.xmax, b.xmax),
-                      std::min(box.ymin, b.ymin), std::max(box.ymax, b.ymax)};
-    }
-  }
-  return padded(box, has_hull ? 0.05 : 0.2);
-}
-
-std::vector<Polyline> trace_streamlines(const Scene2d& scene, const PlotRange& range,
-                                        const StreamlineOptions& options) {
-  return StreamlineTracer(scene, range, options).trace_all();
-}
-
-void plot_field_png(const Scene2d& scene, const PlotOptions& options,
-                    const std::filesystem::path& file) {
+void check_plot_options(const PlotOptions& options) {
   constexpr int kMinPixels = 200;
   constexpr int kMaxPixels = 10000;
   if (options.width < kMinPixels || options.width > kMaxPixels || options.height < kMinPixels ||
@@ -572,7 +807,11 @@ void plot_field_png(const Scene2d& scene, const PlotOptions& options,
       throw InputError("plot range needs finite XMIN < XMAX and YMIN < YMAX");
     }
   }
+}
 
+// The axes box in the picture: the given range kept exactly, or the default one widened to the
+// box's aspect ratio; one scale for both axes.
+Frame plot_frame(const PlotOptions& options, const PlotRange& default_range) {
   // Room for tick labels and axis names on the left and below.
   constexpr double kLeft = 70.0;
   constexpr double kRight = 16.0;
@@ -580,15 +819,18 @@ void plot_field_png(const Scene2d& scene, const PlotOptions& options,
   constexpr double kBottom = 52.0;
   const double area_w = options.width - kLeft - kRight;
   const double area_h = options.height - kTop - kBottom;
-  const PlotRange range = options.range
-                              ? *options.range
-                              : widened_to_aspect(default_plot_range(scene), area_w / area_h);
+  const PlotRange range =
+      options.range ? *options.range : widened_to_aspect(default_range, area_w / area_h);
   const double scale = std::min(area_w / range.width(), area_h / range.height());
-  const Frame frame{range, kLeft + 0.5 * (area_w - scale * range.width()),
-                    kTop + 0.5 * (area_h - scale * range.height()), scale};
+  return Frame{range, kLeft + 0.5 * (area_w - scale * range.width()),
+               kTop + 0.5 * (area_h - scale * range.height()), scale};
+}
 
-  const std::vector<Polyline> lines = trace_streamlines(scene, range, options.streamlines);
-
+// A white picture; `draw_inside` draws the layers clipped to the axes box, then the axes come
+// on top and the PNG is written atomically.
+void render_png(const PlotOptions& options, const Frame& frame,
+                const std::function<void(cairo_t*)>& draw_inside,
+                const std::filesystem::path& file) {
   std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface(
       cairo_image_surface_create(CAIRO_FORMAT_RGB24, options.width, options.height));
   if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) {
@@ -604,11 +846,7 @@ void plot_field_png(const Scene2d& scene, const PlotOptions& options,
   cairo_rectangle(cr, frame.left, frame.top, frame.right() - frame.left,
                   frame.bottom() - frame.top);
   cairo_clip(cr);
-  draw_obstacles_fill(cr, frame, scene);
-  if (options.quiver) draw_quiver(cr, frame, scene);
-  draw_streamlines(cr, frame, lines);
-  draw_obstacles_edges(cr, frame, scene);
-  draw_attractor(cr, frame, scene.dynamics.attractor);
+  draw_inside(cr);
   cairo_restore(cr);
   draw_axes(cr, frame);
 
@@ -622,6 +860,155 @@ void plot_field_png(const Scene2d& scene, const PlotOptions& options,
       throw InputError(file.string() + ": cannot write PNG: " + cairo_status_to_string(status));
     }
   });
+}
+
+void check_model_plot(const ModelPlot& plot) {
+  if (plot.model == nullptr) throw std::invalid_argument("plot_model_png: no model");
+  if (plot.model->dimension != 2) {
+    throw InputError("the model is " + std::to_string(plot.model->dimension) +
+                     "D; roam plot draws 2D models only");
+  }
+  if (plot.scene != nullptr && plot.scene->method == roam::Method::modulation) {
+    throw InputError(
+        "a learned model's obstacles are avoided by rotation; the scene's method is modulation");
+  }
+}
+
+}  // namespace
+
+PlotRange default_plot_range(const Scene2d& scene) {
+  PlotRange box{scene.dynamics.attractor[0], scene.dynamics.attractor[0],
+                scene.dynamics.attractor[1], scene.dynamics.attractor[1]};
+  bool has_hull = false;
+  for (const Obstacle2& obs : scene.obstacles) has_hull = has_hull || obs.boundary;
+  bool first = has_hull;  // with a hull the box is the hulls' alone
+  for (const Obstacle2& obs : scene.obstacles) {
+    if (has_hull && !obs.boundary) continue;
+    const PlotRange b = obstacle_box(obs);
+    box = first ? b : bounding_union(box, b);
+    first = false;
+  }
+  return padded(box, has_hull ? 0.05 : 0.2);
+}
+
+std::vector<Polyline> trace_streamlines(const Scene2d& scene, const PlotRange& range,
+                                        const StreamlineOptions& options) {
+  return StreamlineTracer(scene_field(scene), range, options).trace_all();
+}
+
+void plot_field_png(const Scene2d& scene, const PlotOptions& options,
+                    const std::filesystem::path& file) {
+  check_plot_options(options);
+  const Frame frame = plot_frame(options, default_plot_range(scene));
+  const PlanarField field = scene_field(scene);
+  const std::vector<Polyline> lines =
+      StreamlineTracer(field, frame.range, options.streamlines).trace_all();
+  render_png(
+      options, frame,
+      [&](cairo_t* cr) {
+        draw_obstacles_fill(cr, frame, scene);
+        if (options.quiver) draw_quiver(cr, frame, field);
+        draw_streamlines(cr, frame, lines, kSceneStreamlines);
+        draw_obstacles_edges(cr, frame, scene);
+        draw_attractor(cr, frame, scene.dynamics.attractor);
+      },
+      file);
+}
+
+// ---- learned models ---------------------------------------------------------------------------
+
+PlotRange default_plot_range(const ModelPlot& plot) {
+  check_model_plot(plot);
+  const ModelData& model = *plot.model;
+  const Vec2 a = physical_attractor_2d(model);
+  PlotRange box{a[0], a[0], a[1], a[1]};
+  bool any_demo = false;
+  for (const PlotDemonstration& demo : plot.demonstrations) {
+    for (const Vec2& p : demo.path) {
+      box = bounding_union(box, PlotRange{p[0], p[0], p[1], p[1]});
+      any_demo = true;
+    }
+  }
+  if (!any_demo) box = bounding_union(box, regions_box(model));
+  if (plot.scene != nullptr) {
+    for (const Obstacle2& obs : plot.scene->obstacles) {
+      if (!obs.boundary) box = bounding_union(box, obstacle_box(obs));
+    }
+  }
+  return padded(box, 0.1);
+}
+
+Polyline region_outline(const ModelData& model, int k) {
+  if (model.dimension != 2 || k < 0 || k >= model.cluster_count) {
+    throw std::invalid_argument("region_outline: needs a 2D model and a cluster index");
+  }
+  Polyline outline = region_outline_normalized(model, k);
+  for (Vec2& p : outline) p = to_physical(model, p);
+  return outline;
+}
+
+std::vector<Polyline> trace_streamlines(const ModelData& model, const Scene2d* scene,
+                                        const PlotRange& range, const StreamlineOptions& options) {
+  ModelPlot plot;
+  plot.model = &model;
+  plot.scene = scene;
+  check_model_plot(plot);
+  return StreamlineTracer(model_field(model, scene), range, options).trace_all();
+}
+
+Polyline model_rollout(const ModelData& model, const Scene2d* scene, const Vec2& start,
+                       double dt, int max_steps) {
+  ModelPlot plot;
+  plot.model = &model;
+  plot.scene = scene;
+  check_model_plot(plot);
+  const PlanarField field = model_field(model, scene);
+  const metrics::VectorField f = [&field](const double* x, double* v) {
+    const roam::Result<double, 2> r = field.velocity(Vec2(x[0], x[1]));
+    v[0] = r.velocity[0];  // zero on a fault: the rollout then stops for want of speed
+    v[1] = r.velocity[1];
+  };
+  const metrics::Rollout r =
+      metrics::rollout(f, {start[0], start[1]}, dt, max_steps, 0.01 * model.min_speed);
+  Polyline path;
+  path.reserve(r.path.size());
+  for (std::size_t k = 0; k < r.path.size(); ++k) path.emplace_back(r.path.point(k)[0], r.path.point(k)[1]);
+  return path;
+}
+
+void plot_model_png(const ModelPlot& plot, const PlotOptions& options,
+                    const std::filesystem::path& file) {
+  check_model_plot(plot);
+  check_plot_options(options);
+  const ModelData& model = *plot.model;
+  const Frame frame = plot_frame(options, default_plot_range(plot));
+  const PlanarField field = model_field(model, plot.scene);
+  const std::vector<Polyline> lines =
+      StreamlineTracer(field, frame.range, options.streamlines).trace_all();
+  std::vector<Polyline> outlines;
+  for (int k = 0; k < model.cluster_count; ++k) outlines.push_back(region_outline(model, k));
+  std::vector<Polyline> rollouts;
+  if (plot.rollouts) {
+    for (const PlotDemonstration& demo : plot.demonstrations) {
+      if (!demo.path.empty()) rollouts.push_back(model_rollout(model, plot.scene, demo.path.front()));
+    }
+  }
+  render_png(
+      options, frame,
+      [&](cairo_t* cr) {
+        draw_regions_fill(cr, frame, outlines);
+        if (plot.scene != nullptr) draw_obstacles_fill(cr, frame, *plot.scene);
+        if (options.quiver) draw_quiver(cr, frame, field);
+        draw_region_borders(cr, frame, outlines);
+        draw_streamlines(cr, frame, lines, kModelStreamlines);
+        draw_demonstrations(cr, frame, plot.demonstrations);
+        draw_rollouts(cr, frame, rollouts);
+        draw_tree(cr, frame, model);
+        draw_centers(cr, frame, model);
+        if (plot.scene != nullptr) draw_obstacles_edges(cr, frame, *plot.scene);
+        draw_attractor(cr, frame, field.attractor);
+      },
+      file);
 }
 
 }  // namespace roam_host

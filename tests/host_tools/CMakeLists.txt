@@ -3,11 +3,15 @@
 add_executable(roam-host-tests
   test_main.cpp
   test_csv_io.cpp
+  test_demonstrations.cpp
+  test_learner.cpp
+  test_model_file.cpp
   test_metrics.cpp
   test_plot.cpp
   test_scene_io.cpp)
+# matio directly too: the demonstration tests write damaged MAT files of their own.
 target_link_libraries(roam-host-tests PRIVATE roam_host roam_example_scenes doctest::doctest
-                                              roam_warnings)
+                                              PkgConfig::MATIO roam_warnings)
 target_compile_definitions(roam-host-tests PRIVATE ROAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME host_tools COMMAND roam-host-tests)
 
@@ -19,8 +23,12 @@ set(scenes ${PROJECT_SOURCE_DIR}/examples/scenes)
 set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
 file(MAKE_DIRECTORY ${cli_out})
 
+# FIXTURES_SETUP / FIXTURES_REQUIRED name ctest fixtures: a test that writes a file others read
+# (a learned model) sets one up, and ctest runs it first, also under -R.
 function(roam_cli_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "EXIT_CODE;STDERR;OUTPUT;OUTPUT_FIRST_LINE;OUTPUT_LINES;OUTPUT_KIND" "ARGS")
+  cmake_parse_arguments(PARSE_ARGV 1 arg ""
+    "EXIT_CODE;STDERR;OUTPUT;OUTPUT_FIRST_LINE;OUTPUT_LINES;OUTPUT_KIND;DIFFERS_FROM;FIXTURES_SETUP"
+    "ARGS;FIXTURES_REQUIRED")
   list(JOIN arg_ARGS "|" joined)
   add_test(NAME cli_${name}
            COMMAND ${CMAKE_COMMAND}
@@ -32,7 +40,14 @@ function(roam_cli_test name)
                    "-DOUTPUT_FIRST_LINE=${arg_OUTPUT_FIRST_LINE}"
                    -DOUTPUT_LINES=${arg_OUTPUT_LINES}
                    -DOUTPUT_KIND=${arg_OUTPUT_KIND}
+                   -DDIFFERS_FROM=${arg_DIFFERS_FROM}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
+  if(arg_FIXTURES_SETUP)
+    set_tests_properties(cli_${name} PROPERTIES FIXTURES_SETUP ${arg_FIXTURES_SETUP})
+  endif()
+  if(arg_FIXTURES_REQUIRED)
+    set_tests_properties(cli_${name} PROPERTIES FIXTURES_REQUIRED "${arg_FIXTURES_REQUIRED}")
+  endif()
 endfunction()
 
 roam_cli_test(field_points_2d
@@ -82,3 +97,133 @@ roam_cli_test(field_bad_points_row
 roam_cli_test(help
   ARGS --help
   EXIT_CODE 0)
+
+# ---- learned models: field, rollout and plot on a model learned from the real LASA data -----
+# The model is learned once per run, into the build tree, by a fixture the other tests require.
+# The dataset is not optional: without it the fixture fails (and so do the tests needing it).
+if(DEFINED ENV{ROAM_LASA_DIR})
+  set(lasa_dir "$ENV{ROAM_LASA_DIR}")
+else()
+  get_filename_component(lasa_dir "${PROJECT_SOURCE_DIR}/../shared/datasets/lasa" ABSOLUTE)
+endif()
+if(NOT EXISTS "${lasa_dir}/Angle.mat")
+  message(WARNING "LASA dataset not found (${lasa_dir}/Angle.mat; set ROAM_LASA_DIR): the "
+                  "learned-model CLI tests (cli_learn_angle_model and those needing it) will fail")
+endif()
+set(models ${CMAKE_CURRENT_BINARY_DIR}/cli-models)
+file(MAKE_DIRECTORY ${models})
+set(angle_model ${models}/angle.json)
+# Angle demo 1's first sample (LASA Angle.mat, demos{1}.pos(:,1)).
+set(angle_demo1_start -43.793103448275822,-3.1034482758620499)
+
+roam_cli_test(learn_angle_model
+  ARGS learn --lasa ${lasa_dir}/Angle.mat --demos 1,2,3,4 --out ${angle_model}
+  EXIT_CODE 0 STDERR "roam learn: 4 demonstrations"
+  OUTPUT ${angle_model} OUTPUT_KIND file
+  FIXTURES_SETUP angle_model)
+add_test(NAME cli_corrupt_angle_model
+         COMMAND ${CMAKE_COMMAND} -DIN=${angle_model} -DOUT=${models}/angle_schema_99.json
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/corrupt_model.cmake)
+set_tests_properties(cli_corrupt_angle_model PROPERTIES FIXTURES_REQUIRED angle_model
+                                                        FIXTURES_SETUP corrupt_model)
+
+roam_cli_test(field_model_points
+  ARGS field --model ${angle_model} --points ${data}/angle_points_2d.csv
+       --out ${cli_out}/model_field.csv
+  EXIT_CODE 0 STDERR "roam field: 9 points, 0 faults, 0 inside obstacles, [1-9] outside the regions"
+  OUTPUT ${cli_out}/model_field.csv OUTPUT_FIRST_LINE "x,y,vx,vy" OUTPUT_LINES 10
+  FIXTURES_REQUIRED angle_model FIXTURES_SETUP model_field_plain)
+roam_cli_test(field_model_obstacle
+  ARGS field --model ${angle_model} --scene ${data}/angle_obstacle_2d.json
+       --points ${data}/angle_points_2d.csv --out ${cli_out}/model_field_obstacle.csv
+  EXIT_CODE 0 STDERR "roam field: 9 points, 0 faults"
+  OUTPUT ${cli_out}/model_field_obstacle.csv OUTPUT_FIRST_LINE "x,y,vx,vy" OUTPUT_LINES 10
+  DIFFERS_FROM ${cli_out}/model_field.csv
+  FIXTURES_REQUIRED angle_model model_field_plain)
+roam_cli_test(field_model_grid
+  ARGS field --model ${angle_model} --grid -50,10,-10,50,5,4 --out ${cli_out}/model_grid.csv
+  EXIT_CODE 0 STDERR "roam field: 20 points, 0 faults"
+  OUTPUT ${cli_out}/model_grid.csv OUTPUT_FIRST_LINE "x,y,vx,vy" OUTPUT_LINES 21
+  FIXTURES_REQUIRED angle_model)
+roam_cli_test(field_model_3d_scene
+  ARGS field --model ${angle_model} --scene ${scenes}/mixed_3d.json
+       --points ${data}/angle_points_2d.csv --out ${cli_out}/never_written_model_3d.csv
+  EXIT_CODE 2 STDERR "roam: error: .*mixed_3d.json: is a 3D scene but the model is 2D"
+  OUTPUT ${cli_out}/never_written_model_3d.csv OUTPUT_KIND absent
+  FIXTURES_REQUIRED angle_model)
+roam_cli_test(field_model_schema_99
+  ARGS field --model ${models}/angle_schema_99.json --points ${data}/angle_points_2d.csv
+       --out ${cli_out}/never_written_schema.csv
+  EXIT_CODE 2
+  STDERR "^roam: error: .*angle_schema_99.json: schema_version: schema version 99 is not supported"
+  OUTPUT ${cli_out}/never_written_schema.csv OUTPUT_KIND absent
+  FIXTURES_REQUIRED corrupt_model)
+roam_cli_test(field_model_and_method_without_scene
+  ARGS field --model ${angle_model} --grid 0,1,0,1,2,2 --method none
+       --out ${cli_out}/never_written_method_model.csv
+  EXIT_CODE 2 STDERR "roam: error: --method: needs --scene"
+  OUTPUT ${cli_out}/never_written_method_model.csv OUTPUT_KIND absent
+  FIXTURES_REQUIRED angle_model)
+
+# 3000 steps: 3001 rows (x_0 … x_3000) plus the header.
+roam_cli_test(rollout_angle_demo1
+  ARGS rollout --model ${angle_model} --from ${angle_demo1_start} --dt 0.01 --steps 3000
+       --out ${cli_out}/rollout_angle.csv
+  EXIT_CODE 0
+  STDERR "roam rollout: 3001 rows .*final distance to the attractor [^ ]+ \\(within 1\\)"
+  OUTPUT ${cli_out}/rollout_angle.csv OUTPUT_FIRST_LINE "t,x,y,vx,vy" OUTPUT_LINES 3002
+  FIXTURES_REQUIRED angle_model)
+roam_cli_test(rollout_angle_obstacle
+  ARGS rollout --model ${angle_model} --scene ${data}/angle_obstacle_2d.json
+       --from ${angle_demo1_start} --steps 3000 --out ${cli_out}/rollout_angle_obstacle.csv
+  EXIT_CODE 0 STDERR "\\(within 1\\).* 0 inside obstacles"
+  OUTPUT ${cli_out}/rollout_angle_obstacle.csv OUTPUT_FIRST_LINE "t,x,y,vx,vy" OUTPUT_LINES 3002
+  DIFFERS_FROM ${cli_out}/rollout_angle.csv
+  FIXTURES_REQUIRED angle_model)
+set_tests_properties(cli_rollout_angle_obstacle PROPERTIES DEPENDS cli_rollout_angle_demo1)
+roam_cli_test(rollout_scene
+  ARGS rollout --scene ${scenes}/ellipse_box_2d.json --from -1,-1 --steps 5
+       --out ${cli_out}/rollout_scene.csv
+  EXIT_CODE 0 STDERR "roam rollout: 6 rows \\(5 steps"
+  OUTPUT ${cli_out}/rollout_scene.csv OUTPUT_FIRST_LINE "t,x,y,vx,vy" OUTPUT_LINES 7)
+roam_cli_test(rollout_scene_3d
+  ARGS rollout --scene ${scenes}/mixed_3d.json --from 0,0,0 --steps 2
+       --out ${cli_out}/rollout_scene_3d.csv
+  EXIT_CODE 0
+  OUTPUT ${cli_out}/rollout_scene_3d.csv OUTPUT_FIRST_LINE "t,x,y,z,vx,vy,vz" OUTPUT_LINES 4)
+roam_cli_test(rollout_bad_from
+  ARGS rollout --model ${angle_model} --from 1,2,3 --out ${cli_out}/never_written_rollout.csv
+  EXIT_CODE 2 STDERR "^roam: error: --from: too many values \\(expected X,Y"
+  OUTPUT ${cli_out}/never_written_rollout.csv OUTPUT_KIND absent
+  FIXTURES_REQUIRED angle_model)
+roam_cli_test(rollout_nonfinite_from
+  ARGS rollout --model ${angle_model} --from 1,nan --out ${cli_out}/never_written_rollout.csv
+  EXIT_CODE 2 STDERR "^roam: error: --from: Y must be finite"
+  OUTPUT ${cli_out}/never_written_rollout.csv OUTPUT_KIND absent
+  FIXTURES_REQUIRED angle_model)
+roam_cli_test(rollout_bad_dt
+  ARGS rollout --model ${angle_model} --from 1,2 --dt 0 --out ${cli_out}/never_written_rollout.csv
+  EXIT_CODE 2 STDERR "^roam: error: --dt: must be a finite number > 0"
+  OUTPUT ${cli_out}/never_written_rollout.csv OUTPUT_KIND absent
+  FIXTURES_REQUIRED angle_model)
+roam_cli_test(rollout_bad_steps
+  ARGS rollout --scene ${scenes}/ellipse_2d.json --from 1,2 --steps 0
+       --out ${cli_out}/never_written_rollout.csv
+  EXIT_CODE 2 STDERR "^roam: error: --steps: must be 1 to"
+  OUTPUT ${cli_out}/never_written_rollout.csv OUTPUT_KIND absent)
+
+roam_cli_test(plot_model_lasa
+  ARGS plot --model ${angle_model} --lasa ${lasa_dir}/Angle.mat --out ${cli_out}/angle_model.png
+       --width 600 --height 450
+  EXIT_CODE 0 OUTPUT ${cli_out}/angle_model.png OUTPUT_KIND png
+  FIXTURES_REQUIRED angle_model)
+roam_cli_test(plot_model_obstacle
+  ARGS plot --model ${angle_model} --scene ${data}/angle_obstacle_2d.json
+       --out ${cli_out}/angle_model_obstacle.png --width 400 --height 300
+  EXIT_CODE 0 OUTPUT ${cli_out}/angle_model_obstacle.png OUTPUT_KIND png
+  FIXTURES_REQUIRED angle_model)
+roam_cli_test(plot_model_schema_99
+  ARGS plot --model ${models}/angle_schema_99.json --out ${cli_out}/never_written_model.png
+  EXIT_CODE 2 STDERR "roam: error: .*angle_schema_99.json: schema_version: "
+  OUTPUT ${cli_out}/never_written_model.png OUTPUT_KIND absent
+  FIXTURES_REQUIRED corrupt_model)

@@ -6,7 +6,10 @@
 #   STDERR             (optional) a regular expression stderr must match
 #   OUTPUT             (optional) the file the command writes (deleted before the run)
 #   OUTPUT_KIND        csv (default): OUTPUT_FIRST_LINE and OUTPUT_LINES are checked;
-#                      png: non-empty with the PNG signature; absent: must not exist afterwards
+#                      png: non-empty with the PNG signature; absent: must not exist afterwards;
+#                      file: exists and is not empty (e.g. a model file)
+#   DIFFERS_FROM       (optional) a file OUTPUT must differ from (e.g. the same command's output
+#                      without an obstacle)
 string(REPLACE "|" ";" args "${ARGS}")
 if(OUTPUT)
   file(REMOVE "${OUTPUT}")  # a file left by an earlier run must not pass the test
@@ -32,6 +35,11 @@ if(OUTPUT)
     endif()
   elseif(NOT EXISTS "${OUTPUT}")
     message(FATAL_ERROR "${OUTPUT} was not written")
+  elseif(OUTPUT_KIND STREQUAL "file")
+    file(SIZE "${OUTPUT}" size)
+    if(size EQUAL 0)
+      message(FATAL_ERROR "${OUTPUT} is empty")
+    endif()
   elseif(OUTPUT_KIND STREQUAL "png")
     file(SIZE "${OUTPUT}" size)
     file(READ "${OUTPUT}" signature LIMIT 8 HEX)
@@ -48,5 +56,16 @@ if(OUTPUT)
     if(NOT line_count EQUAL OUTPUT_LINES)
       message(FATAL_ERROR "${line_count} lines, expected ${OUTPUT_LINES}")
     endif()
+  endif()
+endif()
+
+if(DIFFERS_FROM)
+  if(NOT EXISTS "${DIFFERS_FROM}")
+    message(FATAL_ERROR "${DIFFERS_FROM} (to compare with) does not exist")
+  endif()
+  file(READ "${OUTPUT}" produced)
+  file(READ "${DIFFERS_FROM}" baseline)
+  if(produced STREQUAL baseline)
+    message(FATAL_ERROR "${OUTPUT} is the same as ${DIFFERS_FROM}")
   endif()
 endif()

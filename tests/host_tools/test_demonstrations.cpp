@@ -126,9 +126,12 @@ FakeDemo line_demo(std::size_t n) {
   demo.pos_columns = demo.vel_columns = demo.t_columns = n;
   for (std::size_t k = 0; k < n; ++k) {
     const auto s = static_cast<double>(n - 1 - k);
-    demo.pos.insert(demo.pos.end(), {s, 2.0 * s});
+    // push_back, not insert({…}): GCC 12 at -O3 warns falsely (stringop-overflow) on the latter.
+    demo.pos.push_back(s);
+    demo.pos.push_back(2.0 * s);
     const bool last = k + 1 == n;
-    demo.vel.insert(demo.vel.end(), {last ? 0.0 : -2.0, last ? 0.0 : -4.0});
+    demo.vel.push_back(last ? 0.0 : -2.0);
+    demo.vel.push_back(last ? 0.0 : -4.0);
     demo.t.push_back(0.5 * static_cast<double>(k));
   }
   return demo;
@@ -248,8 +251,7 @@ TEST_CASE("LASA: Angle.mat and Snake.mat hold 7 demos of 1000 samples ending at 
       for (std::size_t k : {0u, 1u, 250u, 777u, 998u}) {
         for (std::size_t d = 0; d < 2; ++d) {
           const double expected = (at(demo.position, k + 1, d) - at(demo.position, k, d)) / dt;
-          CHECK(at(demo.velocity, k, d) ==
-                doctest::Approx(expected).epsilon(1e-9).scale(1.0));
+          CHECK(at(demo.velocity, k, d) == doctest::Approx(expected).epsilon(1e-9).scale(1.0));
         }
       }
     }
@@ -292,7 +294,8 @@ TEST_CASE("LASA: subsampling keeps samples 0, s, 2s, … of positions, velocitie
 TEST_CASE("LASA: --demos picks demos by their 1-based number, in the order given") {
   const std::string path = lasa_file("Snake.mat");
   const DemonstrationSet full = roam_host::load_lasa(path, {}, 1);
-  const DemonstrationSet picked = roam_host::load_lasa(path, roam_host::parse_demo_list("5,6,7"), 1);
+  const DemonstrationSet picked =
+      roam_host::load_lasa(path, roam_host::parse_demo_list("5,6,7"), 1);
   REQUIRE(picked.demos.size() == 3);
   CHECK(same_demo(picked.demos[0], full.demos[4]));
   CHECK(same_demo(picked.demos[1], full.demos[5]));
@@ -308,7 +311,9 @@ TEST_CASE("LASA: --demos picks demos by their 1-based number, in the order given
                  path + ": demo 8 out of range: the file has 7 demos (1..7)"));
   CHECK(contains(error_of([&] { (void)roam_host::load_lasa(path, {0}, 1); }),
                  path + ": demo 0 out of range"));
-  CHECK(contains(error_of([&] { (void)roam_host::load_lasa(path, {3, 3}, 1); }),
+  CHECK(contains(error_of([&] {
+                   (void)roam_host::load_lasa(path, {3, 3}, 1);
+                 }),
                  path + ": demo 3 selected twice"));
   CHECK(contains(error_of([&] { (void)roam_host::load_lasa(path, {}, 0); }),
                  "subsample must be at least 1 (got 0)"));
@@ -390,7 +395,8 @@ TEST_CASE("LASA: damaged files give an InputError naming the file, never a crash
   const Case cases[] = {
       {"truncated.mat", angle.substr(0, 10000), "truncated or damaged MAT-file"},
       {"truncated_in_header.mat", angle.substr(0, 100), "shorter than the 128-byte"},
-      {"truncated_in_tag.mat", angle.substr(0, 132), "ends inside the data element tag at byte 128"},
+      {"truncated_in_tag.mat", angle.substr(0, 132),
+       "ends inside the data element tag at byte 128"},
       {"random.mat", random, "not a MATLAB v5 MAT-file"},
       {"empty.mat", "", "empty file, not a MAT-file"},
       {"text.mat", std::string("demo,t,x,y\n") + std::string(200, 'a') + "\n",
@@ -455,7 +461,8 @@ TEST_CASE("LASA: wrong variables, classes, shapes and numbers are named in the m
     FakeDemo d = line_demo(5);
     d.pos_rows = 3;
     d.pos.resize(15, 0.0);
-    cases.push_back({"pos 3×5", {line_demo(5), d},
+    cases.push_back({"pos 3×5",
+                     {line_demo(5), d},
                      "demos{2}.pos: expected a 2×N double matrix, got 3×5 double"});
   }
   {
@@ -466,8 +473,8 @@ TEST_CASE("LASA: wrong variables, classes, shapes and numbers are named in the m
   {
     FakeDemo d = line_demo(5);
     d.vel[2 * 2 + 0] = -inf;
-    cases.push_back({"-Inf in vel", {line_demo(4), line_demo(4), d},
-                     "demos{3}.vel(1,3): not finite (-inf)"});
+    cases.push_back(
+        {"-Inf in vel", {line_demo(4), line_demo(4), d}, "demos{3}.vel(1,3): not finite (-inf)"});
   }
   {
     FakeDemo d = line_demo(5);
@@ -527,7 +534,8 @@ TEST_CASE("LASA: wrong variables, classes, shapes and numbers are named in the m
   {
     std::vector<MatVar> variables;
     size_t dims[2] = {7, 1};
-    variables.push_back(MatVar{Mat_VarCreate("demos", MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0)});
+    variables.push_back(
+        MatVar{Mat_VarCreate("demos", MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0)});
     for (int i = 0; i < 7; ++i) {
       Mat_VarSetCell(variables.back().get(), i, struct_of(line_demo(3)).release());
     }
@@ -538,9 +546,11 @@ TEST_CASE("LASA: wrong variables, classes, shapes and numbers are named in the m
   {
     std::vector<MatVar> variables;
     size_t dims[2] = {1, 2};
-    variables.push_back(MatVar{Mat_VarCreate("demos", MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0)});
+    variables.push_back(
+        MatVar{Mat_VarCreate("demos", MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0)});
     Mat_VarSetCell(variables.back().get(), 0, struct_of(line_demo(3)).release());
-    Mat_VarSetCell(variables.back().get(), 1, double_var(nullptr, 2, 3, {1, 2, 3, 4, 5, 6}).release());
+    Mat_VarSetCell(variables.back().get(), 1,
+                   double_var(nullptr, 2, 3, {1, 2, 3, 4, 5, 6}).release());
     write_mat(file, std::move(variables));
   }
   CHECK(roam_host::load_lasa(file.string(), {1}, 1).demos.size() == 1);  // only demos{2} is bad
@@ -596,7 +606,9 @@ TEST_CASE("CSV: a 3D file without velocities gets forward differences, zero at t
 }
 
 TEST_CASE("CSV: spreadsheet habits are tolerated") {
-  std::istringstream in("\xEF\xBB\xBF" "demo, t, x, y\r\n+1,0,1,1\r\n1,1,+2,3\r\n\r\n\n");
+  std::istringstream in(
+      "\xEF\xBB\xBF"
+      "demo, t, x, y\r\n+1,0,1,1\r\n1,1,+2,3\r\n\r\n\n");
   const DemonstrationSet set = roam_host::parse_demonstration_csv(in, "in.csv", 1);
   CHECK(set.source == "in.csv");
   REQUIRE(set.demos.size() == 1);

@@ -7,7 +7,9 @@ add_executable(roam-core-tests
   test_modulation_avoider.cpp
   test_properties.cpp
   test_reference.cpp
-  test_edge_cases.cpp)
+  test_edge_cases.cpp
+  test_learned_model.cpp
+  test_fixed_point.cpp)
 target_link_libraries(roam-core-tests PRIVATE roam::core roam_example_scenes doctest::doctest roam_warnings)
 target_compile_definitions(roam-core-tests PRIVATE ROAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME core COMMAND roam-core-tests)
@@ -24,3 +26,15 @@ target_link_libraries(roam-freestanding-check PRIVATE roam::core roam_example_sc
 target_compile_options(roam-freestanding-check PRIVATE -fno-exceptions -fno-rtti)
 target_compile_definitions(roam-freestanding-check PRIVATE EIGEN_NO_MALLOC EIGEN_NO_IO)
 add_test(NAME freestanding_build COMMAND roam-freestanding-check)
+
+# Fixed point without an FPU: a whole Q16.16 evaluation compiled with GCC's -mgeneral-regs-only,
+# which rejects every floating-point instruction (x86 stand-in for a Cortex-M3 build), at -Os,
+# where the fewest constant literals are folded.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-mgeneral-regs-only ROAM_HAVE_GENERAL_REGS_ONLY)
+if(ROAM_HAVE_GENERAL_REGS_ONLY AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_executable(roam-fixed-integer-only fixed_point_integer_only.cpp)
+  target_link_libraries(roam-fixed-integer-only PRIVATE roam::core roam_warnings)
+  target_compile_options(roam-fixed-integer-only PRIVATE -mgeneral-regs-only -Os)
+  add_test(NAME fixed_point_integer_only COMMAND roam-fixed-integer-only)
+endif()

@@ -8,10 +8,16 @@
 
 namespace roam {
 
-/// Obstacles with Γ at or beyond this value are ignored (too far to matter).
+/// Obstacles with Γ at or beyond this value are ignored (too far to matter): 1e6, or the
+/// largest value of a scalar whose range ends below that (fixed point, where S(1e6) would
+/// saturate and count as an overflow at every construction of the parameters).
 template <typename S>
 constexpr S default_gamma_cutoff() {
-  return S(1e6);
+  if constexpr (std::numeric_limits<S>::max_exponent10 < 6) {
+    return std::numeric_limits<S>::max();
+  } else {
+    return S(1e6);
+  }
 }
 
 namespace detail {

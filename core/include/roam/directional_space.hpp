@@ -70,7 +70,7 @@ inline Matrix<S, D> orthogonal_basis(const Vector<S, D>& v) {
 template <typename S, int D>
 inline S angle_between(const Vector<S, D>& a, const VectorArg<S, D>& b) {
   const S c = a.dot(b);
-  const S s = (b - c * a).norm();
+  const S s = math::norm(b - c * a);
   return math::atan2(s, c);
 }
 
@@ -94,7 +94,7 @@ template <typename S, int D>
 inline Vector<S, D> log_map(const Vector<S, D>& b0, const VectorArg<S, D>& v) {
   const S c = b0.dot(v);
   Vector<S, D> t = v - c * b0;
-  const S s = t.norm();
+  const S s = math::norm(t);
   if (!(s > S(0))) {
     if (c >= S(0)) return Vector<S, D>::Zero();
     return math::pi<S>() * any_perpendicular(b0);
@@ -105,7 +105,7 @@ inline Vector<S, D> log_map(const Vector<S, D>& b0, const VectorArg<S, D>& v) {
 /// exp_{b0}(t): the unit vector at angle |t| from b0 in the direction of t.
 template <typename S, int D>
 inline Vector<S, D> exp_map(const Vector<S, D>& b0, const VectorArg<S, D>& t) {
-  const S a = t.norm();
+  const S a = math::norm(t);
   if (!(a > S(0))) return b0;
   return math::cos(a) * b0 + (math::sin(a) / a) * t;
 }
@@ -115,7 +115,7 @@ inline Vector<S, D> exp_map(const Vector<S, D>& b0, const VectorArg<S, D>& t) {
 template <typename S, int D>
 inline Vector<S, D> plane_direction(const Vector<S, D>& a, const VectorArg<S, D>& b) {
   Vector<S, D> e = b - a.dot(b) * a;
-  const S n = e.norm();
+  const S n = math::norm(e);
   if (!(n > S(1e-12))) return any_perpendicular(a);
   return e / n;
 }

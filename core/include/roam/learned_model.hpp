@@ -84,21 +84,29 @@ inline Vector<S, D> row(const S* table, int i) {
 template <typename S, int D>
 inline S svr_value(const LearnedModel<S, D>& m, int k, int o, const Vector<S, D>& xn) {
   const int idx = k * D + o;
-  const S g = m.svr_gamma[idx];
+  // γ‖x̂ − s‖² as ‖√γ (x̂ − s)‖²: in fixed point the squares then carry γ inside, and the
+  // exponent's rounding error does not grow with γ (for float/double it is the same number).
+  const S root_gamma = math::sqrt(m.svr_gamma[idx]);
   S sum = m.svr_bias[idx];
   for (std::uint32_t i = m.sv_begin[idx]; i < m.sv_begin[idx + 1]; ++i) {
-    const S d2 = (xn - row<S, D>(m.support_vectors, int(i))).squaredNorm();
-    sum += m.sv_coefficients[i] * math::exp(-g * d2);
+    const S d2 = (root_gamma * (xn - row<S, D>(m.support_vectors, int(i)))).squaredNorm();
+    sum += m.sv_coefficients[i] * math::exp(-d2);
   }
   return sum;
 }
 
 /// The cell of cluster k as an inverted obstacle at xn (parent face transparent).
+///   Γ       (R(u)/ρ)^gamma_power, R(u) the distance from the center to the nearest
+///           non-parent face (or the ball) along u = (xn − c)/ρ, ρ = ‖xn − c‖.
+///   normal  the paper's: project xn outside, x̌ = c + u R(u)²/ρ; the faces x̌ lies beyond
+///           (the ball included, the parent face not) weigh max(distance beyond, 0); their outward
+///           normals are summed in directional space around u (= −r) and flipped into the cell.
+///   r       toward the center (the cell's reference point).
 template <typename S, int D>
 inline Surface<S, D> cell_surface(const LearnedModel<S, D>& m, int k, const Vector<S, D>& xn) {
   const Vector<S, D> c = row<S, D>(m.centers, k);
   const Vector<S, D> rel = xn - c;
-  const S rho = rel.norm();
+  const S rho = math::norm(rel);
   Surface<S, D> s;
   if (!(rho > S(0))) {  // at the center: as far from every wall as it gets
     s.gamma = gamma_max<S>();
@@ -107,31 +115,49 @@ inline Surface<S, D> cell_surface(const LearnedModel<S, D>& m, int k, const Vect
     return s;
   }
   const Vector<S, D> u = rel / rho;
-  S reach = m.region_radius;
-  Vector<S, D> wall_outward = u;  // the ball, unless a face is nearer along u
+  // The ray meets the mid-plane toward c_j at t = ½‖c_j − c‖² / (u·(c_j − c)). The nearest
+  // face is found by cross-multiplying (no division, no overflow as u·(c_j − c) → 0), then
+  // divided once.
+  S reach_num = m.region_radius, reach_den = S(1);
   for (int j = 0; j < m.cluster_count; ++j) {
     if (j == k || j == m.parent[k]) continue;
     const Vector<S, D> to_j = row<S, D>(m.centers, j) - c;
-    const S dist = to_j.norm();
-    if (!(dist > S(0))) continue;
-    const S along = u.dot(to_j);  // = cos · dist
+    const S along = u.dot(to_j);  // = cos · ‖c_j − c‖
     if (!(along > S(0))) continue;
-    const S t = S(0.5) * dist * dist / along;  // ray parameter where it meets the mid-plane
-    if (t < reach) {
-      reach = t;
-      wall_outward = to_j / dist;
+    const S half_sq = S(0.5) * to_j.squaredNorm();
+    if (half_sq * reach_den < reach_num * along) {
+      reach_num = half_sq;
+      reach_den = along;
     }
   }
+  const S reach = reach_num / reach_den;
   s.gamma = math::pow(reach / rho, m.gamma_power);
-  s.normal = -wall_outward;  // into the free interior of the cell
   s.reference_direction = -u;
+
+  // Normal: faces beyond which the projected point lies, weighted by how far beyond.
+  const S projected = reach * (reach / rho);  // ‖x̌ − c‖
+  Vector<S, D> tangent = Vector<S, D>::Zero();
+  S total = math::max(projected - m.region_radius, S(0));  // the ball, normal u (log = 0)
+  for (int j = 0; j < m.cluster_count; ++j) {
+    if (j == k || j == m.parent[k]) continue;
+    const Vector<S, D> to_j = row<S, D>(m.centers, j) - c;
+    const S dist = math::norm(to_j);
+    if (!(dist > S(0))) continue;
+    const Vector<S, D> n_j = to_j / dist;
+    const S beyond = projected * u.dot(n_j) - S(0.5) * dist;  // signed distance of x̌ to the plane
+    if (!(beyond > S(0))) continue;
+    tangent += beyond * log_map(u, n_j);
+    total += beyond;
+  }
+  const Vector<S, D> outward = total > S(0) ? exp_map(u, Vector<S, D>(tangent / total)) : u;
+  s.normal = -outward;  // into the free interior of the cell
   return s;
 }
 
 template <typename S, int D>
 inline Vector<S, D> to_physical_direction(const LearnedModel<S, D>& m, const Vector<S, D>& d) {
   const Vector<S, D> v = d.cwiseProduct(Eigen::Map<const Vector<S, D>>(m.position_scale));
-  const S n = v.norm();
+  const S n = math::norm(v);
   return n > S(0) ? Vector<S, D>(v / n) : Vector<S, D>::Zero();
 }
 
@@ -155,6 +181,14 @@ inline bool model_is_valid(const LearnedModel<S, D>& m) {
     if (p == -1) ++roots;
   }
   if (roots != 1) return false;
+  // Every chain of parents must end at the root: a cycle would never reach the attractor.
+  for (int k = 0; k < m.cluster_count; ++k) {
+    int at = k;
+    for (int steps = 0; at != -1; ++steps) {
+      if (steps >= m.cluster_count) return false;
+      at = m.parent[at];
+    }
+  }
   if (m.sv_begin[0] != 0) return false;
   for (int i = 0; i < m.cluster_count * D; ++i) {
     if (m.sv_begin[i + 1] < m.sv_begin[i]) return false;
@@ -189,17 +223,17 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
   }
   out.cluster = k;
   const Vector<S, D> a = detail::row<S, D>(m.attractor, 0);
-  const S to_attractor = (xn - a).norm();
+  const S to_attractor = math::norm(Vector<S, D>(xn - a));
   S speed = math::clamp(detail::svr_value(m, k, D - 1, xn), m.min_speed, m.max_speed);
   if (to_attractor < m.fade_radius) speed *= to_attractor / m.fade_radius;
 
   const Vector<S, D> target = detail::row<S, D>(m.local_attractor, k);
   Vector<S, D> c_dir = target - xn;
-  S c_norm = c_dir.norm();
+  S c_norm = math::norm(c_dir);
   if (!(c_norm > S(0))) {
     if (m.parent[k] < 0) return out;  // at the attractor: at rest
     c_dir = detail::row<S, D>(m.centers, m.parent[k]) - detail::row<S, D>(m.centers, k);
-    c_norm = c_dir.norm();
+    c_norm = math::norm(c_dir);
   }
   const Vector<S, D> c_hat = c_dir / c_norm;
 
@@ -220,7 +254,7 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
       const Matrix<S, D> basis = orthogonal_basis(c_hat);
       Vector<S, D> tangent = Vector<S, D>::Zero();
       for (int o = 0; o < D - 1; ++o) tangent += detail::svr_value(m, k, o, xn) * basis.col(o + 1);
-      const S tn = tangent.norm();
+      const S tn = math::norm(tangent);
       if (tn > m.max_deviation) tangent *= m.max_deviation / tn;
       f_hat = exp_map(c_hat, tangent);
     }

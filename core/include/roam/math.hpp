@@ -112,6 +112,25 @@ inline S wrap_angle(S a) {
   return a;
 }
 
+namespace detail {
+template <typename S>
+struct NormImpl {
+  template <typename Derived>
+  static S run(const Eigen::MatrixBase<Derived>& v) {
+    return v.norm();
+  }
+};
+}  // namespace detail
+
+/// Euclidean norm ‖v‖: exactly `v.norm()` for float and double. A scalar type may specialize
+/// `math::detail::NormImpl`; fixed point does (roam/fixed_point.hpp), because there the squares
+/// of coefficients below √LSB round to zero and `v.norm()` loses short vectors. Used where a
+/// vector can be short (tangents, near-parallel differences, distances to a surface).
+template <typename Derived>
+inline typename Derived::Scalar norm(const Eigen::MatrixBase<Derived>& v) {
+  return detail::NormImpl<typename Derived::Scalar>::run(v);
+}
+
 /// True when every coefficient is finite.
 template <typename Derived>
 inline bool all_finite(const Eigen::MatrixBase<Derived>& v) {

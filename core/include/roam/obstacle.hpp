@@ -68,15 +68,15 @@ inline void ellipse_gamma_normal(const Vector<S, D>& xo, Vector<S, D> a, S* gamm
   const S tiny = std::numeric_limits<S>::min();
   for (int i = 0; i < D; ++i) a[i] = math::max(a[i], tiny);
   const Vector<S, D> scaled = xo.cwiseQuotient(a);
-  const S pn = scaled.norm();
+  const S pn = math::norm(scaled);
   if (pn > S(1)) {
     // ‖x_o − x_o/pn‖ = ‖x_o‖ (1 − 1/pn): the distance along the ray from the center.
-    *gamma = S(1) + xo.norm() * (S(1) - S(1) / pn);
+    *gamma = S(1) + math::norm(xo) * (S(1) - S(1) / pn);
   } else {
     *gamma = pn;
   }
   Vector<S, D> n = scaled.cwiseQuotient(a);
-  const S nn = n.norm();
+  const S nn = math::norm(n);
   *normal_o = nn > S(0) ? Vector<S, D>(n / nn) : Vector<S, D>(Vector<S, D>::Unit(0));
 }
 
@@ -93,7 +93,7 @@ inline void box_gamma_normal(const Vector<S, D>& xo, const Vector<S, D>& a, S ma
   S depth;  // distance from xo to the rounded surface, for points inside it
   if (outside_core) {
     Vector<S, D> out = rel.cwiseMax(S(0));
-    const S dist = out.norm();
+    const S dist = math::norm(out);
     // Gradient of the distance to the core box: face or corner direction, with signs.
     for (int i = 0; i < D; ++i) out[i] = xo[i] < S(0) ? -out[i] : out[i];
     *normal_o = out / dist;
@@ -111,7 +111,7 @@ inline void box_gamma_normal(const Vector<S, D>& xo, const Vector<S, D>& a, S ma
     (*normal_o)[nearest] = xo[nearest] < S(0) ? S(-1) : S(1);
     depth = margin - rel[nearest];
   }
-  const S r = xo.norm();
+  const S r = math::norm(xo);
   const S denom = r + depth;
   *gamma = denom > S(0) ? r / denom : S(0);
 }
@@ -145,7 +145,7 @@ inline Surface<S, D> surface_at(const Obstacle<S, D>& obs, const Vector<S, D>& x
   out.gamma = gamma;
 
   const Vector<S, D> to_ref = obs.center + obs.rotation * obs.reference_point - x;
-  const S rn = to_ref.norm();
+  const S rn = math::norm(to_ref);
   out.reference_direction = rn > S(0) ? Vector<S, D>(to_ref / rn)
                                       : Vector<S, D>(Vector<S, D>::Constant(
                                             S(1) / math::sqrt(S(D))));

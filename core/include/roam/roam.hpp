@@ -28,6 +28,7 @@
 #include "roam/pose.hpp"
 #include "roam/rotational_avoider.hpp"
 #include "roam/scene.hpp"
+#include "roam/scene_table.hpp"
 #include "roam/status.hpp"
 
 #endif  // ROAM_ROAM_HPP_INCLUDED

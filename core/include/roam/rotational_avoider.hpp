@@ -69,7 +69,17 @@ inline S rotation_weight(S gamma, S conv_norm, S ref_norm, S conv_ref_distance,
 template <typename S, int D>
 inline bool far_intersection(const Vector<S, D>& theta_r, const Vector<S, D>& theta_c, S radius,
                              Vector<S, D>* out) {
-  const Vector<S, D> d = theta_c - theta_r;
+  Vector<S, D> d = theta_c - theta_r;
+  if constexpr (!std::is_floating_point<S>::value) {
+    // Fixed point: s·d does not depend on the length of d, but a = ‖d‖² drowns in the
+    // resolution when θc is close to θr. Doubling d is exact there: bring its largest
+    // coefficient into [1/4, 1/2).
+    for (int i = 0; i < 24; ++i) {
+      const S m = d.cwiseAbs().maxCoeff();
+      if (!(m > S(0)) || !(m < S(0.25))) break;
+      d *= S(2);
+    }
+  }
   const S a = d.squaredNorm();
   if (!(a > S(0))) return false;
   const S b = S(2) * d.dot(theta_r);
@@ -116,10 +126,10 @@ inline Vector<S, D> rotated_direction_nd(const Vector<S, D>& f_hat, const Vector
                                          const RoamParams<S>& p, bool f_is_c = false) {
   const Vector<S, D> th_c = log_map(b0, c_hat);
   const Vector<S, D> th_r = log_map(b0, r);
-  const S w = rotation_weight(gamma, th_c.norm(), th_r.norm(), (th_c - th_r).norm(), p);
+  const S w = rotation_weight(gamma, math::norm(th_c), math::norm(th_r), math::norm(th_c - th_r), p);
   if (!(w > S(0))) return f_hat;
 
-  const S conv_angle = th_c.norm();  // = angle(b0, ĉ)
+  const S conv_angle = math::norm(th_c);  // = angle(b0, ĉ)
   Vector<S, D> th_t = th_c;           // t = ĉ unless the tangent construction applies
   if (conv_angle < p.convergence_radius) far_intersection(th_r, th_c, p.convergence_radius, &th_t);
   Vector<S, D> th_i;

@@ -35,6 +35,9 @@ struct Demonstration {
   std::vector<double> t;
   std::vector<double> position;
   std::vector<double> velocity;
+  /// Where the demonstration ends, before any subsampling (its target): subsampling may drop
+  /// the last sample, the learner's attractor must not move with it.
+  std::vector<double> end_position;
   std::size_t size() const { return t.size(); }
 };
 

@@ -1,4 +1,5 @@
-// roam_host/plot.hpp — pictures of a 2D scene's vector field: obstacles and streamlines.
+// roam_host/plot.hpp — pictures of a 2D vector field: a scene's (obstacles and streamlines), or
+// a learned model's (its regions, cluster tree, demonstrations and rollouts as well).
 //
 // The look follows the figures of the ROAM paper: obstacles filled light grey with a dark
 // outline (the margin dashed), a hull drawn as grey outside and white inside, the attractor as
@@ -6,6 +7,14 @@
 // regular grid of seeds and are thinned like matplotlib's streamplot: the range is cut into
 // one cell per seed, and a line ends where it enters a cell another line already crossed, so
 // the lines stay evenly spaced instead of piling up where the flow converges.
+//
+// A learned model's picture adds, in physical coordinates: the region of each cluster (its
+// Voronoi cell cut by the ball of radius region_radius around its center, both in normalized
+// coordinates; an axis-aligned affine image in physical ones) filled pale with a thin border,
+// the centers as small numbered dots, the cluster tree as thin arrows from each center to its
+// local attractor (just across the face to its parent; the root's is the attractor), the
+// demonstrations (orange: the model was trained on them, grey: the others) and red rollouts of
+// the field from each demonstration's first sample.
 #ifndef ROAM_HOST_PLOT_HPP_INCLUDED
 #define ROAM_HOST_PLOT_HPP_INCLUDED
 
@@ -13,6 +22,7 @@
 #include <optional>
 #include <vector>
 
+#include "roam_host/model.hpp"
 #include "roam_host/scene_io.hpp"
 
 namespace roam_host {
@@ -74,6 +84,49 @@ struct PlotOptions {
 /// Draws the scene and its field and writes a PNG to `file` (atomically). InputError when the
 /// options are out of range or the file cannot be written.
 void plot_field_png(const Scene2d& scene, const PlotOptions& options,
+                    const std::filesystem::path& file);
+
+// ---- learned models ---------------------------------------------------------------------------
+
+/// A demonstration to draw: its positions, and whether the model was trained on it.
+struct PlotDemonstration {
+  Polyline path;
+  bool trained = false;
+};
+
+/// What a learned model's picture shows. `model` (2D) must be set and outlive the call.
+struct ModelPlot {
+  const ModelData* model = nullptr;
+  /// Extra obstacles and their avoidance parameters (its dynamics is ignored); may be null.
+  const Scene2d* scene = nullptr;
+  std::vector<PlotDemonstration> demonstrations;
+  /// Rollouts of the field from each demonstration's first sample (explicit Euler, dt 0.01 s).
+  bool rollouts = true;
+};
+
+/// The demonstrations' bounding box (without any: the regions'), with the attractor and the
+/// scene's obstacles, padded by 10% of its size on every side.
+PlotRange default_plot_range(const ModelPlot& plot);
+
+/// The border of cluster k's region in physical coordinates, a closed polygon (counter-
+/// clockwise, last point not repeated): exact along the Voronoi faces and at their corners,
+/// the ball's arcs sampled every half degree.
+Polyline region_outline(const ModelData& model, int k);
+
+/// Streamlines of the learned field (with the scene's obstacles, when given) in `range`, as
+/// `trace_streamlines` above; lines end at the model's attractor.
+std::vector<Polyline> trace_streamlines(const ModelData& model, const Scene2d* scene,
+                                        const PlotRange& range, const StreamlineOptions& options);
+
+/// Rollout of the learned field (with the scene's obstacles) from `start`: explicit Euler with
+/// `dt`, until the speed falls below 1% of the model's min_speed or after `max_steps` steps.
+Polyline model_rollout(const ModelData& model, const Scene2d* scene, const roam::Vector<double, 2>& start,
+                       double dt = 0.01, int max_steps = 6000);
+
+/// Draws the learned model's picture (see the top of this file) and writes a PNG to `file`
+/// (atomically). InputError when the model is not 2D, the scene's obstacles cannot be used with
+/// it, the options are out of range or the file cannot be written.
+void plot_model_png(const ModelPlot& plot, const PlotOptions& options,
                     const std::filesystem::path& file);
 
 }  // namespace roam_host

@@ -1,0 +1,647 @@
+// roam/fixed_point.hpp — a saturating binary fixed-point scalar (Q16.16 by default) that the
+// whole core runs with on a CPU without an FPU (Cortex-M3), with its <limits>, Eigen and
+// roam::math glue. Include it next to <roam/roam.hpp>; nothing else in core depends on it.
+//
+//   using S = roam::q16_16;
+//   roam::Scene<S, 2, 4> scene = ...;                  // exactly as with float or double
+//   roam::reset_fixed_point_overflows();
+//   const roam::Result<S, 2> r = roam::evaluate(scene, x);
+//   if (!r.ok() || roam::fixed_point_overflows() != 0) command_stop();
+//
+// Representation. `Fixed<Storage, FracBits>` holds a 32-bit two's-complement integer `raw` and
+// means raw / 2^FracBits: Q16.16 covers [−32768, 32768) in steps of 2^−16 ≈ 1.5e−5. Products
+// and quotients are formed in 64 bits. Generated headers write tables as raw integers
+// (`Fixed::from_raw`); literals in code use the explicit constexpr constructors
+// (`q16_16(0.3)`, `q16_16(2)`), which round to nearest and saturate.
+//
+// Arithmetic. +, −, ×, ÷, unary −, the compound assignments and every conversion into the
+// type saturate: a result beyond the range becomes the largest or the lowest value, never a
+// wrapped one (no undefined behaviour anywhere). × and ÷ round to nearest, ties away from zero,
+// so (−a)·b = −(a·b) exactly. Division by zero gives the largest value of the dividend's sign
+// (0 for 0/0). Comparisons are those of the raw integers.
+//
+// Overflow counter. Every saturation — of an operation, a conversion, or a math function
+// (exp of a large argument, log or sqrt of a negative number, log(0), division by zero) — is
+// counted in one global, `fixed_point_overflows()`, cleared with `reset_fixed_point_overflows()`.
+// The counter itself saturates at 2^32 − 1: it never wraps back to "no overflow". It is a plain
+// global, not an atomic, by design: on a microcontroller the evaluator runs in one context (the
+// control loop), a lock-free atomic read-modify-write needs LDREX/STREX (absent on Cortex-M0)
+// and would cost on a path that is otherwise a compare and a branch, and the counter is a
+// diagnostic whose only failure mode under concurrent use is an under-count. Read and reset it
+// from the context that evaluates; on a host with several evaluating threads, read it only as
+// "some thread saturated". An out-of-range literal in a constant expression does not count:
+// it fails to compile (the counting branch is not a constant expression).
+//
+// Integer only. No function below uses a floating-point type except the constexpr constructor
+// from a floating literal and the explicit conversions to float/double for the host. The
+// literal constructor is forced inline, so `S(0.3)` folds to an integer constant at -O1 and
+// above even outside constant expressions (at -O0 it is a run-time double operation: on an
+// FPU-less MCU build with optimization, or write tables with `Fixed::from_raw`). The math
+// functions (sqrt, exp, log, pow, sin, cos, atan2, abs, isfinite) are hidden friends found by
+// argument-dependent lookup from roam::math::* and from Eigen; they are constexpr (the tests
+// evaluate them at compile time), and tests/unit/fixed_point_integer_only.cpp builds a full
+// evaluation with GCC's -mgeneral-regs-only, which rejects any floating-point instruction.
+// Accuracy in Q16.16 (measured by tests/unit/test_fixed_point.cpp): every function within
+// 0.5 LSB, i.e. correctly rounded from an internal result good to ~1e−9 (Q2.30 or finer: CORDIC
+// with 30 iterations for atan2, Taylor polynomials of degree 8–11 for exp/sin/cos, a 32-entry
+// table and degree 5 for log), plus 1e−9 (exp) and 5e−9 (pow) relative for results above 1.
+//
+// Norms. Eigen's v.norm() squares every coefficient in the scalar type: squares below one LSB
+// vanish (‖(0.003, 0.001)‖ comes out 0, a unit vector built from it is garbage) and squares
+// above the range saturate (‖v‖ > 181 in Q16.16). roam::math::norm, which core uses wherever a
+// vector can be short or long, is specialized below to sum the exact squares of the raw values
+// in 64 bits and take a correctly rounded integer square root.
+//
+// Cost on Cortex-M. M3/M4 multiply 32×32→64 in one instruction (SMULL), so × is cheap.
+// ÷ divides a 64-bit numerator by a 32-bit divisor, which the M3's 32-bit UDIV cannot do: it
+// is a call to the compiler's software divide (__aeabi_ldivmod, on the order of 100 cycles).
+// The evaluator divides only a few times per obstacle (normalizations, 1/Γ); tables should hold
+// reciprocals (multiply by 1/scale instead of dividing by scale) wherever the value is known in
+// advance. sqrt is bit-by-bit on 64 bits (no division); exp/log/sin/cos are multiply-only;
+// atan2 is shift-and-add.
+//
+// Rounding of internal right shifts uses only non-negative operands; the CORDIC loop relies on
+// arithmetic right shift of negative integers (implementation-defined before C++20, arithmetic
+// on every compiler roam supports; a static_assert checks it).
+#ifndef ROAM_FIXED_POINT_HPP_INCLUDED
+#define ROAM_FIXED_POINT_HPP_INCLUDED
+
+#include "roam/math.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+
+// Forces the floating-literal constructor inline so that the optimizer folds `S(0.3)` to an
+// integer constant even where it is not a constant expression (GCC at -Os otherwise emits a
+// runtime double multiply: a soft-float call on an FPU-less MCU).
+#if defined(__GNUC__) || defined(__clang__)
+#define ROAM_FIXED_ALWAYS_INLINE __attribute__((always_inline)) inline
+#else
+#define ROAM_FIXED_ALWAYS_INLINE inline
+#endif
+
+namespace roam {
+
+// ---- the overflow counter -------------------------------------------------------------------
+
+namespace fixed_detail {
+
+/// Saturations since the last reset (see the header comment: a global, not thread-safe).
+inline std::uint32_t overflow_count = 0;
+
+inline void note_overflow() {
+  if (overflow_count != 0xFFFFFFFFu) ++overflow_count;
+}
+
+}  // namespace fixed_detail
+
+/// Number of fixed-point saturations (overflows, divisions by zero, domain errors, saturating
+/// conversions) since the last reset; sticks at 2^32 − 1.
+inline std::uint32_t fixed_point_overflows() { return fixed_detail::overflow_count; }
+
+/// Clears the fixed-point overflow counter.
+inline void reset_fixed_point_overflows() { fixed_detail::overflow_count = 0; }
+
+// ---- integer helpers and constants ----------------------------------------------------------
+
+namespace fixed_detail {
+
+static_assert((-7 >> 1) == -4, "roam::Fixed needs arithmetic right shift of negative integers");
+
+/// v / 2^s rounded to nearest, ties away from zero; s in [1, 62], |v| < 2^63 − 2^(s−1).
+constexpr std::int64_t round_shift(std::int64_t v, int s) {
+  const std::int64_t half = std::int64_t(1) << (s - 1);
+  return v >= 0 ? (v + half) >> s : -((-v + half) >> s);
+}
+
+/// Number of significant bits of v (0 for 0).
+constexpr int bit_length(std::uint64_t v) {
+#if defined(__GNUC__) || defined(__clang__)
+  return v == 0 ? 0 : 64 - __builtin_clzll(v);
+#else
+  int n = 0;
+  while (v != 0) {
+    v >>= 1;
+    ++n;
+  }
+  return n;
+#endif
+}
+
+constexpr std::uint64_t magnitude(std::int64_t v) {
+  return v < 0 ? std::uint64_t(0) - std::uint64_t(v) : std::uint64_t(v);
+}
+
+/// v · 2^s for s ≥ 0 without shifting a negative number (undefined before C++20).
+constexpr std::int64_t scale_up(std::int64_t v, int s) { return v * (std::int64_t(1) << s); }
+
+// Constants, correctly rounded (computed with 60-digit decimal arithmetic).
+constexpr std::int64_t kLn2Q58 = 199786072581291495;       // ln 2 · 2^58
+constexpr std::int64_t kInvLn2Q30 = 1549082005;            // 1/ln 2 · 2^30
+constexpr std::int64_t kHalfPiQ62 = 7244019458077122842;   // π/2 · 2^62
+constexpr std::int64_t kTwoOverPiQ30 = 683565276;          // 2/π · 2^30
+constexpr std::int32_t kHalfPiQ29 = 843314857;             // π/2 · 2^29
+constexpr std::int32_t kOneQ30 = std::int32_t(1) << 30;
+
+// log: for m in [1 + i/32, 1 + (i+1)/32), kLogRecip[i] ≈ 1/(1 + (i + 1/2)/32) · 2^30 and
+// kLogNegLn[i] = −ln(kLogRecip[i] / 2^30) · 2^30 (of the rounded reciprocal, so that the table
+// itself adds only the last rounding). m · kLogRecip[i] is within 1 ± 0.0154.
+constexpr std::int32_t kLogRecip[32] = {
+    1057222719, 1025663832, 995934445, 967879954, 941362695, 916259690, 892460737, 869866794,
+    848388602,  827945503,  808464432, 789879043, 772128952, 755159085, 738919105, 723362913,
+    708448214,  694136129,  680390859, 667179386, 654471207, 642238100, 630453915, 619094385,
+    608136962,  597560667,  587345955, 577474594, 567929560, 558694933, 549755814, 541098242};
+constexpr std::int32_t kLogNegLn[32] = {
+    16647494,  49187615,  80770534,  111450959, 141279038, 170300854, 198558849, 226092199,
+    252937143, 279127266, 304693756, 329665621, 354069895, 377931807, 401274939, 424121372,
+    446491802, 468405661, 489881214, 510935649, 531585167, 551845049, 571729724, 591252841,
+    610427312, 629265371, 647778619, 665978070, 683874180, 701476899, 718795691, 735839570};
+
+// CORDIC: atan(2^−i) · 2^29, i = 0 … 29.
+constexpr std::int32_t kAtanQ29[30] = {
+    421657428, 248918915, 131521918, 66762579, 33510843, 16771758, 8387925, 4194219,
+    2097141,   1048575,   524288,    262144,   131072,   65536,    32768,   16384,
+    8192,      4096,      2048,      1024,     512,      256,      128,     64,
+    32,        16,        8,         4,        2,        1};
+
+/// √n rounded to nearest: floor(√n) digit by digit (base 4, no division), then up when
+/// √n ≥ r + 1/2, i.e. n − r² > r (n and r integers). At most 2^32.
+constexpr std::uint64_t isqrt_rounded(std::uint64_t n) {
+  if (n == 0) return 0;
+  std::uint64_t r = 0;
+  std::uint64_t bit = std::uint64_t(1) << ((bit_length(n) - 1) & ~1);
+  while (bit != 0) {
+    if (n >= r + bit) {
+      n -= r + bit;
+      r = (r >> 1) + bit;
+    } else {
+      r >>= 1;
+    }
+    bit >>= 2;
+  }
+  return n > r ? r + 1 : r;
+}
+
+/// a · b / 2^30 rounded, for Q2.30 values (|a|, |b| < 2).
+constexpr std::int32_t mul_q30(std::int32_t a, std::int32_t b) {
+  return std::int32_t(round_shift(std::int64_t(a) * b, 30));
+}
+
+}  // namespace fixed_detail
+
+// ---- the type -------------------------------------------------------------------------------
+
+template <typename Storage, int FracBits>
+class Fixed {
+  static_assert(std::is_same<Storage, std::int32_t>::value,
+                "roam::Fixed is implemented for 32-bit storage (64-bit intermediates)");
+  static_assert(FracBits >= 4 && FracBits <= 26, "roam::Fixed supports 4 … 26 fraction bits");
+
+  template <typename T>
+  using if_integer =
+      typename std::enable_if<std::is_integral<T>::value && !std::is_same<T, bool>::value,
+                              int>::type;
+  template <typename T>
+  using if_floating = typename std::enable_if<std::is_floating_point<T>::value, int>::type;
+
+ public:
+  using storage_type = Storage;
+  static constexpr int fraction_bits = FracBits;
+  static constexpr Storage raw_max = std::numeric_limits<Storage>::max();
+  static constexpr Storage raw_min = std::numeric_limits<Storage>::min();
+  static constexpr Storage raw_one = Storage(1) << FracBits;
+
+  /// Zero.
+  constexpr Fixed() = default;
+
+  /// The value raw / 2^FracBits (what generated tables write).
+  static constexpr Fixed from_raw(Storage raw) {
+    Fixed f;
+    f.raw_ = raw;
+    return f;
+  }
+  constexpr Storage raw() const { return raw_; }
+
+  /// An integer, saturated to the range.
+  template <typename I, if_integer<I> = 0>
+  constexpr explicit Fixed(I v) : raw_(from_integer(v)) {}
+
+  /// A floating value rounded to nearest (ties away from zero), saturated to the range; NaN
+  /// gives 0. Both saturation and NaN count as overflows. Meant for literals (constexpr).
+  template <typename T, if_floating<T> = 0>
+  ROAM_FIXED_ALWAYS_INLINE constexpr explicit Fixed(T v) : raw_(from_floating(v)) {}
+
+  /// Exact (double, long double) or rounded (float) value. Host side only: on an MCU without an
+  /// FPU this is a software floating-point operation.
+  template <typename T, if_floating<T> = 0>
+  constexpr explicit operator T() const {
+    return T(raw_) / T(raw_one);
+  }
+
+  /// Integer part, truncated toward zero (as a floating-to-integer conversion), saturated to
+  /// the target type.
+  template <typename I, if_integer<I> = 0>
+  constexpr explicit operator I() const {
+    const std::int64_t t = std::int64_t(raw_) / raw_one;
+    if (t > std::int64_t(std::numeric_limits<I>::max())) {
+      fixed_detail::note_overflow();
+      return std::numeric_limits<I>::max();
+    }
+    if (t < 0 && (std::is_unsigned<I>::value || t < std::int64_t(std::numeric_limits<I>::min()))) {
+      fixed_detail::note_overflow();
+      return std::numeric_limits<I>::min();
+    }
+    return I(t);
+  }
+
+  /// The nearest representable value of v, counting an overflow when it is out of range.
+  static constexpr Fixed saturate(std::int64_t v) {
+    if (v > raw_max) {
+      fixed_detail::note_overflow();
+      return from_raw(raw_max);
+    }
+    if (v < raw_min) {
+      fixed_detail::note_overflow();
+      return from_raw(raw_min);
+    }
+    return from_raw(Storage(v));
+  }
+
+  // -- arithmetic (hidden friends: found by ADL only) --
+
+  friend constexpr Fixed operator+(Fixed a) { return a; }
+  friend constexpr Fixed operator-(Fixed a) {
+    if (a.raw_ == raw_min) {
+      fixed_detail::note_overflow();
+      return from_raw(raw_max);
+    }
+    return from_raw(Storage(-a.raw_));
+  }
+  friend constexpr Fixed operator+(Fixed a, Fixed b) {
+    return saturate(std::int64_t(a.raw_) + b.raw_);
+  }
+  friend constexpr Fixed operator-(Fixed a, Fixed b) {
+    return saturate(std::int64_t(a.raw_) - b.raw_);
+  }
+  friend constexpr Fixed operator*(Fixed a, Fixed b) {
+    return saturate(fixed_detail::round_shift(std::int64_t(a.raw_) * b.raw_, FracBits));
+  }
+  friend constexpr Fixed operator/(Fixed a, Fixed b) {
+    if (b.raw_ == 0) {
+      fixed_detail::note_overflow();
+      return from_raw(a.raw_ > 0 ? raw_max : (a.raw_ < 0 ? raw_min : Storage(0)));
+    }
+    // |a| · 2^F ≤ 2^57: a 64-by-32-bit division (a software divide on Cortex-M).
+    const std::uint64_t n = fixed_detail::magnitude(a.raw_) << FracBits;
+    const std::uint64_t d = fixed_detail::magnitude(b.raw_);
+    const std::int64_t q = std::int64_t((n + d / 2) / d);
+    return saturate((a.raw_ < 0) != (b.raw_ < 0) ? -q : q);
+  }
+
+  constexpr Fixed& operator+=(Fixed b) { return *this = *this + b; }
+  constexpr Fixed& operator-=(Fixed b) { return *this = *this - b; }
+  constexpr Fixed& operator*=(Fixed b) { return *this = *this * b; }
+  constexpr Fixed& operator/=(Fixed b) { return *this = *this / b; }
+
+  friend constexpr bool operator==(Fixed a, Fixed b) { return a.raw_ == b.raw_; }
+  friend constexpr bool operator!=(Fixed a, Fixed b) { return a.raw_ != b.raw_; }
+  friend constexpr bool operator<(Fixed a, Fixed b) { return a.raw_ < b.raw_; }
+  friend constexpr bool operator<=(Fixed a, Fixed b) { return a.raw_ <= b.raw_; }
+  friend constexpr bool operator>(Fixed a, Fixed b) { return a.raw_ > b.raw_; }
+  friend constexpr bool operator>=(Fixed a, Fixed b) { return a.raw_ >= b.raw_; }
+
+  // -- math (found by ADL from roam::math::* and Eigen's numext) --
+
+  friend constexpr Fixed abs(Fixed a) { return a.raw_ < 0 ? -a : a; }
+  /// Always true: a fixed-point value has no infinity or NaN (saturation is flagged instead).
+  friend constexpr bool isfinite(Fixed) { return true; }
+  friend constexpr bool isnan(Fixed) { return false; }
+  friend constexpr bool isinf(Fixed) { return false; }
+  /// Correctly rounded (within half an LSB); sqrt of a negative number is 0, counted.
+  friend constexpr Fixed sqrt(Fixed a) { return from_raw(sqrt_raw(a.raw_)); }
+  /// e^a; saturates (counted) above ln(max), 0 far below zero.
+  friend constexpr Fixed exp(Fixed a) {
+    return from_raw(exp_q30(fixed_detail::scale_up(a.raw_, 30 - FracBits)));
+  }
+  /// ln a; log of a ≤ 0 is the lowest value, counted.
+  friend constexpr Fixed log(Fixed a) {
+    if (a.raw_ <= 0) {
+      fixed_detail::note_overflow();
+      return from_raw(raw_min);
+    }
+    return from_raw(Storage(fixed_detail::round_shift(log_q58(a.raw_), 58 - FracBits)));
+  }
+  /// a^b = e^(b ln a) for a > 0 (with ln a kept in Q.30 internally); 0^b is 0 for b > 0, 1 for
+  /// b = 0, the largest value (counted) for b < 0; a negative base is a domain error: 0, counted.
+  friend constexpr Fixed pow(Fixed a, Fixed b) { return from_raw(pow_raw(a.raw_, b.raw_)); }
+  friend constexpr Fixed sin(Fixed a) { return from_raw(sin_cos_raw(a.raw_, false)); }
+  friend constexpr Fixed cos(Fixed a) { return from_raw(sin_cos_raw(a.raw_, true)); }
+  /// Angle of (x, y) in (−π, π]; atan2(0, 0) = 0, atan2(0, x < 0) = π.
+  friend constexpr Fixed atan2(Fixed y, Fixed x) { return from_raw(atan2_raw(y.raw_, x.raw_)); }
+
+ private:
+  template <typename I>
+  static constexpr Storage from_integer(I v) {
+    constexpr std::int64_t max_int = std::int64_t(raw_max) >> FracBits;  // 2^(31−F) − 1
+    constexpr std::int64_t min_int = -(max_int + 1);
+    if constexpr (std::is_signed<I>::value) {
+      if (std::int64_t(v) > max_int) return saturate(std::int64_t(raw_max) + 1).raw_;
+      if (std::int64_t(v) < min_int) return saturate(std::int64_t(raw_min) - 1).raw_;
+    } else {
+      if (std::uint64_t(v) > std::uint64_t(max_int)) return saturate(std::int64_t(raw_max) + 1).raw_;
+    }
+    return Storage(std::int64_t(v) * raw_one);
+  }
+
+  template <typename T>
+  ROAM_FIXED_ALWAYS_INLINE static constexpr Storage from_floating(T v) {
+    if (!(v == v)) {
+      fixed_detail::note_overflow();
+      return 0;
+    }
+    const T scaled = v * T(raw_one);
+    if (scaled >= T(4294967296.0L)) return saturate(std::int64_t(raw_max) + 1).raw_;
+    if (scaled <= T(-4294967296.0L)) return saturate(std::int64_t(raw_min) - 1).raw_;
+    const std::int64_t r =
+        scaled >= T(0) ? std::int64_t(scaled + T(0.5)) : -std::int64_t(-scaled + T(0.5));
+    return saturate(r).raw_;
+  }
+
+  static constexpr Storage sqrt_raw(Storage a) {
+    if (a <= 0) {
+      if (a < 0) fixed_detail::note_overflow();
+      return 0;
+    }
+    // √(a / 2^F) · 2^F = √(a · 2^F), a · 2^F < 2^57.
+    return Storage(fixed_detail::isqrt_rounded(std::uint64_t(a) << FracBits));
+  }
+
+  /// e^x for x = a / 2^30 (|a| up to any int64 that a Q.F value or a product in pow gives).
+  static constexpr Storage exp_q30(std::int64_t a) {
+    using fixed_detail::round_shift;
+    if (a > (std::int64_t(22) << 30)) return saturate(std::int64_t(raw_max) + 1).raw_;
+    if (a < -(std::int64_t(23) << 30)) return 0;  // e^x < 2^−(F+1): rounds to 0
+    // x = k ln 2 + r with |r| ≤ ln2/2 (+ a little from the approximate k); r in Q.58 first
+    // (|a| · 2^28 < 2^62.6, |k| ln2 · 2^58 < 2^62.6), then Q.30.
+    const std::int64_t k = round_shift(round_shift(a, 10) * fixed_detail::kInvLn2Q30, 50);
+    const std::int32_t r = std::int32_t(
+        round_shift(fixed_detail::scale_up(a, 28) - k * fixed_detail::kLn2Q58, 28));
+    // e^r, Taylor to degree 8 (truncation < 2e−10 for |r| ≤ 0.35), Horner in Q2.30.
+    constexpr std::int32_t c[9] = {1073741824, 1073741824, 536870912, 178956971, 44739243,
+                                   8947849,    1491308,    213044,    26631};
+    std::int32_t p = c[8];
+    for (int i = 7; i >= 0; --i) p = c[i] + fixed_detail::mul_q30(p, r);
+    // p · 2^k in Q.F.
+    const int s = 30 - FracBits - int(k);
+    if (s > 0) return s > 62 ? Storage(0) : Storage(round_shift(p, s));
+    if (-s >= 32) return saturate(std::int64_t(raw_max) + 1).raw_;
+    return saturate(fixed_detail::scale_up(p, -s)).raw_;
+  }
+
+  /// ln(a / 2^F) · 2^58 for a > 0 (|result| < 26 ln 2 · 2^58 < 2^62.2).
+  static constexpr std::int64_t log_q58(Storage a) {
+    using fixed_detail::round_shift;
+    // a / 2^F = m · 2^(n − F), m = a / 2^n in [1, 2) held in Q.30 (unsigned: up to 2^31 − 1).
+    const int n = fixed_detail::bit_length(std::uint64_t(a)) - 1;
+    const std::uint32_t m = std::uint32_t(a) << (30 - n);
+    const int i = int((m >> 25) & 31u);
+    // u = m · recip_i ≈ 1: ln m = ln u − ln recip_i, ln u = log1p(t), |t| ≤ 0.0154.
+    const std::int32_t t = std::int32_t(
+        round_shift(std::int64_t(m) * fixed_detail::kLogRecip[i], 30) - fixed_detail::kOneQ30);
+    // log1p(t) = t − t²/2 + t³/3 − t⁴/4 + t⁵/5 (truncation < 2e−12).
+    std::int32_t p = 214748365;                      // 1/5
+    p = -268435456 + fixed_detail::mul_q30(p, t);    // −1/4
+    p = 357913941 + fixed_detail::mul_q30(p, t);     // 1/3
+    p = -536870912 + fixed_detail::mul_q30(p, t);    // −1/2
+    p = fixed_detail::kOneQ30 + fixed_detail::mul_q30(p, t);
+    const std::int32_t log_m = fixed_detail::kLogNegLn[i] + fixed_detail::mul_q30(p, t);
+    return std::int64_t(n - FracBits) * fixed_detail::kLn2Q58 + fixed_detail::scale_up(log_m, 28);
+  }
+
+  static constexpr Storage pow_raw(Storage a, Storage b) {
+    if (a <= 0) {
+      if (a == 0 && b > 0) return 0;
+      if (a == 0 && b == 0) return raw_one;
+      fixed_detail::note_overflow();
+      return a == 0 ? raw_max : Storage(0);
+    }
+    if (b == 0) return raw_one;
+    const std::int64_t l = fixed_detail::round_shift(log_q58(a), 28);  // ln a in Q.30, < 2^35
+    // y ln a in Q.30 = b · l / 2^F. When the product needs more than 62 bits, |y ln a| ≥
+    // 2^(61−F) ≥ 2^35: far outside exp's range, whose sign alone decides.
+    if (fixed_detail::bit_length(fixed_detail::magnitude(b)) +
+            fixed_detail::bit_length(fixed_detail::magnitude(l)) > 62) {
+      return (b > 0) == (l > 0) ? saturate(std::int64_t(raw_max) + 1).raw_ : Storage(0);
+    }
+    return exp_q30(fixed_detail::round_shift(std::int64_t(b) * l, FracBits));
+  }
+
+  // sin/cos: x = k π/2 + r, |r| ≤ π/4 (+ a little), r first in Q.Q, Q = min(61 − F, 31 + F):
+  // a · 2^(Q−F) < 2^62 and |k| π/2 · 2^Q < 2^62, with π/2 accurate to 2^−(Q+1).
+  static constexpr int kTrigQ = (61 - FracBits) < (31 + FracBits) ? 61 - FracBits : 31 + FracBits;
+
+  static constexpr Storage sin_cos_raw(Storage a, bool cosine) {
+    using fixed_detail::mul_q30;
+    using fixed_detail::round_shift;
+    constexpr std::int64_t half_pi = round_shift(fixed_detail::kHalfPiQ62, 62 - kTrigQ);
+    const std::int64_t k = round_shift(std::int64_t(a) * fixed_detail::kTwoOverPiQ30, 30 + FracBits);
+    const std::int32_t r = std::int32_t(round_shift(
+        fixed_detail::scale_up(a, kTrigQ - FracBits) - k * half_pi, kTrigQ - 30));
+    const std::int32_t r2 = mul_q30(r, r);
+    // Taylor: sin to degree 11 (truncation < 1e−11), cos to degree 10 (< 2e−10), Q2.30.
+    std::int32_t s = -27;                 // −1/11!
+    s = 2959 + mul_q30(s, r2);            // 1/9!
+    s = -213044 + mul_q30(s, r2);         // −1/7!
+    s = 8947849 + mul_q30(s, r2);         // 1/5!
+    s = -178956971 + mul_q30(s, r2);      // −1/3!
+    s = fixed_detail::kOneQ30 + mul_q30(s, r2);
+    s = mul_q30(s, r);
+    std::int32_t c = -296;                // −1/10!
+    c = 26631 + mul_q30(c, r2);           // 1/8!
+    c = -1491308 + mul_q30(c, r2);        // −1/6!
+    c = 44739243 + mul_q30(c, r2);        // 1/4!
+    c = -536870912 + mul_q30(c, r2);      // −1/2!
+    c = fixed_detail::kOneQ30 + mul_q30(c, r2);
+    int quadrant = int(((k % 4) + 4) % 4);
+    if (cosine) quadrant = (quadrant + 1) % 4;  // cos x = sin(x + π/2)
+    const std::int32_t v = quadrant == 0 ? s : quadrant == 1 ? c : quadrant == 2 ? -s : -c;
+    return Storage(round_shift(v, 30 - FracBits));
+  }
+
+  static constexpr Storage atan2_raw(Storage ya, Storage xa) {
+    if (ya == 0 && xa == 0) return 0;
+    std::int64_t x = xa;
+    std::int64_t y = ya;
+    std::int32_t z = 0;  // Q.29
+    // Into the right half-plane (CORDIC converges for |angle| < 1.74).
+    if (x < 0) {
+      const std::int64_t t = x;
+      if (y >= 0) {  // turn by −π/2
+        x = y;
+        y = -t;
+        z = fixed_detail::kHalfPiQ29;
+      } else {  // turn by +π/2
+        x = -y;
+        y = t;
+        z = -fixed_detail::kHalfPiQ29;
+      }
+    }
+    // Scale so that max(|x|, |y|) < 2^29: with the CORDIC gain 1.647 and a factor √2 the
+    // iterates stay below 2^31.
+    const std::uint64_t m = fixed_detail::magnitude(x) > fixed_detail::magnitude(y)
+                                ? fixed_detail::magnitude(x)
+                                : fixed_detail::magnitude(y);
+    const int shift = fixed_detail::bit_length(m) - 29;
+    if (shift > 0) {
+      x = fixed_detail::round_shift(x, shift);
+      y = fixed_detail::round_shift(y, shift);
+    } else {
+      x = fixed_detail::scale_up(x, -shift);
+      y = fixed_detail::scale_up(y, -shift);
+    }
+    std::int32_t xi = std::int32_t(x);
+    std::int32_t yi = std::int32_t(y);
+    for (int i = 0; i < 30; ++i) {
+      const std::int32_t xs = xi >> i;
+      const std::int32_t ys = yi >> i;
+      if (yi > 0) {
+        xi += ys;
+        yi -= xs;
+        z += fixed_detail::kAtanQ29[i];
+      } else {
+        xi -= ys;
+        yi += xs;
+        z -= fixed_detail::kAtanQ29[i];
+      }
+    }
+    return Storage(fixed_detail::round_shift(z, 29 - FracBits));
+  }
+
+  Storage raw_ = 0;
+};
+
+/// Q16.16: range ±32768, resolution 1.5e−5 — the format the core is tested with.
+using q16_16 = Fixed<std::int32_t, 16>;
+/// Q12.20: range ±2048, resolution 9.5e−7.
+using q12_20 = Fixed<std::int32_t, 20>;
+/// Q8.24: range ±128, resolution 6e−8.
+using q8_24 = Fixed<std::int32_t, 24>;
+
+namespace math {
+namespace detail {
+/// ‖v‖ for fixed point (math::norm): the exact sum of the squared raw values in 64 bits
+/// (saturated), and its correctly rounded integer square root, √(Σ raw²) = ‖v‖ · 2^F — no
+/// square rounds away, as it does in Eigen's v.norm() for coefficients below √LSB.
+template <typename Storage, int FracBits>
+struct NormImpl<Fixed<Storage, FracBits>> {
+  template <typename Derived>
+  static constexpr Fixed<Storage, FracBits> run(const Eigen::MatrixBase<Derived>& v) {
+    std::uint64_t sum = 0;
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      const std::uint64_t m = fixed_detail::magnitude(v.coeff(i).raw());
+      const std::uint64_t sq = m * m;  // ≤ 2^62
+      sum = sum > ~std::uint64_t(0) - sq ? ~std::uint64_t(0) : sum + sq;
+    }
+    return Fixed<Storage, FracBits>::saturate(std::int64_t(fixed_detail::isqrt_rounded(sum)));
+  }
+};
+}  // namespace detail
+}  // namespace math
+
+namespace fixed_detail {
+/// floor(log10(x)) for an integer x ≥ 1.
+constexpr int floor_log10(std::int64_t x) {
+  int n = 0;
+  while (x >= 10) {
+    x /= 10;
+    ++n;
+  }
+  return n;
+}
+}  // namespace fixed_detail
+
+}  // namespace roam
+
+// ---- <limits> ---------------------------------------------------------------------------------
+// As for floating types, min() is the smallest positive value (one LSB) and lowest() the most
+// negative one: core uses numeric_limits<S>::min() as "tiny positive" and max() as "huge".
+namespace std {
+template <typename Storage, int FracBits>
+class numeric_limits<roam::Fixed<Storage, FracBits>> {
+  using T = roam::Fixed<Storage, FracBits>;
+  static constexpr std::int64_t int_max = std::int64_t(T::raw_max) >> FracBits;
+
+ public:
+  static constexpr bool is_specialized = true;
+  static constexpr T min() noexcept { return T::from_raw(1); }
+  static constexpr T max() noexcept { return T::from_raw(T::raw_max); }
+  static constexpr T lowest() noexcept { return T::from_raw(T::raw_min); }
+  static constexpr int digits = std::numeric_limits<Storage>::digits;
+  static constexpr int digits10 = std::numeric_limits<Storage>::digits10;
+  // Integer digits plus the decimal fraction digits that tell every two values apart.
+  static constexpr int max_digits10 =
+      roam::fixed_detail::floor_log10(int_max) + 1 + (FracBits * 30103 + 99999) / 100000 + 1;
+  static constexpr bool is_signed = true;
+  static constexpr bool is_integer = false;
+  static constexpr bool is_exact = true;
+  static constexpr int radix = 2;
+  static constexpr T epsilon() noexcept { return T::from_raw(1); }
+  static constexpr T round_error() noexcept { return T::from_raw(Storage(1) << (FracBits - 1)); }
+  static constexpr int min_exponent = 1 - FracBits;  // 2^(min_exponent − 1) = one LSB
+  static constexpr int min_exponent10 = -((FracBits * 30103) / 100000);
+  static constexpr int max_exponent = 31 - FracBits;  // 2^(max_exponent − 1) is representable
+  static constexpr int max_exponent10 = roam::fixed_detail::floor_log10(int_max);
+  static constexpr bool has_infinity = false;
+  static constexpr bool has_quiet_NaN = false;
+  static constexpr bool has_signaling_NaN = false;
+  static constexpr std::float_denorm_style has_denorm = std::denorm_absent;
+  static constexpr bool has_denorm_loss = false;
+  static constexpr T infinity() noexcept { return T(); }
+  static constexpr T quiet_NaN() noexcept { return T(); }
+  static constexpr T signaling_NaN() noexcept { return T(); }
+  static constexpr T denorm_min() noexcept { return T::from_raw(1); }
+  static constexpr bool is_iec559 = false;
+  static constexpr bool is_bounded = true;
+  static constexpr bool is_modulo = false;  // saturates
+  static constexpr bool traps = false;
+  static constexpr bool tinyness_before = false;
+  static constexpr std::float_round_style round_style = std::round_to_nearest;
+};
+}  // namespace std
+
+// ---- Eigen ----------------------------------------------------------------------------------
+namespace Eigen {
+template <typename Storage, int FracBits>
+struct NumTraits<roam::Fixed<Storage, FracBits>> {
+  using T = roam::Fixed<Storage, FracBits>;
+  typedef T Real;
+  typedef T NonInteger;
+  typedef T Literal;
+  typedef T Nested;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = 1,
+    AddCost = 2,  // add with a saturation check
+    MulCost = 4   // 32×32→64 multiply, rounding, saturation check
+  };
+  static constexpr T epsilon() { return T::from_raw(1); }
+  /// About √epsilon / 4 (Q16.16: 2^−10 ≈ 1e−3), the default tolerance of isApprox / isZero.
+  static constexpr T dummy_precision() { return T::from_raw(Storage(1) << (FracBits / 2 - 2)); }
+  static constexpr T highest() { return std::numeric_limits<T>::max(); }
+  static constexpr T lowest() { return std::numeric_limits<T>::lowest(); }
+  static constexpr T infinity() { return std::numeric_limits<T>::max(); }
+  static constexpr T quiet_NaN() { return T(); }
+  static constexpr int digits10() { return std::numeric_limits<T>::digits10; }
+  static constexpr int digits() { return std::numeric_limits<T>::digits; }
+  static constexpr int min_exponent() { return std::numeric_limits<T>::min_exponent; }
+  static constexpr int max_exponent() { return std::numeric_limits<T>::max_exponent; }
+};
+}  // namespace Eigen
+
+#endif  // ROAM_FIXED_POINT_HPP_INCLUDED

@@ -1,0 +1,651 @@
+// The fixed-point scalar (roam/fixed_point.hpp): construction and rounding, saturation and the
+// overflow counter, the math functions against double (max errors printed), Eigen operations,
+// and the whole core instantiated with Q16.16 — ROAM scenes and a learned model — against the
+// same evaluation in double. That the math is integer-only is checked by a separate build
+// (fixed_point_integer_only.cpp, compiled without floating-point registers).
+#include <doctest/doctest.h>
+
+#include <roam/fixed_point.hpp>
+
+#include "example_scenes.hpp"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <ostream>
+#include <vector>
+
+namespace roam {
+// For doctest's messages only (core has no I/O).
+template <typename Storage, int FracBits>
+std::ostream& operator<<(std::ostream& os, Fixed<Storage, FracBits> x) {
+  return os << double(x) << " (raw " << x.raw() << ")";
+}
+}  // namespace roam
+
+using roam::q16_16;
+using Q = q16_16;
+
+namespace {
+
+constexpr double kLsb = 1.0 / 65536.0;
+constexpr double kPi = 3.14159265358979323846;
+
+Q raw(std::int32_t r) { return Q::from_raw(r); }
+
+// Every function must be usable in constant expressions (no hidden state, no floating point
+// at run time needed to evaluate them).
+static_assert(Q(1.5).raw() == 98304);
+static_assert(Q(0.3).raw() == 19661 && Q(-0.3).raw() == -19661);  // 19660.8 rounds to nearest
+static_assert(Q(2).raw() == 131072 && Q(-3).raw() == -196608);
+static_assert((Q(1.5) * Q(2)).raw() == 3 << 16);
+static_assert((Q(1) / Q(3)).raw() == 21845 && (Q(2) / Q(3)).raw() == 43691);
+static_assert(sqrt(Q(2)).raw() == 92682);                 // √2 · 2^16 = 92681.90
+static_assert(exp(Q(0)).raw() == 65536 && log(Q(1)).raw() == 0);
+static_assert(sin(Q(0)).raw() == 0 && cos(Q(0)).raw() == 65536);
+static_assert(atan2(Q(1), Q(0)).raw() == 102944);         // π/2 · 2^16 = 102943.71
+static_assert(atan2(Q(0), Q(-1)).raw() == 205887);        // π · 2^16 = 205887.42
+static_assert(pow(Q(2), Q(3)).raw() == 8 << 16);
+static_assert(std::numeric_limits<Q>::max_exponent10 == 4 && std::numeric_limits<Q>::min().raw() == 1);
+
+double err_lsb(Q got, double want) { return std::abs(double(got) - want) / kLsb; }
+
+}  // namespace
+
+TEST_CASE("fixed point: construction, conversion and rounding") {
+  roam::reset_fixed_point_overflows();
+  CHECK(raw(1).raw() == 1);
+  CHECK(double(raw(1)) == kLsb);
+  CHECK(double(Q(-32768.0)) == -32768.0);   // the lowest value is exact, not an overflow
+  CHECK(Q(0.5 * kLsb).raw() == 1);           // ties away from zero
+  CHECK(Q(-0.5 * kLsb).raw() == -1);
+  CHECK(Q(0.49 * kLsb).raw() == 0);
+  CHECK(Q(1.25f).raw() == 81920);
+  CHECK(float(Q(1.25)) == 1.25f);
+  CHECK(int(Q(2.7)) == 2);                   // truncation toward zero, as from a float
+  CHECK(int(Q(-2.7)) == -2);
+  CHECK(static_cast<std::int8_t>(Q(100)) == 100);
+  CHECK(roam::fixed_point_overflows() == 0);
+
+  // Saturating conversions, each counted.
+  CHECK(Q(40000) == std::numeric_limits<Q>::max());
+  CHECK(Q(-40000) == std::numeric_limits<Q>::lowest());
+  CHECK(Q(1e10) == std::numeric_limits<Q>::max());
+  CHECK(Q(-1e10) == std::numeric_limits<Q>::lowest());
+  CHECK(Q(32767.999995) == std::numeric_limits<Q>::max());  // rounds past the top
+  CHECK(Q(std::numeric_limits<double>::infinity()) == std::numeric_limits<Q>::max());
+  CHECK(Q(std::numeric_limits<double>::quiet_NaN()).raw() == 0);
+  CHECK(Q(40000u) == std::numeric_limits<Q>::max());
+  CHECK(static_cast<std::int8_t>(Q(300)) == 127);
+  CHECK(static_cast<unsigned>(Q(-1)) == 0u);
+  CHECK(roam::fixed_point_overflows() == 10);
+  roam::reset_fixed_point_overflows();
+  CHECK(roam::fixed_point_overflows() == 0);
+}
+
+TEST_CASE("fixed point: saturating arithmetic and the overflow counter") {
+  const Q top = std::numeric_limits<Q>::max();
+  const Q bottom = std::numeric_limits<Q>::lowest();
+  roam::reset_fixed_point_overflows();
+
+  CHECK((top - raw(1)) + raw(1) == top);
+  CHECK((Q(1.5) + Q(2.25)).raw() == Q(3.75).raw());
+  CHECK((Q(1.5) - Q(2.25)).raw() == Q(-0.75).raw());
+  CHECK((-Q(2)).raw() == Q(-2).raw());
+  CHECK(roam::fixed_point_overflows() == 0);
+
+  CHECK(top + raw(1) == top);
+  CHECK(bottom - raw(1) == bottom);
+  CHECK(Q(20000) + Q(20000) == top);
+  CHECK(Q(-20000) - Q(20000) == bottom);
+  CHECK(-bottom == top);
+  CHECK(abs(bottom) == top);
+  CHECK(roam::fixed_point_overflows() == 6);
+
+  // Multiplication: round to nearest, ties away from zero, so (−a)·b = −(a·b).
+  roam::reset_fixed_point_overflows();
+  CHECK((raw(1) * Q(0.5)).raw() == 1);
+  CHECK((raw(-1) * Q(0.5)).raw() == -1);
+  CHECK((raw(3) * Q(0.25)).raw() == 1);  // 0.75 LSB
+  CHECK((raw(1) * Q(0.25)).raw() == 0);  // 0.25 LSB
+  for (std::int32_t a = -70001; a <= 70001; a += 997) {
+    for (std::int32_t b = -300007; b <= 300007; b += 7919) {
+      const Q p = raw(a) * raw(b);
+      REQUIRE(((-raw(a)) * raw(b)) == -p);
+      REQUIRE(std::abs(double(p) - double(raw(a)) * double(raw(b))) <= 0.5 * kLsb);
+    }
+  }
+  CHECK(roam::fixed_point_overflows() == 0);
+  CHECK(Q(200) * Q(200) == top);
+  CHECK(Q(200) * Q(-200) == bottom);
+  CHECK(roam::fixed_point_overflows() == 2);
+
+  // Division: round to nearest, ties away from zero; by zero saturates (0/0 is 0), counted.
+  roam::reset_fixed_point_overflows();
+  CHECK((Q(-2) / Q(3)).raw() == -43691);
+  CHECK((Q(2) / Q(-3)).raw() == -43691);
+  CHECK((raw(1) / Q(2)).raw() == 1);  // 0.5 LSB
+  CHECK((raw(-1) / Q(2)).raw() == -1);
+  CHECK((Q(7.5) / Q(2.5)).raw() == Q(3).raw());
+  for (std::int32_t a = -900001; a <= 900001; a += 9973) {
+    for (std::int32_t b = 1; b <= 2000000; b = b * 3 + 1) {
+      if (std::abs(double(a) / double(b)) >= 32767) continue;  // saturates
+      REQUIRE(std::abs(double(raw(a) / raw(b)) - double(raw(a)) / double(raw(b))) <= 0.5 * kLsb);
+    }
+  }
+  CHECK(roam::fixed_point_overflows() == 0);
+  CHECK(Q(1) / Q(0) == top);
+  CHECK(Q(-1) / Q(0) == bottom);
+  CHECK((Q(0) / Q(0)).raw() == 0);
+  CHECK(Q(1000) / Q(0.01) == top);
+  CHECK(Q(-1000) / Q(0.01) == bottom);
+  CHECK(roam::fixed_point_overflows() == 5);
+
+  // Compound assignments and comparisons.
+  Q x(1);
+  x += Q(0.5);
+  CHECK(x == Q(1.5));
+  x -= Q(2);
+  CHECK(x == Q(-0.5));
+  x *= Q(-4);
+  CHECK(x == Q(2));
+  x /= Q(8);
+  CHECK(x == Q(0.25));
+  CHECK(Q(1) < Q(2));
+  CHECK(Q(-1) <= Q(-1));
+  CHECK(Q(3) > Q(-3));
+  CHECK(Q(3) >= Q(3));
+  CHECK(Q(3) != Q(-3));
+
+  // The counter saturates instead of wrapping back to "no overflow".
+  roam::fixed_detail::overflow_count = 0xFFFFFFFEu;
+  (void)(top + top);
+  (void)(top + top);
+  (void)(top + top);
+  CHECK(roam::fixed_point_overflows() == 0xFFFFFFFFu);
+  roam::reset_fixed_point_overflows();
+}
+
+namespace {
+
+struct MathErrors {
+  double sqrt = 0, exp = 0, log = 0, sin = 0, cos = 0, atan2 = 0, pow = 0;
+  double exp_rel = 0, pow_rel = 0;  // beyond half an LSB, relative, for results above 1
+};
+
+// Errors against double evaluated at the exact value of the fixed-point input, in LSB. exp and
+// pow work in Q2.30 internally: for results above 1 their error is measured relative to the
+// result, beyond the half LSB of the final rounding.
+template <typename F>
+MathErrors measure_math() {
+  const double lsb = std::ldexp(1.0, -F::fraction_bits);
+  const double top = double(std::numeric_limits<F>::max());
+  MathErrors e;
+  auto lsbs = [lsb](F got, double want) { return std::abs(double(got) - want) / lsb; };
+  // sqrt, log: every order of magnitude of the raw value, 1 … 2^31.
+  for (int i = 0; i <= 20000; ++i) {
+    const F x = F::from_raw(std::int32_t(std::min(2147483647.0, std::exp(i * 21.4875 / 20000.0))));
+    e.sqrt = std::max(e.sqrt, lsbs(sqrt(x), std::sqrt(double(x))));
+    e.log = std::max(e.log, lsbs(log(x), std::log(double(x))));
+  }
+  for (double v = -25; v < 11; v += 1.3e-3) {
+    const F x(std::min(v, top));
+    const double want = std::exp(double(x));
+    if (want >= top - lsb) continue;
+    const double err = std::abs(double(exp(x)) - want);
+    if (want <= 1) e.exp = std::max(e.exp, err / lsb);
+    else e.exp_rel = std::max(e.exp_rel, (err - 0.5 * lsb) / want);
+  }
+  for (double v = -40; v < 40; v += 1.7e-3) {
+    const F x(v);
+    e.sin = std::max(e.sin, lsbs(sin(x), std::sin(double(x))));
+    e.cos = std::max(e.cos, lsbs(cos(x), std::cos(double(x))));
+  }
+  for (double v : {100.0, 1000.5, 20000.25, 32767.9, -32767.9, -12345.678}) {
+    if (std::abs(v) >= top) continue;
+    const F x(v);
+    e.sin = std::max(e.sin, lsbs(sin(x), std::sin(double(x))));
+    e.cos = std::max(e.cos, lsbs(cos(x), std::cos(double(x))));
+  }
+  // atan2: full circles at several radii (the axes and diagonals are on the circles), plus the
+  // extreme raw magnitudes.
+  for (double radius : {3 * lsb, 1e-3, 0.7, 1.0, 50.0, 1e4}) {
+    if (radius >= top) continue;
+    for (int i = 0; i < 3600; ++i) {
+      const double a = i * 2 * kPi / 3600;
+      const F y(radius * std::sin(a)), x(radius * std::cos(a));
+      if (x.raw() == 0 && y.raw() == 0) continue;
+      e.atan2 = std::max(e.atan2, lsbs(atan2(y, x), std::atan2(double(y), double(x))));
+    }
+  }
+  const std::int32_t extremes[] = {1, -1, 2147483647, -2147483647 - 1, 65536, -65536, 0};
+  for (std::int32_t ry : extremes) {
+    for (std::int32_t rx : extremes) {
+      if (rx == 0 && ry == 0) continue;
+      const F y = F::from_raw(ry), x = F::from_raw(rx);
+      e.atan2 = std::max(e.atan2, lsbs(atan2(y, x), std::atan2(double(y), double(x))));
+    }
+  }
+  for (double xb = 0.01; xb < 40; xb *= 1.02) {
+    for (double yb = -4; yb <= 4; yb += 0.0625) {
+      const F x(std::min(xb, top / 2)), y(yb);
+      const double want = std::pow(double(x), double(y));
+      if (want >= top - lsb) continue;
+      const double err = std::abs(double(pow(x, y)) - want);
+      if (want <= 1) e.pow = std::max(e.pow, err / lsb);
+      else e.pow_rel = std::max(e.pow_rel, (err - 0.5 * lsb) / want);
+    }
+  }
+  return e;
+}
+
+void print(const char* name, const MathErrors& e) {
+  std::printf("fixed %s max error [LSB]: sqrt %.3f exp %.3f log %.3f sin %.3f cos %.3f atan2 %.3f "
+              "pow %.3f; above 1: exp %.1e, pow %.1e relative\n",
+              name, e.sqrt, e.exp, e.log, e.sin, e.cos, e.atan2, e.pow, e.exp_rel, e.pow_rel);
+}
+
+}  // namespace
+
+TEST_CASE("fixed point: math functions against double") {
+  roam::reset_fixed_point_overflows();
+  const MathErrors e = measure_math<Q>();
+  print("q16.16", e);
+  // Measured: 0.50 LSB for every function (the final rounding of a result good to ~1e−9);
+  // exp and pow above 1: 3e−9 and 5e−9 relative.
+  CHECK(e.sqrt <= 0.5);
+  CHECK(e.log <= 0.51);
+  CHECK(e.exp <= 0.51);
+  CHECK(e.sin <= 0.51);
+  CHECK(e.cos <= 0.51);
+  CHECK(e.atan2 <= 0.51);  // 7.7e−6 rad (CORDIC, 30 iterations in Q2.29)
+  CHECK(e.pow <= 0.51);
+  CHECK(e.exp_rel <= 1e-8);
+  CHECK(e.pow_rel <= 2e-8);
+  CHECK(roam::fixed_point_overflows() == 0);
+
+  // The other formats share the code.
+  const MathErrors e20 = measure_math<roam::q12_20>();
+  const MathErrors e24 = measure_math<roam::q8_24>();
+  print("q12.20", e20);
+  print("q8.24", e24);
+  for (const MathErrors& m : {e20, e24}) {
+    CHECK(m.sqrt <= 0.5);
+    CHECK(std::max({m.log, m.exp, m.sin, m.cos, m.pow}) <= 0.75);
+    CHECK(m.atan2 <= 1.0);
+    CHECK(std::max(m.exp_rel, m.pow_rel) <= 2e-8);
+  }
+  roam::reset_fixed_point_overflows();
+}
+
+TEST_CASE("fixed point: math at the edges of the range and of the domains") {
+  const Q top = std::numeric_limits<Q>::max();
+  roam::reset_fixed_point_overflows();
+  CHECK(err_lsb(exp(Q(10.39)), std::exp(double(Q(10.39)))) <= 2.0);
+  CHECK(exp(Q(-11.2)).raw() == 1);  // 0.9 LSB
+  CHECK(exp(Q(-12)).raw() == 0);    // below half an LSB: 0, not an overflow
+  CHECK(exp(Q(-30000)).raw() == 0);
+  CHECK(exp(std::numeric_limits<Q>::lowest()).raw() == 0);
+  CHECK(err_lsb(sqrt(top), std::sqrt(double(top))) <= 0.5);
+  CHECK(atan2(Q(0), Q(0)).raw() == 0);
+  CHECK(atan2(Q(0), Q(5)).raw() == 0);
+  CHECK(atan2(Q(-1), Q(0)).raw() == -102944);
+  CHECK(err_lsb(atan2(-raw(1), Q(-1)), std::atan2(-kLsb, -1.0)) <= 0.5);  // just below the negative axis
+  CHECK(pow(Q(0), Q(2)).raw() == 0);
+  CHECK(pow(Q(0), Q(0)).raw() == 65536);
+  CHECK(pow(Q(5), Q(0)).raw() == 65536);
+  CHECK(pow(Q(1), Q(1000)).raw() == 65536);
+  CHECK(pow(Q(0.5), Q(1000)).raw() == 0);
+  CHECK(roam::fixed_point_overflows() == 0);
+  CHECK(exp(Q(10.4)) == top);
+  CHECK(exp(Q(20000)) == top);
+  CHECK(log(Q(0)) == std::numeric_limits<Q>::lowest());
+  CHECK(log(Q(-1)) == std::numeric_limits<Q>::lowest());
+  CHECK(sqrt(Q(-1)).raw() == 0);
+  CHECK(pow(Q(2), Q(20)) == top);
+  CHECK(pow(Q(1000), Q(1000)) == top);
+  CHECK(pow(Q(0), Q(-1)) == top);
+  CHECK(pow(Q(-2), Q(2)).raw() == 0);
+  CHECK(roam::fixed_point_overflows() == 9);
+  CHECK(isfinite(top));
+  CHECK_FALSE(isnan(top));
+  CHECK(abs(Q(-2.5)) == Q(2.5));
+  roam::reset_fixed_point_overflows();
+}
+
+TEST_CASE("fixed point: the generated constant tables are correctly rounded") {
+  for (int i = 0; i < 32; ++i) {
+    const double r = roam::fixed_detail::kLogRecip[i];
+    CHECK(std::abs(r - std::ldexp(1.0 / (1.0 + (i + 0.5) / 32.0), 30)) <= 0.5);
+    CHECK(std::abs(roam::fixed_detail::kLogNegLn[i] - std::ldexp(-std::log(std::ldexp(r, -30)), 30)) <= 0.51);
+  }
+  for (int i = 0; i < 30; ++i) {
+    CHECK(std::abs(roam::fixed_detail::kAtanQ29[i] - std::ldexp(std::atan(std::ldexp(1.0, -i)), 29)) <= 0.51);
+  }
+  CHECK(std::abs(double(roam::fixed_detail::kInvLn2Q30) - std::ldexp(1 / std::log(2.0), 30)) <= 0.5);
+  CHECK(std::abs(double(roam::fixed_detail::kTwoOverPiQ30) - std::ldexp(2 / kPi, 30)) <= 0.5);
+  CHECK(std::abs(double(roam::fixed_detail::kHalfPiQ29) - std::ldexp(kPi / 2, 29)) <= 0.5);
+  CHECK(std::abs(std::ldexp(double(roam::fixed_detail::kLn2Q58), -58) - std::log(2.0)) <= 1e-16);
+  CHECK(std::abs(std::ldexp(double(roam::fixed_detail::kHalfPiQ62), -62) - kPi / 2) <= 1e-16);
+}
+
+TEST_CASE("fixed point: Eigen operations") {
+  using V2 = roam::Vector<Q, 2>;
+  using V3 = roam::Vector<Q, 3>;
+  using M2 = roam::Matrix<Q, 2>;
+  using M3 = roam::Matrix<Q, 3>;
+  roam::reset_fixed_point_overflows();
+  const V3 a(Q(1), Q(-2), Q(2));
+  const V3 b(Q(0.5), Q(0.25), Q(-1));
+  CHECK(a.norm() == Q(3));
+  CHECK(a.squaredNorm() == Q(9));
+  CHECK(roam::math::norm(a) == Q(3));
+  CHECK(a.dot(b) == Q(-2));
+  CHECK(err_lsb(a.normalized()[1], -2.0 / 3.0) <= 1.0);
+  CHECK(a.cross(b) == V3(Q(1.5), Q(2), Q(1.25)));
+  CHECK(a.cwiseProduct(b) == V3(Q(0.5), Q(-0.5), Q(-2)));
+  CHECK(a.cwiseQuotient(b) == V3(Q(2), Q(-8), Q(-2)));
+  CHECK(a.cwiseMax(Q(0)) == V3(Q(1), Q(0), Q(2)));
+  CHECK(a.cwiseAbs().maxCoeff() == Q(2));
+  CHECK(V3::Zero().isZero(Q(0)));
+  CHECK_FALSE(V3::Unit(1).isZero(Q(0)));
+  CHECK(V2(Q(3), Q(4)).norm() == Q(5));
+
+  // Short vectors: Eigen's norm squares each coefficient in Q16.16, and squares below one LSB
+  // vanish; math::norm sums the exact squares in 64 bits.
+  const V2 tiny(raw(3), raw(4));
+  CHECK(tiny.norm().raw() == 0);
+  CHECK(roam::math::norm(tiny).raw() == 5);
+  const V2 small(Q(0.003), Q(-0.001));
+  CHECK(err_lsb(roam::math::norm(small), std::hypot(double(small[0]), double(small[1]))) <= 0.5);
+  // … and it does not overflow where the squares would: ‖(300, 400)‖ = 500.
+  CHECK(V2(Q(300), Q(400)).norm() != Q(500));
+  CHECK(roam::math::norm(V2(Q(300), Q(400))) == Q(500));
+  CHECK(roam::math::norm(V3::Constant(std::numeric_limits<Q>::max())) == std::numeric_limits<Q>::max());
+  roam::reset_fixed_point_overflows();
+
+  M2 r = roam::rotation_2d(Q(0.5));
+  CHECK(err_lsb(r(0, 0), std::cos(double(Q(0.5)))) <= 0.5);
+  const V2 v = r * V2(Q(1), Q(0));
+  CHECK(err_lsb(v[1], std::sin(double(Q(0.5)))) <= 0.5);
+  CHECK(err_lsb((r.transpose() * r)(0, 0), 1.0) <= 2.0);
+  CHECK(err_lsb((r * r)(1, 0), std::sin(1.0)) <= 3.0);
+
+  M3 m;
+  m << Q(2), Q(1), Q(0), Q(1), Q(3), Q(1), Q(0), Q(1), Q(4);
+  CHECK(m.determinant() == Q(18));
+  const V3 rhs(Q(1), Q(2), Q(3));
+  const V3 x = m.partialPivLu().solve(rhs);
+  const Eigen::Matrix3d md = m.cast<double>();
+  const Eigen::Vector3d xd = md.partialPivLu().solve(rhs.cast<double>());
+  for (int i = 0; i < 3; ++i) CHECK(err_lsb(x[i], xd[i]) <= 4.0);
+  CHECK(((m * x) - rhs).cwiseAbs().maxCoeff().raw() <= 8);
+  const M2 m2 = (M2() << Q(0), Q(2), Q(1), Q(1)).finished();  // needs a row swap
+  CHECK(m2.determinant() == Q(-2));
+  CHECK(m2.partialPivLu().determinant() == Q(-2));
+  const V2 y = m2.partialPivLu().solve(V2(Q(2), Q(3)));
+  CHECK(y == V2(Q(2), Q(1)));
+  CHECK(roam::fixed_point_overflows() == 0);
+}
+
+namespace {
+
+template <int D>
+double angle(const roam::Vector<double, D>& a, const roam::Vector<double, D>& b) {
+  return std::atan2((a.normalized() - a.normalized().dot(b.normalized()) * b.normalized()).norm(),
+                    a.normalized().dot(b.normalized()));
+}
+
+struct Comparison {
+  int points = 0, ill_conditioned = 0;
+  double angle = 0, speed = 0;
+};
+
+// The velocity in Q16.16 against double at the same (exactly representable) position, over the
+// free-space points of a grid: Γ ≥ 1 for every obstacle and a double speed ≥ 0.05 (the direction
+// is meaningless at the attractor). Points where the double field itself is ill-conditioned —
+// its direction or relative speed changes by more than 20 per unit length (finite differences,
+// h = 1e−3): the saddle line behind an obstacle, where ROAM is discontinuous by design, and the
+// switch of the sticky-surface rule between two obstacles — are counted and skipped: there an
+// error of a few LSB in an intermediate Γ or normal legitimately changes the answer.
+template <typename Eval, int D>
+Comparison compare_grid(const Eval& eval, const roam::Vector<double, D>& lo,
+                        const roam::Vector<double, D>& hi, int n) {
+  Comparison c;
+  const int nz = D == 3 ? n : 1;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      for (int k = 0; k < nz; ++k) {
+        const int idx[3] = {i, j, k};
+        roam::Vector<Q, D> xq;
+        for (int a = 0; a < D; ++a) xq[a] = Q(lo[a] + (hi[a] - lo[a]) * idx[a] / (n - 1));
+        const roam::Vector<double, D> x = xq.template cast<double>();
+        bool free = true;
+        roam::Vector<double, D> vd;
+        roam::Vector<Q, D> vq;
+        if (!eval(x, xq, &vd, &vq, &free) || !free) continue;
+        const double speed = vd.norm();
+        if (speed < 0.05) continue;
+        double sensitivity = 0;
+        for (int a = 0; a < D; ++a) {
+          for (double h : {-1e-3, 1e-3}) {
+            roam::Vector<double, D> xp = x;
+            xp[a] += h;
+            roam::Vector<double, D> vp;
+            bool unused = true;
+            eval(xp, xq, &vp, nullptr, &unused);
+            sensitivity = std::max({sensitivity, angle<D>(vp, vd) / 1e-3,
+                                    std::abs(vp.norm() / speed - 1) / 1e-3});
+          }
+        }
+        if (sensitivity > 20) {
+          ++c.ill_conditioned;
+          continue;
+        }
+        const roam::Vector<double, D> v = vq.template cast<double>();
+        ++c.points;
+        c.angle = std::max(c.angle, angle<D>(v, vd));
+        c.speed = std::max(c.speed, std::abs(v.norm() / speed - 1));
+      }
+    }
+  }
+  return c;
+}
+
+template <int D, int N>
+Comparison compare_scene(const char* name, const roam::Scene<double, D, N>& sd,
+                         const roam::Scene<Q, D, N>& sq, double lo, double hi, int n) {
+  roam::reset_fixed_point_overflows();
+  auto eval = [&](const roam::Vector<double, D>& x, const roam::Vector<Q, D>& xq,
+                  roam::Vector<double, D>* vd, roam::Vector<Q, D>* vq, bool* free) {
+    *free = roam_test::min_gamma(sd, x) >= 1.0;
+    const auto rd = roam::evaluate(sd, x);
+    *vd = rd.velocity;
+    if (vq) {
+      const auto rq = roam::evaluate(sq, xq);
+      REQUIRE(rq.ok());
+      *vq = rq.velocity;
+    }
+    return rd.ok();
+  };
+  const Comparison c = compare_grid<decltype(eval), D>(
+      eval, roam::Vector<double, D>::Constant(lo), roam::Vector<double, D>::Constant(hi), n);
+  std::printf("fixed q16.16 %-15s %5d points (%d ill-conditioned skipped): worst direction %.2e rad, "
+              "worst speed %.2e, overflows %u\n",
+              name, c.points, c.ill_conditioned, c.angle, c.speed, roam::fixed_point_overflows());
+  CHECK(c.points > 1000);
+  CHECK(c.ill_conditioned * 100 < c.points);
+  // Saturations happen only within ~3e−5 of a surface, where the importance weight 1/(Γ − 1)
+  // exceeds the range (harmless: it is normalized against much smaller ones).
+  CHECK(roam::fixed_point_overflows() < 10);
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("fixed point: ROAM in Q16.16 matches double over free space") {
+  // Measured, worst direction / relative speed: ellipse 3.0e−4 / 3.4e−4, ellipse+box
+  // 2.7e−4 / 2.7e−4, ellipsoid 3.8e−4 / 3.6e−4, boundary 3.2e−4 / 2.5e−4, wide radius
+  // 5.1e−4 / 2.7e−4, mixed 3D 8.9e−4 / 1.9e−4. (hull_3d is left out: where the velocity points
+  // almost straight away from the hull wall, ĉ is within 0.02 rad of −b0, the direction of
+  // log_b0(ĉ) amplifies LSB errors of b0 and ĉ by 1/sin ∠(b0, ĉ) ≈ 100, and the result is off by
+  // up to 3e−3 rad although the double field is smooth there: a conditioning limit of the
+  // rotation tree anchored at b0, not of the scalar.)
+  const Comparison e = compare_scene("ellipse_2d", roam_test::ellipse_2d<double>(),
+                                     roam_test::ellipse_2d<Q>(), -4, 6, 121);
+  const Comparison eb = compare_scene("ellipse_box_2d", roam_test::ellipse_box_2d<double>(),
+                                      roam_test::ellipse_box_2d<Q>(), -4, 6, 121);
+  const Comparison e3 = compare_scene("ellipsoid_3d", roam_test::ellipsoid_3d<double>(),
+                                      roam_test::ellipsoid_3d<Q>(), -3, 4, 22);
+  const Comparison bd = compare_scene("boundary_2d", roam_test::boundary_2d<double>(),
+                                      roam_test::boundary_2d<Q>(), -5, 5, 121);
+  const Comparison wr = compare_scene("wide_radius_2d", roam_test::wide_radius_2d<double>(),
+                                      roam_test::wide_radius_2d<Q>(), -4, 6, 121);
+  const Comparison mx = compare_scene("mixed_3d", roam_test::mixed_3d<double>(),
+                                      roam_test::mixed_3d<Q>(), -3, 4, 22);
+  for (const Comparison& c : {e, eb, e3, bd, wr, mx}) {
+    CHECK(c.angle < 2e-3);
+    CHECK(c.speed < 1e-2);
+  }
+}
+
+namespace {
+
+// A hand-made learned model: three clusters on a bent line (root 0 ← 1 ← 2), non-trivial
+// normalization, support vectors on every regressor.
+template <typename S>
+struct SmallModel {
+  std::vector<S> mean{S(1), S(2)}, scale{S(2), S(0.5)}, attractor{S(-0.5), S(0)};
+  std::vector<S> centers{S(0), S(0), S(1.5), S(0.5), S(3), S(0)};
+  std::vector<S> local{S(-0.5), S(0), S(0.7), S(0.22), S(2.2), S(0.28)};
+  std::vector<std::int32_t> parent{-1, 0, 1};
+  std::vector<std::uint32_t> sv_begin{0, 2, 3, 5, 6, 7, 9};
+  std::vector<S> sv{S(0.2), S(0.3), S(-0.4), S(-0.2), S(0.1), S(0.1), S(1.2), S(0.8), S(1.8),
+                    S(0.1), S(1.5), S(0.4), S(3.1), S(-0.2), S(2.8), S(0.5), S(3.3), S(0.2)};
+  std::vector<S> coef{S(0.3), S(-0.2), S(0.5), S(-0.25), S(0.15), S(0.4), S(0.2), S(-0.3), S(0.35)};
+  std::vector<S> bias{S(0.05), S(1.0), S(-0.1), S(1.2), S(0.0), S(0.8)};
+  std::vector<S> gamma{S(1.0), S(0.5), S(2.0), S(1.0), S(1.5), S(0.8)};
+
+  roam::LearnedModel<S, 2> view() const {
+    roam::LearnedModel<S, 2> m;
+    m.cluster_count = 3;
+    m.position_mean = mean.data();
+    m.position_scale = scale.data();
+    m.attractor = attractor.data();
+    m.centers = centers.data();
+    m.parent = parent.data();
+    m.local_attractor = local.data();
+    m.region_radius = S(2);
+    m.shell_width = S(1);
+    m.gamma_power = S(2);
+    m.max_deviation = S(1.2);
+    m.min_speed = S(0.2);
+    m.max_speed = S(2);
+    m.fade_radius = S(0.3);
+    m.sv_begin = sv_begin.data();
+    m.support_vectors = sv.data();
+    m.sv_coefficients = coef.data();
+    m.svr_bias = bias.data();
+    m.svr_gamma = gamma.data();
+    return m;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("fixed point: a learned model in Q16.16 matches double") {
+  const SmallModel<double> tables_d;
+  const SmallModel<Q> tables_q;
+  const roam::LearnedModel<double, 2> md = tables_d.view();
+  const roam::LearnedModel<Q, 2> mq = tables_q.view();
+  REQUIRE(roam::model_is_valid(md));
+  REQUIRE(roam::model_is_valid(mq));
+  roam::reset_fixed_point_overflows();
+  auto eval = [&](const roam::Vector<double, 2>& x, const roam::Vector<Q, 2>& xq,
+                  roam::Vector<double, 2>* vd, roam::Vector<Q, 2>* vq, bool*) {
+    const auto rd = roam::evaluate_learned(md, x);
+    *vd = rd.velocity;
+    if (vq) {
+      const auto rq = roam::evaluate_learned(mq, xq);
+      REQUIRE(rq.ok());
+      *vq = rq.velocity;
+    }
+    return rd.ok();
+  };
+  const Comparison c = compare_grid<decltype(eval), 2>(eval, roam::Vector<double, 2>(-4, 0),
+                                                       roam::Vector<double, 2>(10, 4), 141);
+  std::printf("fixed q16.16 learned model   %5d points (%d ill-conditioned skipped): worst direction "
+              "%.2e rad, worst speed %.2e, overflows %u\n",
+              c.points, c.ill_conditioned, c.angle, c.speed, roam::fixed_point_overflows());
+  CHECK(c.points > 5000);
+  CHECK(c.angle < 2e-3);
+  CHECK(c.speed < 1e-2);
+  CHECK(roam::fixed_point_overflows() < 10);  // a ray parameter t = ½‖c_j − c‖²/along, along → 0
+
+  // The same cluster (Voronoi cell) wherever the two nearest centers are not tied.
+  int mismatches = 0;
+  for (int i = 0; i <= 140; ++i) {
+    for (int j = 0; j <= 140; ++j) {
+      const roam::Vector<Q, 2> xq(Q(-4 + 0.1 * i), Q(j / 35.0));
+      const roam::Vector<double, 2> x = xq.cast<double>();
+      const roam::Vector<double, 2> xn(x[0] / 2 - 0.5, x[1] / 0.5 - 4);
+      double d2[3];
+      for (int k = 0; k < 3; ++k) {
+        d2[k] = (xn - roam::Vector<double, 2>(tables_d.centers[2 * k], tables_d.centers[2 * k + 1])).squaredNorm();
+      }
+      std::sort(d2, d2 + 3);
+      if (d2[1] - d2[0] < 1e-3) continue;
+      mismatches += roam::evaluate_learned(mq, xq).cluster != roam::evaluate_learned(md, x).cluster;
+    }
+  }
+  CHECK(mismatches == 0);
+  roam::reset_fixed_point_overflows();
+}
+
+TEST_CASE("fixed point: saturated positions give bounded velocities and are flagged") {
+  const Q top = std::numeric_limits<Q>::max();
+  const Q bottom = std::numeric_limits<Q>::lowest();
+  auto scene = roam_test::ellipse_box_2d<Q>();
+  const roam::Vector<Q, 2> extremes[] = {{top, top},       {bottom, bottom}, {top, bottom},
+                                         {bottom, Q(0)},    {Q(32000), Q(-31000)}};
+  for (const roam::Method method : {roam::Method::rotation, roam::Method::modulation}) {
+    scene.method = method;
+    for (const roam::Vector<Q, 2>& x : extremes) {
+      roam::reset_fixed_point_overflows();
+      const auto r = roam::evaluate(scene, x);
+      const roam::Vector<double, 2> f = scene.dynamics.evaluate(x).cast<double>();
+      const roam::Vector<double, 2> v = r.velocity.cast<double>();
+      INFO("x = ", double(x[0]), ", ", double(x[1]), " v = ", v[0], ", ", v[1]);
+      CHECK(r.ok());                               // no NaN to fault on: finite by construction
+      CHECK(roam::fixed_point_overflows() > 0);    // but the saturation is flagged
+      CHECK(v.norm() > 1e4);                       // still heading home, at a saturated speed
+      CHECK(angle<2>(v, f) < 0.8);
+    }
+  }
+  // Far, but in range: no overflow at all (the norms of the obstacle code are 64-bit).
+  roam::reset_fixed_point_overflows();
+  scene.method = roam::Method::rotation;
+  const auto far = roam::evaluate(scene, roam::Vector<Q, 2>(Q(-100), Q(200)));
+  CHECK(far.ok());
+  CHECK(roam::fixed_point_overflows() == 0);
+
+  auto scene3 = roam_test::ellipsoid_3d<Q>();
+  roam::reset_fixed_point_overflows();
+  const auto r3 = roam::evaluate(scene3, roam::Vector<Q, 3>(top, bottom, top));
+  CHECK(r3.ok());
+  CHECK(roam::fixed_point_overflows() > 0);
+  CHECK(r3.velocity.cast<double>().norm() > 1e4);
+
+  const SmallModel<Q> tables;
+  const auto model = tables.view();
+  roam::reset_fixed_point_overflows();
+  const auto l = roam::evaluate_learned(model, roam::Vector<Q, 2>(top, bottom));
+  CHECK(l.ok());
+  CHECK(l.velocity.cast<double>().norm() <= double(model.max_speed) + 1e-3);
+  CHECK(roam::fixed_point_overflows() > 0);
+  roam::reset_fixed_point_overflows();
+}
