@@ -10,7 +10,7 @@ ROAM_PACKAGES=(
   # core
   libeigen3-dev
   # host tools: scene/model files, CLI, plots; learning (K-Means, SVR) and LASA .mat files
-  nlohmann-json3-dev libcli11-dev libcairo2-dev libopencv-core-dev libsvm-dev libmatio-dev
+  nlohmann-json3-dev libcli11-dev libcairo2-dev libopencv-core-dev libsvm-dev libmatio-dev zlib1g-dev
   # tests and benchmarks
   doctest-dev libbenchmark-dev
 )
