@@ -1,5 +1,5 @@
 // Model files: JSON with a schema_version, every table the evaluator needs, and how the model
-// was trained. Reading validates everything and names the JSON path of the first problem;
+// was trained (not how long it took: the same input and seed give the same bytes). Reading validates everything and names the JSON path of the first problem;
 // writing is atomic. Numbers are written with 17 significant digits, so a model read back
 // evaluates bit for bit like the one written.
 #include "roam_host/atomic_file.hpp"
@@ -69,7 +69,6 @@ void write_model_file(const ModelData& m, const std::string& path) {
   t["seed"] = m.training.seed;
   t["samples"] = m.training.samples;
   t["clipped_fraction"] = m.training.clipped_fraction;
-  t["training_time_s"] = m.training.training_time_s;
   j["training"] = t;
   j["normalization"] = {{"mean", m.position_mean}, {"scale", m.position_scale}};
   j["attractor"] = m.attractor;
@@ -134,7 +133,7 @@ ModelData read_model_file(const std::string& path) {
 
   const JsonNode t = root.member("training");
   t.expect_object_with_keys({"source", "data_hash", "demos", "subsample", "clusters", "seed", "samples",
-                             "clipped_fraction", "training_time_s"});
+                             "clipped_fraction"});
   m.training.source = t.member("source").string();
   {
     const JsonNode h = t.member("data_hash");
@@ -160,7 +159,6 @@ ModelData read_model_file(const std::string& path) {
   }
   m.training.samples = int(t.member("samples").integer());
   m.training.clipped_fraction = t.member("clipped_fraction").number();
-  m.training.training_time_s = t.member("training_time_s").number();
 
   const JsonNode norm = root.member("normalization");
   norm.expect_object_with_keys({"mean", "scale"});

@@ -519,7 +519,6 @@ TEST_CASE("learner: same input and seed give a byte-identical model file") {
   const std::string csv_path = (dir / "branching.csv").string();
   const auto learn_and_write = [&](const DemonstrationSet& set, const LearnOptions& o, const std::string& name) {
     ModelData m = roam_host::learn_model(set, o);
-    m.training.training_time_s = 0;  // the one field that measures the host, not the model
     const fs::path file = dir / name;
     roam_host::write_model_file(m, file.string());
     return file_bytes(file);
@@ -532,7 +531,6 @@ TEST_CASE("learner: same input and seed give a byte-identical model file") {
 
   // A LASA shape, against the shared model learned earlier in the process.
   ModelData shared = lasa("Multi_Models_1").model;
-  shared.training.training_time_s = 0;
   roam_host::write_model_file(shared, (dir / "mm1.json").string());
   CHECK(learn_and_write(lasa("Multi_Models_1").train, defaults, "mm2.json") == file_bytes(dir / "mm1.json"));
 
@@ -665,7 +663,7 @@ TEST_CASE("learner: a model written and read back evaluates bit for bit like the
     CHECK(back.region_radius == m.region_radius);
     CHECK(back.max_deviation == m.max_deviation);
     CHECK(back.training.data_hash == m.training.data_hash);
-    CHECK(back.training.training_time_s == m.training.training_time_s);
+    CHECK(back.training.training_time_s == 0.0);  // the host's timing is not part of the model
     const auto a = m.view<2>();
     const auto b = back.view<2>();
     std::mt19937_64 rng(5);

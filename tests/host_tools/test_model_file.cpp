@@ -128,7 +128,7 @@ void check_same(const ModelData& a, const ModelData& b) {
   CHECK(a.training.seed == b.training.seed);
   CHECK(a.training.samples == b.training.samples);
   CHECK(a.training.clipped_fraction == b.training.clipped_fraction);
-  CHECK(a.training.training_time_s == b.training.training_time_s);
+  CHECK(b.training.training_time_s == 0.0);  // timing is not stored: files are reproducible
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ struct TrainingInfo {
   std::uint64_t seed = 0;
   int samples = 0;
   double clipped_fraction = 0.0;   // training samples whose deviation exceeded the clip
-  double training_time_s = 0.0;
+  double training_time_s = 0.0;   // measured by the learner; not stored in model files
 };
 
 struct ModelData {
