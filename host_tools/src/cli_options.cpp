@@ -19,6 +19,19 @@ void apply_method_option(roam_host::AnyScene& scene, const std::string& method) 
   roam_host::set_method(scene, *m);
 }
 
+std::optional<roam_host::AnyScene> load_scene_option(const std::string& scene,
+                                                     const std::string& method) {
+  if (scene.empty()) {
+    if (!method.empty()) {
+      throw roam_host::InputError("--method: needs --scene (the obstacles it applies to)");
+    }
+    return std::nullopt;
+  }
+  roam_host::AnyScene loaded = roam_host::load_scene(scene);
+  apply_method_option(loaded, method);
+  return loaded;
+}
+
 std::vector<double> parse_number_list(const std::string& text, const std::string& option,
                                       const std::vector<std::string>& names) {
   std::string format;

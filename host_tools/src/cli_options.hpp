@@ -4,6 +4,7 @@
 #define ROAM_CLI_OPTIONS_HPP_INCLUDED
 
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,11 @@ namespace roam_cli {
 CLI::Option* add_method_option(CLI::App* command, std::string* method);
 /// Applies a `--method` value (empty: keep the scene's).
 void apply_method_option(roam_host::AnyScene& scene, const std::string& method);
+
+/// The optional `--scene` of a command that also takes `--model`, with `--method` applied;
+/// empty without `--scene` (then a `--method` has nothing to apply to: an error).
+std::optional<roam_host::AnyScene> load_scene_option(const std::string& scene,
+                                                     const std::string& method);
 
 /// "a,b,c,…" with exactly one finite number per name; the option and the names (joined:
 /// "XMIN,XMAX,YMIN,YMAX") appear in the error messages.

@@ -113,13 +113,7 @@ void run_field(const FieldOptions& opts) {
   if (opts.points.empty() == opts.grid.empty()) {
     throw roam_host::InputError("roam field: give exactly one of --points and --grid");
   }
-  std::optional<roam_host::AnyScene> scene;
-  if (!opts.scene.empty()) {
-    scene = roam_host::load_scene(opts.scene);
-    apply_method_option(*scene, opts.method);
-  } else if (!opts.method.empty()) {
-    throw roam_host::InputError("--method: needs --scene (the obstacles it applies to)");
-  }
+  const std::optional<roam_host::AnyScene> scene = load_scene_option(opts.scene, opts.method);
 
   FieldCounts counts;
   roam_host::NumberTable samples;

@@ -60,14 +60,8 @@ void run_model_plot(const PlotCommandOptions& opts) {
     throw roam_host::InputError(opts.model + ": is a " + std::to_string(model.dimension) +
                                 "D model; roam plot draws 2D models only");
   }
-  std::optional<roam_host::AnyScene> scene;
-  if (!opts.scene.empty()) {
-    scene = roam_host::load_scene(opts.scene);
-    apply_method_option(*scene, opts.method);
-    roam_host::check_scene_for_model(*scene, model.dimension, opts.scene);
-  } else if (!opts.method.empty()) {
-    throw roam_host::InputError("--method: needs --scene (the obstacles it applies to)");
-  }
+  const std::optional<roam_host::AnyScene> scene = load_scene_option(opts.scene, opts.method);
+  if (scene) roam_host::check_scene_for_model(*scene, model.dimension, opts.scene);
   roam_host::ModelPlot plot;
   plot.model = &model;
   if (scene) plot.scene = &std::get<roam_host::Scene2d>(*scene);

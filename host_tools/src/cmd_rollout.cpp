@@ -95,13 +95,7 @@ void run_rollout(const RolloutOptions& opts) {
     throw roam_host::InputError("roam rollout: give --model or --scene");
   }
   check_step_options(opts);
-  std::optional<roam_host::AnyScene> scene;
-  if (!opts.scene.empty()) {
-    scene = roam_host::load_scene(opts.scene);
-    apply_method_option(*scene, opts.method);
-  } else if (!opts.method.empty()) {
-    throw roam_host::InputError("--method: needs --scene (the obstacles it applies to)");
-  }
+  const std::optional<roam_host::AnyScene> scene = load_scene_option(opts.scene, opts.method);
 
   RolloutCounts counts;
   roam_host::metrics::Rollout result;
