@@ -15,10 +15,14 @@ target_compile_definitions(roam-core-tests PRIVATE ROAM_SOURCE_DIR="${PROJECT_SO
 add_test(NAME core COMMAND roam-core-tests)
 
 # No heap in an evaluation: replacement operator new / malloc count, and Eigen's own check.
-add_executable(roam-no-heap-test test_no_heap.cpp)
-target_link_libraries(roam-no-heap-test PRIVATE roam::core roam_example_scenes doctest::doctest roam_warnings)
-target_compile_definitions(roam-no-heap-test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-add_test(NAME no_heap COMMAND roam-no-heap-test)
+# It replaces malloc itself, which AddressSanitizer also does: the test belongs to the release
+# tier (scripts/test.sh runs both), and the sanitizer build leaves it out.
+if(NOT ROAM_SANITIZE)
+  add_executable(roam-no-heap-test test_no_heap.cpp)
+  target_link_libraries(roam-no-heap-test PRIVATE roam::core roam_example_scenes doctest::doctest roam_warnings)
+  target_compile_definitions(roam-no-heap-test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  add_test(NAME no_heap COMMAND roam-no-heap-test)
+endif()
 
 # The core must build with exceptions and RTTI off, as on a microcontroller.
 add_executable(roam-freestanding-check freestanding_check.cpp)
