@@ -11,6 +11,25 @@
 
 namespace roam_host {
 
+double parse_csv_number(std::string_view text, const std::string& source, std::size_t line,
+                        const std::string& where) {
+  if (text.empty()) throw InputError(source + ":" + std::to_string(line) + ": " + where + "empty cell");
+  const auto fail = [&](const std::string& what) {
+    throw InputError(source + ":" + std::to_string(line) + ": " + where + what);
+  };
+  double value = 0.0;
+  // from_chars: locale-independent, and it must consume the whole cell ("1.5abc" is no number).
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  // from_chars refuses the leading + that strtod and spreadsheets write ("+-1" stays refused).
+  if (*begin == '+' && end - begin > 1 && begin[1] != '-') ++begin;
+  const auto result = std::from_chars(begin, end, value);
+  if (result.ec == std::errc::result_out_of_range) fail("number out of range \"" + std::string(text) + "\"");
+  if (result.ec != std::errc() || result.ptr != end) fail("not a number \"" + std::string(text) + "\"");
+  if (!std::isfinite(value)) fail("must be finite (got \"" + std::string(text) + "\")");
+  return value;
+}
+
 namespace {
 
 std::string_view trim(std::string_view s) {
@@ -26,26 +45,7 @@ std::string_view trim(std::string_view s) {
 
 double parse_cell(std::string_view cell, const std::string& source, std::size_t line,
                   std::size_t column) {
-  const std::string_view text = trim(cell);
-  const std::string where = "column " + std::to_string(column + 1) + ": ";
-  if (text.empty()) fail_at(source, line, where + "empty cell");
-  double value = 0.0;
-  // from_chars: locale-independent, and it must consume the whole cell ("1.5abc" is no number).
-  const char* begin = text.data();
-  const char* end = text.data() + text.size();
-  // from_chars refuses the leading + that strtod and spreadsheets write.
-  if (*begin == '+' && end - begin > 1 && begin[1] != '-') ++begin;
-  const auto result = std::from_chars(begin, end, value);
-  if (result.ec == std::errc::result_out_of_range) {
-    fail_at(source, line, where + "number out of range \"" + std::string(text) + "\"");
-  }
-  if (result.ec != std::errc() || result.ptr != end) {
-    fail_at(source, line, where + "not a number \"" + std::string(text) + "\"");
-  }
-  if (!std::isfinite(value)) {
-    fail_at(source, line, where + "must be finite (got \"" + std::string(text) + "\")");
-  }
-  return value;
+  return parse_csv_number(trim(cell), source, line, "column " + std::to_string(column + 1) + ": ");
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "roam_host/demonstrations.hpp"
 
+#include "roam_host/csv_io.hpp"
+
 #include <matio.h>
 #include <zlib.h>
 
@@ -491,21 +493,7 @@ long long parse_demo_id(std::string_view cell, const std::string& source, std::s
 
 double parse_number(std::string_view cell, const std::string& source, std::size_t line,
                     std::size_t column, std::string_view name) {
-  const std::string where = column_text(column, name);
-  if (cell.empty()) fail_at(source, line, where + "empty cell");
-  double value = 0.0;
-  const char* end = cell.data() + cell.size();
-  const auto result = std::from_chars(skip_plus(cell), end, value);
-  if (result.ec == std::errc::result_out_of_range) {
-    fail_at(source, line, where + "number out of range \"" + std::string(cell) + "\"");
-  }
-  if (result.ec != std::errc() || result.ptr != end) {
-    fail_at(source, line, where + "not a number \"" + std::string(cell) + "\"");
-  }
-  if (!std::isfinite(value)) {
-    fail_at(source, line, where + "must be finite (got \"" + std::string(cell) + "\")");
-  }
-  return value;
+  return parse_csv_number(cell, source, line, column_text(column, name));
 }
 
 struct CsvLayout {

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <istream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace roam_host {
@@ -30,6 +31,11 @@ struct NumberTable {
 
 /// "x,y" or "x,y,z".
 std::string points_header(int dimension);
+
+/// One CSV cell as a finite double (a leading '+' allowed); InputError `source:line: where…`
+/// (`where` names the column) when it is empty, not a number, out of range or not finite.
+double parse_csv_number(std::string_view text, const std::string& source, std::size_t line,
+                        const std::string& where);
 
 /// The points of a CSV file of `dimension` (2 or 3) columns.
 NumberTable read_points_csv(const std::filesystem::path& file, int dimension);
