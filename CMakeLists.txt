@@ -35,6 +35,7 @@ target_include_directories(roam_example_scenes INTERFACE ${PROJECT_SOURCE_DIR}/t
 target_link_libraries(roam_example_scenes INTERFACE roam::core)
 
 include(cmake/RoamModel.cmake)
+include(cmake/RoamLasaModels.cmake)  # roam_lasa_model(): LASA models learned at build time
 if(ROAM_BUILD_TOOLS)
   add_subdirectory(host_tools)
   add_subdirectory(codegen)

@@ -20,6 +20,7 @@
 #include "roam_host/errors.hpp"
 #include "roam_host/learner.hpp"
 #include "roam_host/metrics.hpp"
+#include "roam_codegen/export.hpp"
 
 namespace roam_cli {
 namespace {
@@ -45,6 +46,7 @@ struct ShapeResult {
   bool multi = false;
   int clusters = 0;
   std::size_t support_vectors = 0;
+  std::size_t table_bytes_float = 0;  // what `roam export --scalar float` puts into flash
   double train_time_s = 0, rmse_train = 0, rmse_test = 0, edot_train = 0, edot_test = 0;
   double dtwd_train = 0, dtwd_test = 0;
   int demo_starts = 0, demo_reached = 0, random_starts = 0, random_reached = 0;
@@ -105,6 +107,7 @@ ShapeResult bench_shape(const std::string& dir, const std::string& name, bool mu
   r.multi = multi;
   r.clusters = model.cluster_count;
   r.support_vectors = model.support_vector_count();
+  r.table_bytes_float = roam_codegen::table_bytes(model, roam_codegen::ScalarType::float32);
   r.train_time_s = model.training.training_time_s;
   r.rmse_train = metrics::velocity_rmse(field, stack(train, false), stack(train, true));
   r.rmse_test = metrics::velocity_rmse(field, stack(test, false), stack(test, true));
@@ -215,21 +218,23 @@ void run_bench(const BenchOptions& o) {
   print_mean(multi, "mean (multi)");
 
   roam_host::NumberTable table;
-  table.columns = 15;
+  table.columns = 16;
   std::vector<std::string> names;
   for (const auto& r : results) {
     names.push_back(r.name);
     for (double v : {double(r.multi), double(r.clusters), double(r.support_vectors), r.train_time_s, r.rmse_train,
                      r.rmse_test, r.edot_train, r.edot_test, r.dtwd_train, r.dtwd_test, double(r.demo_starts),
                      double(r.demo_reached), double(r.random_starts), double(r.random_reached),
-                     double(r.demo_reached == r.demo_starts && r.random_reached == r.random_starts)}) {
+                     double(r.demo_reached == r.demo_starts && r.random_reached == r.random_starts),
+                     double(r.table_bytes_float)}) {
       table.values.push_back(v);
     }
   }
   // The shape name is not a number: write the report by hand, atomically via csv writer rows.
   std::ostringstream csv;
   csv << "shape,multi_model,clusters,support_vectors,train_time_s,rmse_train,rmse_test,edot_train,edot_test,"
-         "dtwd_train,dtwd_test,demo_starts,demo_reached,random_starts,random_reached,all_converged\n";
+         "dtwd_train,dtwd_test,demo_starts,demo_reached,random_starts,random_reached,all_converged,"
+         "table_bytes_float\n";
   for (std::size_t r = 0; r < results.size(); ++r) {
     csv << names[r];
     for (std::size_t c = 0; c < std::size_t(table.columns); ++c) {

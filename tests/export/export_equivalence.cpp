@@ -7,7 +7,9 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
-#include "exported.hpp"
+#include "exported_scenes.hpp"
+#include "lasa_models.hpp"
+#include "roam_codegen/export.hpp"
 #include "roam_host/model.hpp"
 #include "roam_host/scene_io.hpp"
 
@@ -210,8 +212,30 @@ void check_scene(const Table& table, const char* file, const char* name) {
 }  // namespace
 
 TEST_CASE("exported model tables evaluate like their model files") {
-#define X(ns, file) check_model(ns::model, file, #ns);
-  ROAM_EXPORTED_MODELS(X)
+#define X(ns, shape, file) check_model(ns::model, file, #ns);
+  ROAM_LASA_MODELS(X)
+#undef X
+}
+
+// The size the header reports is the size of its arrays, which the exporter predicts, and a
+// typical LASA model fits the 8 KiB (in float; q16.16 is the same size).
+TEST_CASE("exported model tables report their size") {
+#if defined(ROAM_EXPORT_SCALAR_double)
+  const auto scalar = roam_codegen::ScalarType::float64;
+#elif defined(ROAM_EXPORT_SCALAR_float)
+  const auto scalar = roam_codegen::ScalarType::float32;
+#else
+  const auto scalar = roam_codegen::ScalarType::q16_16;
+#endif
+#define X(ns, shape, file)                                                                       \
+  {                                                                                              \
+    const roam_host::ModelData m = roam_host::read_model_file(file);                            \
+    std::printf("%-24s tables %zu bytes (%d clusters, %d support vectors)\n", #ns, ns::kTableBytes, \
+                ns::kClusters, ns::kSupportVectors);                                             \
+    CHECK(ns::kTableBytes == roam_codegen::table_bytes(m, scalar));                              \
+    if (scalar != roam_codegen::ScalarType::float64) CHECK(ns::kTableBytes <= 8 * 1024);         \
+  }
+  ROAM_LASA_MODELS(X)
 #undef X
 }
 

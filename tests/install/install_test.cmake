@@ -1,5 +1,5 @@
 # ctest -P script: install roam from the build tree into a fresh prefix, then configure, build
-# and run a consumer project that uses find_package(roam) from that prefix only.
+# and run consumer projects that use find_package(roam) from that prefix only.
 foreach(var BUILD_DIR SOURCE_DIR WORK_DIR)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "${var} not set")
@@ -15,18 +15,24 @@ endif()
 if(NOT EXISTS "${prefix}/include/roam/roam.hpp" OR NOT EXISTS "${prefix}/lib/cmake/roam/roamConfig.cmake")
   message(FATAL_ERROR "install tree incomplete")
 endif()
-execute_process(COMMAND ${CMAKE_COMMAND} -S "${SOURCE_DIR}/tests/install/consumer" -B "${WORK_DIR}/consumer"
-                        -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
-                RESULT_VARIABLE rc)
-if(rc)
-  message(FATAL_ERROR "consumer configure failed: ${rc}")
-endif()
-execute_process(COMMAND ${CMAKE_COMMAND} --build "${WORK_DIR}/consumer" RESULT_VARIABLE rc)
-if(rc)
-  message(FATAL_ERROR "consumer build failed: ${rc}")
-endif()
-execute_process(COMMAND "${WORK_DIR}/consumer/consumer" RESULT_VARIABLE rc)
-if(rc)
-  message(FATAL_ERROR "consumer run failed: ${rc}")
-endif()
+# Two consumers: a minimal one of roam::core, and examples/learned_model, which learns from
+# its demonstrations and compiles the model in with roam_add_model at build time.
+foreach(project IN ITEMS tests/install/consumer examples/learned_model)
+  get_filename_component(name "${project}" NAME)
+  set(dir "${WORK_DIR}/${name}")
+  execute_process(COMMAND ${CMAKE_COMMAND} -S "${SOURCE_DIR}/${project}" -B "${dir}"
+                          -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
+                  RESULT_VARIABLE rc)
+  if(rc)
+    message(FATAL_ERROR "${project}: configure failed: ${rc}")
+  endif()
+  execute_process(COMMAND ${CMAKE_COMMAND} --build "${dir}" RESULT_VARIABLE rc)
+  if(rc)
+    message(FATAL_ERROR "${project}: build failed: ${rc}")
+  endif()
+  execute_process(COMMAND "${dir}/${name}" RESULT_VARIABLE rc)
+  if(rc)
+    message(FATAL_ERROR "${project}: run failed: ${rc}")
+  endif()
+endforeach()
 message(STATUS "find_package(roam) from ${prefix}: ok")

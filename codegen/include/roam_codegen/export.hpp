@@ -10,6 +10,7 @@
 #include "roam_host/model.hpp"
 #include "roam_host/scene_io.hpp"
 
+#include <cstddef>
 #include <string>
 
 namespace roam_codegen {
@@ -19,6 +20,10 @@ enum class ScalarType { float32, float64, q16_16 };
 /// "float", "double" or "q16.16"; InputError naming --scalar otherwise.
 ScalarType parse_scalar(const std::string& text);
 const char* scalar_name(ScalarType type);
+
+/// Bytes of the arrays a model's header puts into the firmware (the data the model object
+/// points to; its kTableBytes): what a typical LASA model costs in flash, per scalar.
+std::size_t table_bytes(const roam_host::ModelData& model, ScalarType scalar);
 
 /// `name` becomes the namespace and the include guard; it must be a C++ identifier.
 std::string model_header(const roam_host::ModelData& model, ScalarType scalar,
