@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Installs the Debian packages roam needs, only those missing. Source it or run it as root.
-#   scripts/deps.sh            build + test dependencies
+# Installs the Debian packages roam needs, only those missing. Run it as root.
+#   scripts/deps.sh                 build the library, the roam command, its tests and benchmarks
+#   scripts/deps.sh target hil fuzz ...and the test tiers that need more: the Cortex-M cross
+#                                   toolchain and QEMU (target), the vcan VM (hil), clang's
+#                                   libFuzzer (fuzz); `all` is every group
 # Every dependency comes from Debian 12's archive; nothing is downloaded from elsewhere.
 set -euo pipefail
 
@@ -14,9 +17,28 @@ ROAM_PACKAGES=(
   # tests and benchmarks
   doctest-dev libbenchmark-dev
 )
+# Cortex-M firmware: the cross toolchain with newlib, and QEMU's mps2 boards to run it.
+TARGET_PACKAGES=(gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi libnewlib-dev
+                 libstdc++-arm-none-eabi-newlib libstdc++-arm-none-eabi-dev qemu-system-arm)
+# SocketCAN tests: can-utils and iproute2, and what boots Debian's kernel (which has vcan) in a VM
+# where the running kernel has no CAN (the kernel package itself is fetched by scripts/vcan-run.sh).
+HIL_PACKAGES=(can-utils iproute2 qemu-system-x86 busybox-static cpio kmod)
+# Fuzzing: clang 14 with libFuzzer and its sanitizer runtimes.
+FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
+
+wanted=("${ROAM_PACKAGES[@]}")
+for group in "$@"; do
+  case "$group" in
+    target) wanted+=("${TARGET_PACKAGES[@]}") ;;
+    hil) wanted+=("${HIL_PACKAGES[@]}") ;;
+    fuzz) wanted+=("${FUZZ_PACKAGES[@]}") ;;
+    all) wanted+=("${TARGET_PACKAGES[@]}" "${HIL_PACKAGES[@]}" "${FUZZ_PACKAGES[@]}") ;;
+    *) echo "roam: deps.sh: unknown group '$group' (target, hil, fuzz, all)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
-for p in "${ROAM_PACKAGES[@]}"; do
+for p in "${wanted[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
     missing+=("$p")
   fi

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The whole test suite, through ctest: the release build (unit, property, reference, no-heap,
-# host-tool and CLI tests) and the same tests built with AddressSanitizer + UBSan.
+# host-tool, CLI and Cortex-M target tests) and the same tests built with AddressSanitizer + UBSan.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-scripts/deps.sh
+scripts/deps.sh all
 
 echo "== release build"
 cmake --preset release > /dev/null

@@ -5,6 +5,9 @@ add_subdirectory(unit)
 if(ROAM_BUILD_TOOLS)
   add_subdirectory(host_tools)
   add_subdirectory(export)
+  if(NOT ROAM_SANITIZE)      # cross-built: nothing for the host's sanitizers to see
+    add_subdirectory(target) # Cortex-M images under QEMU (label target)
+  endif()
 endif()
 
 # roam installs and exports: a downstream project finds roam::core with find_package(roam).

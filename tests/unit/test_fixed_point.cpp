@@ -311,6 +311,15 @@ TEST_CASE("fixed point: math at the edges of the range and of the domains") {
   CHECK(pow(Q(0), Q(-1)) == top);
   CHECK(pow(Q(-2), Q(2)).raw() == 0);
   CHECK(roam::fixed_point_overflows() == 9);
+  // capped_pow: the cap is the answer (Γ far from every wall), not an overflow; domain errors are.
+  CHECK(capped_pow(Q(2), Q(20)) == top);
+  CHECK(capped_pow(Q(1000), Q(1000)) == top);
+  CHECK(capped_pow(Q(2), Q(3)).raw() == 8 << 16);
+  CHECK(roam::fixed_point_overflows() == 9);
+  CHECK(capped_pow(Q(-2), Q(2)).raw() == 0);
+  CHECK(roam::fixed_point_overflows() == 10);
+  CHECK(roam::math::pow_capped(2.0, 2000.0) == std::numeric_limits<double>::max());
+  CHECK(std::isnan(roam::math::pow_capped(std::nan(""), 2.0)));
   CHECK(isfinite(top));
   CHECK_FALSE(isnan(top));
   CHECK(abs(Q(-2.5)) == Q(2.5));
@@ -584,7 +593,7 @@ TEST_CASE("fixed point: a learned model in Q16.16 matches double") {
   CHECK(c.points > 5000);
   CHECK(c.angle < 2e-3);
   CHECK(c.speed < 1e-2);
-  CHECK(roam::fixed_point_overflows() < 10);  // a ray parameter t = ½‖c_j − c‖²/along, along → 0
+  CHECK(roam::fixed_point_overflows() == 0);  // Γ near a center is capped, not an overflow
 
   // The same cluster (Voronoi cell) wherever the two nearest centers are not tied.
   int mismatches = 0;

@@ -337,6 +337,16 @@ class Fixed {
   /// a^b = e^(b ln a) for a > 0 (with ln a kept in Q.30 internally); 0^b is 0 for b > 0, 1 for
   /// b = 0, the largest value (counted) for b < 0; a negative base is a domain error: 0, counted.
   friend constexpr Fixed pow(Fixed a, Fixed b) { return from_raw(pow_raw(a.raw_, b.raw_)); }
+  /// a^b for a quantity that is capped at the largest value by definition (Γ far from every
+  /// wall): the same as pow, but reaching the cap is the answer, not an overflow, so it is not
+  /// counted (domain errors still are).
+  friend constexpr Fixed capped_pow(Fixed a, Fixed b) {
+    if (a.raw_ <= 0) return pow(a, b);
+    const std::uint32_t before = fixed_detail::overflow_count;
+    const Storage r = pow_raw(a.raw_, b.raw_);
+    if (r == raw_max) fixed_detail::overflow_count = before;
+    return from_raw(r);
+  }
   friend constexpr Fixed sin(Fixed a) { return from_raw(sin_cos_raw(a.raw_, false)); }
   friend constexpr Fixed cos(Fixed a) { return from_raw(sin_cos_raw(a.raw_, true)); }
   /// Angle of (x, y) in (−π, π]; atan2(0, 0) = 0, atan2(0, x < 0) = π.

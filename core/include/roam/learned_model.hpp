@@ -131,7 +131,7 @@ inline Surface<S, D> cell_surface(const LearnedModel<S, D>& m, int k, const Vect
     }
   }
   const S reach = reach_num / reach_den;
-  s.gamma = math::pow(reach / rho, m.gamma_power);
+  s.gamma = math::pow_capped(reach / rho, m.gamma_power);  // capped near the center: far from every wall
   s.reference_direction = -u;
 
   // Normal: faces beyond which the projected point lies, weighted by how far beyond.

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 namespace roam {
 
@@ -81,6 +82,17 @@ template <typename S>
 inline S pow(S x, S y) {
   using std::pow;
   return pow(x, y);
+}
+/// x^y capped at the scalar's largest value (for Γ, whose cap means "as far as it gets"):
+/// float and double cap an infinite power; fixed point caps without counting an overflow.
+template <typename S>
+inline S pow_capped(S x, S y) {
+  if constexpr (std::is_floating_point<S>::value) {
+    const S r = std::pow(x, y);
+    return r > std::numeric_limits<S>::max() ? std::numeric_limits<S>::max() : r;  // NaN stays NaN
+  } else {
+    return capped_pow(x, y);  // the scalar's own, found by argument-dependent lookup
+  }
 }
 template <typename S>
 inline bool isfinite(S x) {

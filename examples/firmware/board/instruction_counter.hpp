@@ -1,0 +1,35 @@
+// Instructions spent in a piece of code, from the SysTick timer (DWT->CYCCNT is not modelled by
+// QEMU). Run QEMU with `-icount shift=0`: every instruction then takes 1 ns of virtual time, and
+// the mps2 boards clock SysTick at 25 MHz, so one tick is 40 instructions — deterministic, but
+// instructions, not cycles (QEMU charges a VSQRT like an ADD). On real hardware the same code
+// counts core clock ticks: set kInstructionsPerTick to 1 and read the result as cycles.
+#ifndef ROAM_FIRMWARE_INSTRUCTION_COUNTER_HPP
+#define ROAM_FIRMWARE_INSTRUCTION_COUNTER_HPP
+
+#include <cstdint>
+
+namespace board {
+
+class InstructionCounter {
+ public:
+  static constexpr std::uint32_t kInstructionsPerTick = 40;
+
+  /// Starts SysTick free-running over its whole 24-bit range, polled (no interrupt).
+  static void start() {
+    syst_rvr() = 0x00FFFFFFu;
+    syst_cvr() = 0;
+    syst_csr() = 0x5u;  // ENABLE, CLKSOURCE = processor clock, no TICKINT
+  }
+  static std::uint32_t now() { return syst_cvr(); }
+  /// Ticks from `begin` to `end` (SysTick counts down; one wrap of 2^24 ticks at most).
+  static std::uint32_t ticks(std::uint32_t begin, std::uint32_t end) { return (begin - end) & 0x00FFFFFFu; }
+
+ private:
+  static volatile std::uint32_t& syst_csr() { return *reinterpret_cast<volatile std::uint32_t*>(0xE000E010u); }
+  static volatile std::uint32_t& syst_rvr() { return *reinterpret_cast<volatile std::uint32_t*>(0xE000E014u); }
+  static volatile std::uint32_t& syst_cvr() { return *reinterpret_cast<volatile std::uint32_t*>(0xE000E018u); }
+};
+
+}  // namespace board
+
+#endif
