@@ -14,6 +14,8 @@ option(ROAM_BUILD_TOOLS "Build the host tools (the roam command)" ${PROJECT_IS_T
 option(ROAM_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(ROAM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(ROAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ROAM_BUILD_PORT "Build the Linux SocketCAN port (roam_port) and its commands" ${PROJECT_IS_TOP_LEVEL})
+option(ROAM_FUZZ "Build the libFuzzer targets (needs clang): cmake --preset fuzz" OFF)
 
 # Warnings are part of the contract: the core must compile clean with these on every target.
 add_library(roam_warnings INTERFACE)
@@ -36,6 +38,9 @@ target_link_libraries(roam_example_scenes INTERFACE roam::core)
 
 include(cmake/RoamModel.cmake)
 include(cmake/RoamLasaModels.cmake)  # roam_lasa_model(): LASA models learned at build time
+if(ROAM_BUILD_PORT)
+  add_subdirectory(port)
+endif()
 if(ROAM_BUILD_TOOLS)
   add_subdirectory(host_tools)
   add_subdirectory(codegen)

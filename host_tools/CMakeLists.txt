@@ -49,3 +49,9 @@ add_executable(roam
   src/cmd_rollout.cpp)
 target_link_libraries(roam PRIVATE roam_host roam_codegen CLI11::CLI11 roam_warnings)
 target_compile_definitions(roam PRIVATE ROAM_VERSION="${PROJECT_VERSION}")
+# The CAN commands (drive-sim, stream) come with the port (ROAM_BUILD_PORT, Linux).
+if(TARGET roam_port)
+  target_sources(roam PRIVATE src/cmd_drive_sim.cpp src/cmd_stream.cpp)
+  target_link_libraries(roam PRIVATE roam_port)
+  target_compile_definitions(roam PRIVATE ROAM_HAVE_PORT)
+endif()

@@ -9,6 +9,9 @@ if(ROAM_BUILD_TOOLS)
     add_subdirectory(target) # Cortex-M images under QEMU (label target)
   endif()
 endif()
+if(ROAM_BUILD_PORT)
+  add_subdirectory(port)     # codecs, streamer and simulated drives on the loopback transport
+endif()
 
 # roam installs and exports: a downstream project finds roam::core with find_package(roam).
 add_test(NAME install_find_package

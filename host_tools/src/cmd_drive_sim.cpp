@@ -1,0 +1,248 @@
+// roam drive-sim — simulated ODrive axes (CAN Simple) on a CAN interface, for people without
+// hardware and for the HIL tests: the axis state machine, velocity following with a
+// first-order lag and an acceleration limit, position integration, cyclic heartbeat and
+// encoder estimates, the watchdog, and fault injection. The model is roam/port/odrive_sim.hpp.
+//
+// Runs until --duration-s or SIGINT/SIGTERM; state changes go to stderr as they happen, a
+// summary per axis at the end.
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "roam/port/linux/monotonic_clock.hpp"
+#include "roam/port/linux/socketcan_transport.hpp"
+#include "roam/port/linux/stop_signals.hpp"
+#include "roam/port/odrive_codec.hpp"
+#include "roam/port/odrive_sim.hpp"
+#include "roam_host/errors.hpp"
+
+namespace roam_cli {
+
+namespace {
+
+constexpr int kMaxAxes = 16;
+
+struct DriveSimOptions {
+  std::string iface = "vcan0";
+  std::vector<int> nodes;
+  std::vector<std::string> start_turns;  // NODE=TURNS
+  double vel_limit = 10.0;
+  double accel_limit = 50.0;
+  double time_constant_ms = 20.0;
+  double heartbeat_ms = 100.0;
+  double encoder_ms = 10.0;
+  double watchdog_ms = 200.0;
+  double duration_s = 0.0;
+  double tick_ms = 1.0;
+  std::string fault;
+  int fault_node = -1;
+  double fault_after_s = 0.0;
+  std::string fault_error = "0x200";
+};
+
+std::string hex(std::uint32_t v) {
+  char b[16];
+  std::snprintf(b, sizeof b, "0x%X", v);
+  return b;
+}
+
+void require_positive(double v, const std::string& option, bool allow_zero = false) {
+  if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0)) {
+    std::ostringstream s;
+    s << option << ": must be a finite number " << (allow_zero ? ">= 0" : "> 0") << " (got " << v << ")";
+    throw roam_host::InputError(s.str());
+  }
+}
+
+std::uint32_t parse_error_code(const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long v = std::strtoul(text.c_str(), &end, 0);
+  if (text.empty() || *end != '\0' || errno != 0 || v == 0 || v > 0xFFFFFFFFul) {
+    throw roam_host::InputError("--fault-error: expected a non-zero 32-bit code such as 0x200 (got \"" +
+                                text + "\")");
+  }
+  return std::uint32_t(v);
+}
+
+void run_drive_sim(const DriveSimOptions& o) {
+  if (o.nodes.empty()) throw roam_host::InputError("--node: give at least one node ID (0..63)");
+  if (o.nodes.size() > std::size_t(kMaxAxes)) {
+    throw roam_host::InputError("--node: at most " + std::to_string(kMaxAxes) + " axes");
+  }
+  for (std::size_t i = 0; i < o.nodes.size(); ++i) {
+    if (o.nodes[i] < 0 || o.nodes[i] > roam::port::odrive::kMaxNodeId) {
+      throw roam_host::InputError("--node: node IDs are 0..63 (got " + std::to_string(o.nodes[i]) + ")");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (o.nodes[j] == o.nodes[i]) {
+        throw roam_host::InputError("--node: node " + std::to_string(o.nodes[i]) + " given twice");
+      }
+    }
+  }
+  require_positive(o.vel_limit, "--vel-limit-turns-per-s");
+  require_positive(o.accel_limit, "--accel-limit-turns-per-s2");
+  require_positive(o.time_constant_ms, "--time-constant-ms", true);
+  require_positive(o.heartbeat_ms, "--heartbeat-ms");
+  require_positive(o.encoder_ms, "--encoder-ms");
+  require_positive(o.watchdog_ms, "--watchdog-timeout-ms", true);
+  require_positive(o.duration_s, "--duration-s", true);
+  require_positive(o.tick_ms, "--tick-ms");
+  require_positive(o.fault_after_s, "--fault-after-s", true);
+
+  static roam::port::OdriveSim<kMaxAxes> sim;  // static: 16 axes are not stack material
+  sim.set_axis_count(int(o.nodes.size()));
+  for (std::size_t i = 0; i < o.nodes.size(); ++i) {
+    roam::port::OdriveSimConfig c;
+    c.node_id = std::uint8_t(o.nodes[i]);
+    c.vel_limit_turns_per_s = o.vel_limit;
+    c.accel_limit_turns_per_s2 = o.accel_limit;
+    c.vel_time_constant_s = o.time_constant_ms * 1e-3;
+    c.heartbeat_period_us = std::int64_t(o.heartbeat_ms * 1000.0);
+    c.encoder_period_us = std::int64_t(o.encoder_ms * 1000.0);
+    c.watchdog_timeout_us = std::int64_t(o.watchdog_ms * 1000.0);
+    sim.axis(int(i)).configure(c);
+  }
+  for (const std::string& s : o.start_turns) {
+    const std::size_t eq = s.find('=');
+    char* end = nullptr;
+    const long node = eq == std::string::npos ? -1 : std::strtol(s.c_str(), &end, 10);
+    const double turns = eq == std::string::npos ? 0.0 : std::strtod(s.c_str() + eq + 1, nullptr);
+    int index = -1;
+    for (std::size_t i = 0; i < o.nodes.size(); ++i) {
+      if (o.nodes[i] == node) index = int(i);
+    }
+    if (eq == std::string::npos || end != s.c_str() + eq || index < 0 || !std::isfinite(turns)) {
+      throw roam_host::InputError("--start-turns: expected NODE=TURNS for one of the --node IDs (got \"" +
+                                  s + "\")");
+    }
+    roam::port::OdriveSimConfig c = sim.axis(index).config();
+    c.initial_pos_turns = turns;
+    sim.axis(index).configure(c);
+  }
+  int fault_index = -1;
+  std::uint32_t fault_code = 0;
+  if (!o.fault.empty()) {
+    for (std::size_t i = 0; i < o.nodes.size(); ++i) {
+      if (o.nodes[i] == (o.fault_node < 0 ? o.nodes[0] : o.fault_node)) fault_index = int(i);
+    }
+    if (fault_index < 0) {
+      throw roam_host::InputError("--fault-node: " + std::to_string(o.fault_node) + " is not one of the --node IDs");
+    }
+    if (o.fault == "axis-error") fault_code = parse_error_code(o.fault_error);
+  }
+
+  roam::port::CanFilter filters[kMaxAxes];
+  for (std::size_t i = 0; i < o.nodes.size(); ++i) {
+    filters[i].id = std::uint32_t(o.nodes[i]) << 5;
+    filters[i].mask = 0x7E0;  // every command of the node
+  }
+  roam::port::SocketCanOptions so;
+  so.filters = filters;
+  so.filter_count = int(o.nodes.size());
+  roam::port::SocketCanTransport can;
+  if (const int err = can.open(o.iface.c_str(), so)) {
+    throw roam_host::InputError("--iface " + o.iface + ": cannot open the CAN interface: " + std::strerror(err));
+  }
+  roam::port::install_stop_signals();
+  roam::port::MonotonicClock clock;
+
+  std::cerr << "roam drive-sim: " << o.nodes.size() << " ODrive axes on " << o.iface << " (nodes";
+  for (int n : o.nodes) std::cerr << ' ' << n;
+  std::cerr << "), heartbeat " << o.heartbeat_ms << " ms, estimates " << o.encoder_ms << " ms, watchdog "
+            << (o.watchdog_ms > 0 ? std::to_string(std::llround(o.watchdog_ms)) + " ms" : std::string("off")) << std::endl;
+
+  const std::int64_t tick_us = std::int64_t(o.tick_ms * 1000.0) > 0 ? std::int64_t(o.tick_ms * 1000.0) : 1;
+  const std::int64_t t0 = clock.now_us();
+  const std::int64_t fault_at = t0 + std::int64_t(o.fault_after_s * 1e6);
+  bool fault_done = o.fault.empty();
+  std::int64_t next = t0;
+  while (!roam::port::stop_flag().load()) {
+    const std::int64_t now = clock.now_us();
+    if (o.duration_s > 0 && now - t0 >= std::int64_t(o.duration_s * 1e6)) break;
+    if (!fault_done && now >= fault_at) {
+      roam::port::OdriveSimAxis& a = sim.axis(fault_index);
+      if (o.fault == "heartbeat-stop") a.set_heartbeats(false);
+      if (o.fault == "estimates-stop") a.set_estimates(false);
+      if (o.fault == "silent") a.set_silent(true);
+      if (o.fault == "axis-error") a.inject_error(fault_code);
+      std::cerr << "roam drive-sim: t=" << double(now - t0) * 1e-6 << " s: node " << o.nodes[std::size_t(fault_index)]
+                << ": injected fault " << o.fault << (fault_code ? " " + hex(fault_code) : std::string()) << std::endl;
+      fault_done = true;
+    }
+    sim.poll(can, now);
+    for (std::size_t i = 0; i < o.nodes.size(); ++i) {
+      roam::port::OdriveSimAxis& a = sim.axis(int(i));
+      const std::uint32_t ev = a.take_events();
+      if (ev == 0) continue;
+      std::cerr << "roam drive-sim: t=" << double(now - t0) * 1e-6 << " s: node " << o.nodes[i] << ": ";
+      if (ev & roam::port::kSimEventWatchdog) std::cerr << "WATCHDOG_TIMER_EXPIRED, ";
+      if (ev & roam::port::kSimEventEstop) std::cerr << "ESTOP_REQUESTED, ";
+      if (ev & roam::port::kSimEventCleared) std::cerr << "errors cleared, ";
+      std::cerr << roam::port::odrive::axis_state_name(a.state()) << " (error " << hex(a.axis_error())
+                << ", pos " << a.pos_turns() << " turns)" << std::endl;
+    }
+    next += tick_us;
+    if (next < now) next = now + tick_us;
+    clock.sleep_until_us(next);
+  }
+  for (std::size_t i = 0; i < o.nodes.size(); ++i) {
+    const roam::port::OdriveSimAxis& a = sim.axis(int(i));
+    std::cout << "node " << o.nodes[i] << ": " << roam::port::odrive::axis_state_name(a.state())
+              << " error " << hex(a.axis_error()) << " pos " << a.pos_turns() << " turns, vel "
+              << a.vel_turns_per_s() << " turns/s; " << a.counters().commands << " commands, "
+              << a.counters().malformed << " malformed, " << a.counters().watchdog_expiries
+              << " watchdog expiries, " << a.counters().heartbeats_sent << " heartbeats, "
+              << a.counters().estimates_sent << " estimates sent\n";
+  }
+  const roam::port::TransportCounters& c = can.counters();
+  std::cout << "bus: " << c.rx_frames << " frames received, " << c.tx_frames << " sent, " << c.tx_dropped
+            << " dropped, " << c.rx_overflow_drops << " kernel RX drops; " << sim.unknown_frames()
+            << " frames for no axis\n";
+}
+
+}  // namespace
+
+void add_drive_sim_command(CLI::App& roam) {
+  auto o = std::make_shared<DriveSimOptions>();
+  CLI::App* cmd = roam.add_subcommand(
+      "drive-sim", "Simulated ODrive axes (CAN Simple) on a CAN interface, e.g. vcan0");
+  cmd->footer(
+      "Each --node is one axis: IDLE / CLOSED_LOOP_CONTROL, velocity control following "
+      "Set_Input_Vel with a first-order lag and an acceleration limit, heartbeat and encoder "
+      "estimates at the ODrive default rates, and the watchdog (fed by every message to the "
+      "axis; on expiry WATCHDOG_TIMER_EXPIRED and IDLE). Fault injection: --fault "
+      "heartbeat-stop | estimates-stop | silent | axis-error (--fault-error CODE) on "
+      "--fault-node after --fault-after-s. Runs until --duration-s or SIGINT/SIGTERM.\n");
+  cmd->add_option("--iface", o->iface, "CAN interface")->capture_default_str();
+  cmd->add_option("--node", o->nodes, "Node ID of an axis, 0..63 (repeat for more axes)")->required();
+  cmd->add_option("--start-turns", o->start_turns, "Initial position NODE=TURNS (repeatable)");
+  cmd->add_option("--vel-limit-turns-per-s", o->vel_limit, "Velocity limit (Set_Limits overrides)")
+      ->capture_default_str();
+  cmd->add_option("--accel-limit-turns-per-s2", o->accel_limit, "Acceleration limit")->capture_default_str();
+  cmd->add_option("--time-constant-ms", o->time_constant_ms, "Velocity lag time constant, >= 0")
+      ->capture_default_str();
+  cmd->add_option("--heartbeat-ms", o->heartbeat_ms, "Heartbeat period")->capture_default_str();
+  cmd->add_option("--encoder-ms", o->encoder_ms, "Encoder estimates period")->capture_default_str();
+  cmd->add_option("--watchdog-timeout-ms", o->watchdog_ms, "Watchdog timeout, 0 = off")->capture_default_str();
+  cmd->add_option("--duration-s", o->duration_s, "Stop after this time, 0 = until a signal")
+      ->capture_default_str();
+  cmd->add_option("--tick-ms", o->tick_ms, "Simulation step")->capture_default_str();
+  cmd->add_option("--fault", o->fault, "Fault to inject")
+      ->check(CLI::IsMember({"heartbeat-stop", "estimates-stop", "silent", "axis-error"}));
+  cmd->add_option("--fault-node", o->fault_node, "Axis of the fault (default: the first --node)");
+  cmd->add_option("--fault-after-s", o->fault_after_s, "When to inject the fault")->capture_default_str();
+  cmd->add_option("--fault-error", o->fault_error, "Axis error code of --fault axis-error")
+      ->capture_default_str();
+  cmd->callback([o] { run_drive_sim(*o); });
+}
+
+}  // namespace roam_cli

@@ -1,0 +1,117 @@
+// roam/port/drive.hpp — the protocol-neutral velocity drive the streamer commands. A protocol
+// (ODrive CAN Simple now, CiA 402 next) is a pure codec plus one adapter implementing this
+// interface; the streamer never sees a frame layout.
+//
+//   roam::port::VelocityDrive& d = odrive_axis;   // roam/port/odrive_drive.hpp
+//   d.arm(now);                                    // starts the arm sequence (non-blocking)
+//   for (each received frame) d.on_frame(frame, now);
+//   d.poll(now);                                   // timeouts: heartbeat, arming
+//   if (d.feedback(now).state == DriveState::armed) d.command(vel_turns_per_s, now);
+//   d.disarm(now);                                 // zero velocity, then disable
+//
+// Contracts every adapter keeps (can-protocols.md §2):
+//  - An adapter sends frames only from these calls: there is no background keep-alive, so a
+//    drive-side watchdog is fed only by fresh setpoints of a live application (S2, S3).
+//  - command() sends only when armed and the value is finite; otherwise nothing is sent and it
+//    returns false.
+//  - Faults latch (state `fault`, bits in `faults`): on latching, the adapter sends its safe
+//    stop (zero, then disable) once and refuses commands until an explicit arm() (S10).
+//  - arm() is the only way out of a fault: it clears the latched faults and re-runs the arm
+//    sequence, which completes only when the drive itself confirms it is enabled.
+//  - Unit: turns and turns/s on the motor side; the streamer scales task space to turns.
+#ifndef ROAM_PORT_DRIVE_HPP_INCLUDED
+#define ROAM_PORT_DRIVE_HPP_INCLUDED
+
+#include <cstdint>
+
+#include "roam/port/can_frame.hpp"
+
+namespace roam::port {
+
+enum class DriveState : std::uint8_t { disarmed, arming, armed, fault };
+
+/// Latched fault bits (DriveFeedback::faults).
+enum DriveFault : std::uint32_t {
+  kDriveFaultNone = 0,
+  kDriveFaultHeartbeatLost = 1u << 0,    ///< no heartbeat within the timeout
+  kDriveFaultDriveError = 1u << 1,       ///< the drive reports an error
+  kDriveFaultUnexpectedState = 1u << 2,  ///< the drive left its enabled state by itself
+  kDriveFaultArmTimeout = 1u << 3,       ///< the drive did not confirm arming in time
+  kDriveFaultStaleFeedback = 1u << 4,    ///< position feedback too old for too long
+  kDriveFaultBusOff = 1u << 5,           ///< the bus went off (or the interface down)
+  kDriveFaultNonFinite = 1u << 6,        ///< a non-finite command or field value
+  kDriveFaultSetpointTimeout = 1u << 7,  ///< the host did not produce a setpoint in time
+  kDriveFaultTx = 1u << 8,               ///< a safety-relevant frame could not be sent
+};
+
+inline constexpr std::int64_t kAgeNever = INT64_MAX;
+
+struct DriveFeedback {
+  double pos_turns = 0.0;
+  double vel_turns_per_s = 0.0;
+  std::int64_t position_age_us = kAgeNever;   ///< now − reception of the last estimate
+  std::int64_t heartbeat_age_us = kAgeNever;  ///< now − reception of the last heartbeat
+  DriveState state = DriveState::disarmed;
+  std::uint32_t faults = kDriveFaultNone;     ///< latched DriveFault bits
+  std::uint32_t drive_error = 0;              ///< the drive's own error code (protocol-specific)
+  std::uint32_t drive_state = 0;              ///< the drive's own state (protocol-specific)
+};
+
+struct DriveCounters {
+  std::uint64_t heartbeats = 0;
+  std::uint64_t heartbeat_misses = 0;   ///< heartbeat timeouts
+  std::uint64_t feedback_frames = 0;
+  std::uint64_t malformed_frames = 0;   ///< addressed to this drive but not decodable
+  std::uint64_t commands_sent = 0;
+  std::uint64_t tx_failures = 0;
+  std::uint64_t faults_latched = 0;
+};
+
+class VelocityDrive {
+ public:
+  /// True if the frame was addressed to this drive (consumed, even if malformed).
+  virtual bool on_frame(const CanFrame& frame, std::int64_t now_us) = 0;
+  /// Timeouts; call once per cycle after the frames.
+  virtual void poll(std::int64_t now_us) = 0;
+  virtual bool arm(std::int64_t now_us) = 0;
+  virtual bool command(double vel_turns_per_s, std::int64_t now_us) = 0;
+  virtual void disarm(std::int64_t now_us) = 0;
+  /// Latches `fault` (a host-side cause such as bus-off): safe stop sent once, state fault.
+  virtual void latch_fault(std::uint32_t fault, std::int64_t now_us) = 0;
+  virtual DriveFeedback feedback(std::int64_t now_us) const = 0;
+  virtual const DriveCounters& counters() const = 0;
+
+ protected:
+  ~VelocityDrive() = default;
+};
+
+inline const char* drive_state_name(DriveState s) {
+  switch (s) {
+    case DriveState::disarmed: return "disarmed";
+    case DriveState::arming: return "arming";
+    case DriveState::armed: return "armed";
+    case DriveState::fault: return "fault";
+  }
+  return "?";
+}
+
+/// The fault bits as words ("heartbeat-lost bus-off"), written into buf (always terminated).
+inline const char* drive_fault_names(std::uint32_t faults, char* buf, int size) {
+  static constexpr const char* kNames[] = {"heartbeat-lost", "drive-error",   "unexpected-state",
+                                           "arm-timeout",    "stale-feedback", "bus-off",
+                                           "non-finite",     "setpoint-timeout", "tx-failure"};
+  int n = 0;
+  if (size <= 0) return buf;
+  buf[0] = '\0';
+  for (int bit = 0; bit < 9; ++bit) {
+    if (!(faults & (1u << bit))) continue;
+    for (const char* p = n ? " " : ""; *p && n < size - 1; ++p) buf[n++] = *p;
+    for (const char* p = kNames[bit]; *p && n < size - 1; ++p) buf[n++] = *p;
+  }
+  buf[n] = '\0';
+  return buf;
+}
+
+}  // namespace roam::port
+
+#endif  // ROAM_PORT_DRIVE_HPP_INCLUDED

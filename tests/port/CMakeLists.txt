@@ -1,0 +1,20 @@
+# Port unit tests (label port): codec, loopback bus, limiter, cycle statistics, error-frame
+# decoding, the ODrive adapter and the streamer against simulated axes — all on the in-process
+# loopback bus with a manual clock: fast, deterministic, no sockets, no sleeping.
+add_executable(roam-port-tests
+  main.cpp
+  test_odrive_codec.cpp
+  test_loopback_and_stats.cpp
+  test_velocity_limiter.cpp
+  test_odrive_drive.cpp
+  test_streamer.cpp)
+target_link_libraries(roam-port-tests PRIVATE roam::port roam::core doctest::doctest roam_warnings)
+add_test(NAME port_unit COMMAND roam-port-tests)
+set_tests_properties(port_unit PROPERTIES LABELS port)
+
+# The portable headers as on a microcontroller: no exceptions, no RTTI, no OS library.
+add_executable(roam-port-freestanding freestanding_check.cpp)
+target_link_libraries(roam-port-freestanding PRIVATE roam::port_headers roam_warnings)
+target_compile_options(roam-port-freestanding PRIVATE -fno-exceptions -fno-rtti)
+add_test(NAME port_freestanding COMMAND roam-port-freestanding)
+set_tests_properties(port_freestanding PROPERTIES LABELS port)

@@ -1,0 +1,47 @@
+// The portable port headers build with exceptions and RTTI off and no OS headers, as on a
+// microcontroller (compiled with -fno-exceptions -fno-rtti): encode a command, run a
+// simulated axis and a streamer over the loopback bus.
+#include "roam/port/can_frame.hpp"
+#include "roam/port/clock.hpp"
+#include "roam/port/cycle_stats.hpp"
+#include "roam/port/drive.hpp"
+#include "roam/port/loopback_transport.hpp"
+#include "roam/port/odrive_codec.hpp"
+#include "roam/port/odrive_drive.hpp"
+#include "roam/port/odrive_sim.hpp"
+#include "roam/port/streamer.hpp"
+#include "roam/port/transport.hpp"
+#include "roam/port/velocity_limiter.hpp"
+
+namespace {
+struct Field {
+  bool operator()(const double* x, double* v) const {
+    v[0] = -x[0];
+    return true;
+  }
+};
+}  // namespace
+
+int main() {
+  using namespace roam::port;
+  static LoopbackBus<2, 64> bus;
+  OdriveSim<1> sim;
+  OdriveSimConfig sc;
+  sc.initial_pos_turns = 1.0;
+  sim.axis(0).configure(sc);
+  OdriveDrive drive(bus.endpoint(0), OdriveDriveConfig{});
+  VelocityDrive* drives[1] = {&drive};
+  StreamerConfig<1> cfg;
+  cfg.turns_per_unit[0] = 1.0;
+  cfg.goal_tolerance_units = 0.01;
+  Field field;
+  Streamer<1, Field> s(bus.endpoint(0), drives, field, cfg);
+  ManualClock clock;
+  s.start(clock.now_us());
+  for (int i = 0; i < 20000 && s.phase() != StreamPhase::stopped; ++i) {
+    clock.advance_us(2000);
+    sim.poll(bus.endpoint(1), clock.now_us());
+    s.step(clock.now_us());
+  }
+  return s.reason() == StopReason::goal_reached ? 0 : 1;
+}
