@@ -7,7 +7,9 @@ add_executable(roam-port-tests
   test_loopback_and_stats.cpp
   test_velocity_limiter.cpp
   test_odrive_drive.cpp
-  test_streamer.cpp)
+  test_streamer.cpp
+  test_canopen_codec.cpp
+  test_cia402_drive.cpp)
 target_link_libraries(roam-port-tests PRIVATE roam::port roam::core doctest::doctest roam_warnings)
 add_test(NAME port_unit COMMAND roam-port-tests)
 set_tests_properties(port_unit PROPERTIES LABELS port)

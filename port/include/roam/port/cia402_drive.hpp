@@ -1,0 +1,452 @@
+// roam/port/cia402_drive.hpp — one CiA 402 drive (CANopen, PV or CSV mode) as a
+// roam::port::VelocityDrive, and CanopenMaster, the master's own cyclic traffic (SYNC and its
+// producer heartbeat, S5) shared by all drives of a bus.
+//
+//   roam::port::CanopenMaster master(transport, roam::port::CanopenMasterConfig{});  // node 1
+//   roam::port::Cia402DriveConfig cfg;
+//   cfg.node_id = 2;
+//   cfg.counts_per_turn = 4096;            // 0x6064 position units per motor turn
+//   cfg.vel_units_per_turn_per_s = 4096;   // 0x60FF/0x606C units per turn/s (inc/s here)
+//   roam::port::Cia402Drive d(transport, master, cfg);
+//   d.arm(now);  // NMT pre-op, SDO start-up writes, NMT start, 0x06 → 0x07 → 0x0F
+//   ...          // armed once TPDO1 says Operation enabled in the configured mode
+//
+// How the streamer cycle drives it: drain → on_frame(); poll() services the master (SYNC when
+// due, the master heartbeat when due: both come only from a live control loop, never from a
+// background thread) and checks the timeouts; command() sends RPDO2 (target velocity).
+// TPDOs answer the SYNC and are read in the next cycle's drain.
+//
+// Behaviour (the VelocityDrive contracts, plus):
+//  - arm(): clears the faults, NMT pre-operational, then the start-up writes of sdo_client.hpp
+//    (PDO maps, 0x1016 master heartbeat consumer, 0x1017 producer, 0x6060 mode, 0x6007 = 3,
+//    RPDO2 event timer) one by one; an abort or time-out latches drive-error (abort code in
+//    drive_error, the object in config_result()). Then NMT start, RPDO2 zero, and one
+//    controlword per TPDO1 along the CiA 402 table (fault reset edge 0x80/0x00 included);
+//    armed when TPDO1 shows Operation enabled and the configured mode, within arm_timeout_us.
+//  - heartbeat consumer: monitoring starts when the configuration is written (the drive
+//    produces no heartbeat before 0x1017 is set); no heartbeat for heartbeat_timeout_us
+//    latches heartbeat-lost. A boot-up message (0x700+N, 00) while arming or armed latches
+//    unexpected-state (the drive reset: its configuration is gone) — except before the first
+//    start-up write is acknowledged (a drive just powered up: the writes start over); armed,
+//    a heartbeat state
+//    other than operational latches unexpected-state.
+//  - EMCY with a non-zero code: armed, latches drive-error (code in drive_error); while
+//    arming it is recorded only (the fault reset of the arm sequence deals with it).
+//  - armed, a TPDO1 state other than Operation enabled latches drive-error (Fault) or
+//    unexpected-state (anything else).
+//  - command(): target = vel · vel_units_per_turn_per_s, rounded; a non-finite value or one
+//    beyond max_vel_units never reaches the wire: non-finite is latched (safe stop = zero).
+//  - disarm(): RPDO2 zero, disable operation 0x07, shutdown 0x06, NMT pre-operational. The
+//    fault safe stop: RPDO2 zero, quick stop 0x02, NMT pre-operational.
+//  - feedback: TPDO2 position/velocity in turns; drive_state = the statusword.
+#ifndef ROAM_PORT_CIA402_DRIVE_HPP_INCLUDED
+#define ROAM_PORT_CIA402_DRIVE_HPP_INCLUDED
+
+#include <cmath>
+#include <cstdint>
+
+#include "roam/port/can_frame.hpp"
+#include "roam/port/canopen_codec.hpp"
+#include "roam/port/cia402.hpp"
+#include "roam/port/drive.hpp"
+#include "roam/port/sdo_client.hpp"
+#include "roam/port/transport.hpp"
+
+namespace roam::port {
+
+struct CanopenMasterConfig {
+  std::uint8_t node_id = 1;
+  /// SYNC period; 0: one SYNC per service() call with a new time (= once per cycle).
+  std::int64_t sync_period_us = 0;
+  std::int64_t heartbeat_period_us = 100'000;  ///< well below the drives' 0x1016 time
+};
+
+struct CanopenMasterCounters {
+  std::uint64_t syncs = 0;
+  std::uint64_t heartbeats = 0;
+  std::uint64_t tx_failures = 0;
+};
+
+/// The master's cyclic frames. service() may be called by every drive each cycle: it sends
+/// at most one SYNC and one heartbeat per due time.
+class CanopenMaster {
+ public:
+  CanopenMaster(Transport& transport, const CanopenMasterConfig& config)
+      : transport_(transport), config_(config) {}
+
+  void service(std::int64_t now_us) {
+    if (!started_) {
+      started_ = true;
+      next_hb_us_ = now_us;
+      next_sync_us_ = now_us;
+      last_sync_us_ = now_us - 1;
+    }
+    const bool sync_due = config_.sync_period_us > 0 ? now_us >= next_sync_us_ : now_us != last_sync_us_;
+    if (sync_due) {
+      CanFrame f;
+      canopen::encode_sync(&f);
+      send(f, &counters_.syncs);
+      last_sync_us_ = now_us;
+      next_sync_us_ = reschedule(next_sync_us_, config_.sync_period_us, now_us);
+    }
+    if (now_us >= next_hb_us_) {
+      CanFrame f;
+      if (canopen::encode_heartbeat(config_.node_id, canopen::kNmtOperational, &f)) {
+        send(f, &counters_.heartbeats);
+      }
+      next_hb_us_ = reschedule(next_hb_us_, config_.heartbeat_period_us, now_us);
+    }
+  }
+  const CanopenMasterConfig& config() const { return config_; }
+  const CanopenMasterCounters& counters() const { return counters_; }
+
+ private:
+  static std::int64_t reschedule(std::int64_t due, std::int64_t period, std::int64_t now) {
+    if (period <= 0) return now;
+    due += period;
+    return due <= now ? now + period : due;  // far behind: restart, no burst
+  }
+  void send(const CanFrame& f, std::uint64_t* sent) {
+    if (transport_.send(f) == TxStatus::ok) {
+      ++*sent;
+    } else {
+      ++counters_.tx_failures;
+    }
+  }
+
+  Transport& transport_;
+  CanopenMasterConfig config_;
+  bool started_ = false;
+  std::int64_t next_hb_us_ = 0;
+  std::int64_t next_sync_us_ = 0;
+  std::int64_t last_sync_us_ = 0;
+  CanopenMasterCounters counters_;
+};
+
+struct Cia402DriveConfig {
+  std::uint8_t node_id = 2;
+  std::int8_t mode = cia402::kModeProfileVelocity;   ///< 3 PV or 9 CSV
+  double counts_per_turn = 4096.0;                   ///< position units (0x6064) per turn
+  double vel_units_per_turn_per_s = 4096.0;          ///< velocity units (0x60FF, 0x606C) per turn/s
+  double max_vel_units = 2147483647.0;               ///< |target| beyond this: refused
+  std::uint16_t producer_heartbeat_ms = 100;         ///< written to 0x1017
+  std::int64_t heartbeat_timeout_us = 250'000;       ///< master side: 2.5 × the period
+  std::uint16_t master_heartbeat_timeout_ms = 300;   ///< written to 0x1016:01 (drive side)
+  std::uint16_t rpdo_timeout_ms = 100;               ///< RPDO2 event timer (0x1401:05)
+  std::int16_t abort_connection_option = 3;          ///< 0x6007: quick stop
+  std::int64_t sdo_timeout_us = 100'000;
+  std::int64_t arm_timeout_us = 2'000'000;           ///< whole arm sequence
+  bool map_pdos = true;
+};
+
+class Cia402Drive final : public VelocityDrive {
+ public:
+  static constexpr int kMaxWrites = 40;
+  enum class Phase : std::uint8_t { idle, configuring, enabling, running };
+
+  Cia402Drive(Transport& transport, CanopenMaster& master, const Cia402DriveConfig& config)
+      : transport_(transport), master_(master), config_(config), sdo_(transport, config.sdo_timeout_us) {
+    Cia402Startup st;
+    st.node_id = config.node_id;
+    st.master_node_id = master.config().node_id;
+    st.master_heartbeat_timeout_ms = config.master_heartbeat_timeout_ms;
+    st.producer_heartbeat_ms = config.producer_heartbeat_ms;
+    st.mode = config.mode;
+    st.abort_connection_option = config.abort_connection_option;
+    st.rpdo_timeout_ms = config.rpdo_timeout_ms;
+    st.map_pdos = config.map_pdos;
+    configured_ = build_cia402_startup(st, &writes_) && config.counts_per_turn != 0.0 &&
+                  std::isfinite(config.counts_per_turn) && config.vel_units_per_turn_per_s != 0.0 &&
+                  std::isfinite(config.vel_units_per_turn_per_s) && config.max_vel_units > 0.0 &&
+                  config.max_vel_units <= 2147483647.0;
+  }
+
+  /// The config is valid (node IDs, scales); arm() of an invalid one returns false and
+  /// latches drive-error.
+  bool configured() const { return configured_; }
+
+  bool on_frame(const CanFrame& frame, std::int64_t now_us) override {
+    if ((frame.flags & kFlagExtended) || frame.id > kCanStandardIdMask) return false;
+    const std::uint8_t n = config_.node_id;
+    const std::uint32_t id = frame.id;
+    if (id != canopen::kCobEmcy + n && id != canopen::kCobTpdo1 + n && id != canopen::kCobTpdo2 + n &&
+        id != canopen::kCobSdoTx + n && id != canopen::kCobHeartbeat + n) {
+      return false;
+    }
+    if (!is_classic_standard_data(frame)) {
+      ++counters_.malformed_frames;
+      return true;
+    }
+    const std::int64_t stamp =
+        frame.timestamp_us > 0 && frame.timestamp_us <= now_us ? frame.timestamp_us : now_us;
+    if (id == canopen::kCobSdoTx + n) {
+      sdo_.on_frame(frame, now_us);
+      after_sdo(now_us);
+    } else if (id == canopen::kCobHeartbeat + n) {
+      canopen::Heartbeat hb;
+      if (canopen::decode_heartbeat(frame, &hb) != canopen::Decode::ok) {
+        ++counters_.malformed_frames;
+      } else {
+        on_heartbeat(hb, stamp, now_us);
+      }
+    } else if (id == canopen::kCobEmcy + n) {
+      canopen::Emcy e;
+      if (canopen::decode_emcy(frame, &e) != canopen::Decode::ok) {
+        ++counters_.malformed_frames;
+      } else if (e.error_code != canopen::kEmcyNoError) {
+        ++emcy_count_;
+        drive_error_ = e.error_code;
+        if (state_ == DriveState::armed) latch_fault(kDriveFaultDriveError, now_us);
+      }
+    } else if (id == canopen::kCobTpdo1 + n) {
+      canopen::Tpdo1 p;
+      if (canopen::decode_tpdo1(frame, &p) != canopen::Decode::ok) {
+        ++counters_.malformed_frames;
+      } else {
+        on_status(p, now_us);
+      }
+    } else {
+      canopen::Tpdo2 p;
+      if (canopen::decode_tpdo2(frame, &p) != canopen::Decode::ok) {
+        ++counters_.malformed_frames;
+      } else {
+        ++counters_.feedback_frames;
+        pos_turns_ = double(p.position_actual) / config_.counts_per_turn;
+        vel_turns_per_s_ = double(p.velocity_actual) / config_.vel_units_per_turn_per_s;
+        position_stamp_us_ = stamp;
+        has_position_ = true;
+      }
+    }
+    return true;
+  }
+
+  void poll(std::int64_t now_us) override {
+    master_.service(now_us);
+    if (state_ != DriveState::arming && state_ != DriveState::armed) return;
+    if (phase_ == Phase::configuring) {
+      sdo_.poll(now_us);
+      after_sdo(now_us);
+    }
+    if (state_ == DriveState::arming && now_us - arm_started_us_ > config_.arm_timeout_us) {
+      latch_fault(kDriveFaultArmTimeout, now_us);
+      return;
+    }
+    if (monitoring_ && now_us - heartbeat_stamp_us_ > config_.heartbeat_timeout_us) {
+      ++counters_.heartbeat_misses;
+      latch_fault(kDriveFaultHeartbeatLost, now_us);
+    }
+  }
+
+  bool arm(std::int64_t now_us) override {
+    faults_ = kDriveFaultNone;
+    drive_error_ = 0;
+    monitoring_ = false;
+    last_cw_ = cia402::kCwShutdown;
+    arm_started_us_ = now_us;
+    if (!configured_) {
+      state_ = DriveState::arming;
+      latch_fault(kDriveFaultDriveError, now_us);
+      return false;
+    }
+    state_ = DriveState::arming;
+    phase_ = Phase::configuring;
+    CanFrame f;
+    // PDO mapping is only writable in pre-operational (the drive may still be operational).
+    if (!canopen::encode_nmt(canopen::kNmtPreOperational, config_.node_id, &f) || !send(f) ||
+        !sdo_.start(config_.node_id, writes_, now_us)) {
+      latch_fault(kDriveFaultTx, now_us);
+      return false;
+    }
+    acks_at_arm_ = sdo_.counters().acks;
+    return true;
+  }
+
+  bool command(double vel_turns_per_s, std::int64_t now_us) override {
+    if (state_ != DriveState::armed && !(state_ == DriveState::arming && phase_ == Phase::enabling)) {
+      return false;
+    }
+    if (state_ == DriveState::arming) vel_turns_per_s = 0.0;  // only zero before enabled
+    const double units = vel_turns_per_s * config_.vel_units_per_turn_per_s;
+    if (!std::isfinite(units) || std::fabs(units) > config_.max_vel_units) {
+      latch_fault(kDriveFaultNonFinite, now_us);  // the safe stop sends zero instead
+      return false;
+    }
+    if (!send_target(std::int32_t(std::lround(units)))) return false;
+    ++counters_.commands_sent;
+    return true;
+  }
+
+  void disarm(std::int64_t /*now_us*/) override {
+    sdo_.cancel();
+    if (state_ != DriveState::disarmed) stop(false);
+    monitoring_ = false;
+    phase_ = Phase::idle;
+    if (state_ != DriveState::fault) state_ = DriveState::disarmed;
+  }
+
+  void latch_fault(std::uint32_t fault, std::int64_t /*now_us*/) override {
+    faults_ |= fault;
+    if (state_ != DriveState::fault) {
+      ++counters_.faults_latched;
+      state_ = DriveState::fault;
+      sdo_.cancel();
+      stop(true);
+      monitoring_ = false;
+      phase_ = Phase::idle;
+    }
+  }
+
+  DriveFeedback feedback(std::int64_t now_us) const override {
+    DriveFeedback fb;
+    fb.pos_turns = pos_turns_;
+    fb.vel_turns_per_s = vel_turns_per_s_;
+    fb.position_age_us = has_position_ ? now_us - position_stamp_us_ : kAgeNever;
+    fb.heartbeat_age_us = heartbeat_ever_ ? now_us - heartbeat_stamp_us_ : kAgeNever;
+    fb.state = state_;
+    fb.faults = faults_;
+    fb.drive_error = drive_error_;
+    fb.drive_state = statusword_;
+    return fb;
+  }
+  const DriveCounters& counters() const override { return counters_; }
+
+  std::uint8_t node_id() const { return config_.node_id; }
+  Phase phase() const { return phase_; }
+  /// The start-up configuration's progress or failure (which object, which abort code).
+  const SdoResult& config_result() const { return sdo_.result(); }
+  const SdoClient<kMaxWrites>& sdo() const { return sdo_; }
+  const SdoWriteList<kMaxWrites>& startup_writes() const { return writes_; }
+  cia402::State drive_402_state() const { return cia402::decode_state(statusword_); }
+  std::uint8_t nmt_state() const { return nmt_state_; }
+  std::uint64_t emcy_count() const { return emcy_count_; }
+  std::uint64_t boot_ups() const { return boot_ups_; }
+
+ private:
+  void after_sdo(std::int64_t now_us) {
+    if (phase_ != Phase::configuring) return;
+    if (sdo_.failed()) {
+      drive_error_ = sdo_.result().code;
+      latch_fault(sdo_.result().status == SdoStatus::tx_failed ? kDriveFaultTx : kDriveFaultDriveError,
+                  now_us);
+      return;
+    }
+    if (!sdo_.done()) return;
+    // Configured: the drive now produces heartbeats; start watching them.
+    phase_ = Phase::enabling;
+    monitoring_ = true;
+    heartbeat_stamp_us_ = now_us;
+    CanFrame f;
+    bool ok = canopen::encode_nmt(canopen::kNmtStart, config_.node_id, &f) && send(f);
+    ok = send_target(0) && ok;
+    if (!ok) latch_fault(kDriveFaultTx, now_us);
+  }
+
+  void on_heartbeat(const canopen::Heartbeat& hb, std::int64_t stamp_us, std::int64_t now_us) {
+    ++counters_.heartbeats;
+    heartbeat_ever_ = true;
+    heartbeat_stamp_us_ = stamp_us;
+    nmt_state_ = hb.state;
+    if (hb.state == canopen::kNmtBootUp) {
+      ++boot_ups_;
+      if (phase_ == Phase::configuring && sdo_.busy() && sdo_.counters().acks == acks_at_arm_) {
+        // Booted before anything was written (just powered up): nothing is lost, start over.
+        if (!sdo_.start(config_.node_id, writes_, now_us)) latch_fault(kDriveFaultTx, now_us);
+        acks_at_arm_ = sdo_.counters().acks;
+        return;
+      }
+      if (state_ == DriveState::arming || state_ == DriveState::armed) {
+        latch_fault(kDriveFaultUnexpectedState, now_us);
+      }
+      return;
+    }
+    if (state_ == DriveState::armed && hb.state != canopen::kNmtOperational) {
+      latch_fault(kDriveFaultUnexpectedState, now_us);
+    }
+  }
+
+  void on_status(const canopen::Tpdo1& p, std::int64_t now_us) {
+    statusword_ = p.statusword;
+    mode_display_ = p.mode_display;
+    const cia402::State s = cia402::decode_state(p.statusword);
+    if (state_ == DriveState::armed) {
+      if (s == cia402::State::fault || s == cia402::State::fault_reaction_active) {
+        latch_fault(kDriveFaultDriveError, now_us);
+      } else if (s != cia402::State::operation_enabled || p.mode_display != config_.mode) {
+        latch_fault(kDriveFaultUnexpectedState, now_us);
+      }
+      return;
+    }
+    if (state_ != DriveState::arming || phase_ != Phase::enabling) return;
+    const cia402::EnableStep e = cia402::enable_step(s, last_cw_);
+    if (e.done && p.mode_display == config_.mode) {
+      state_ = DriveState::armed;
+      phase_ = Phase::running;
+      return;
+    }
+    if (e.send) {
+      if (send_controlword(e.controlword)) {
+        last_cw_ = e.controlword;
+      } else {
+        latch_fault(kDriveFaultTx, now_us);
+      }
+    }
+  }
+
+  // Safe stop (quick) or disarm: zero first, then the 402 command, then leave operational.
+  void stop(bool quick) {
+    send_target(0);
+    if (quick) {
+      send_controlword(cia402::kCwQuickStop);
+    } else {
+      send_controlword(cia402::kCwDisableOperation);
+      send_controlword(cia402::kCwShutdown);
+    }
+    CanFrame f;
+    if (canopen::encode_nmt(canopen::kNmtPreOperational, config_.node_id, &f)) send(f);
+  }
+
+  bool send_target(std::int32_t target_units) {
+    CanFrame f;
+    return canopen::encode_rpdo2(config_.node_id, 0, target_units, &f) && send(f);
+  }
+  bool send_controlword(std::uint16_t cw) {
+    CanFrame f;
+    return canopen::encode_rpdo1(config_.node_id, cw, config_.mode, &f) && send(f);
+  }
+  bool send(const CanFrame& f) {
+    if (transport_.send(f) == TxStatus::ok) return true;
+    ++counters_.tx_failures;
+    return false;
+  }
+
+  Transport& transport_;
+  CanopenMaster& master_;
+  Cia402DriveConfig config_;
+  SdoWriteList<kMaxWrites> writes_;
+  SdoClient<kMaxWrites> sdo_;
+  bool configured_ = false;
+  DriveState state_ = DriveState::disarmed;
+  Phase phase_ = Phase::idle;
+  std::uint32_t faults_ = kDriveFaultNone;
+  DriveCounters counters_;
+  std::int64_t arm_started_us_ = 0;
+  std::uint16_t last_cw_ = 0;
+  bool monitoring_ = false;
+  bool heartbeat_ever_ = false;
+  std::int64_t heartbeat_stamp_us_ = 0;
+  std::uint8_t nmt_state_ = canopen::kNmtBootUp;
+  std::uint16_t statusword_ = 0;
+  std::int8_t mode_display_ = 0;
+  std::uint32_t drive_error_ = 0;
+  std::uint64_t emcy_count_ = 0;
+  std::uint64_t boot_ups_ = 0;
+  std::uint64_t acks_at_arm_ = 0;
+  double pos_turns_ = 0.0;
+  double vel_turns_per_s_ = 0.0;
+  std::int64_t position_stamp_us_ = 0;
+  bool has_position_ = false;
+};
+
+}  // namespace roam::port
+
+#endif  // ROAM_PORT_CIA402_DRIVE_HPP_INCLUDED
