@@ -1,5 +1,6 @@
 // roam stream — closes the loop over CAN: streams velocity commands from a learned model (with
-// optional obstacles) or a scene to ODrive axes until the attractor is reached (or
+// optional obstacles) or a scene to ODrive axes (or, --protocol cia402, CiA 402 drives through
+// Cia402Drive and the CanopenMaster's SYNC + heartbeat) until the attractor is reached (or
 // --duration-s), then stops the drives (zero, then idle) and prints a summary: why it stopped,
 // final error, cycles, overruns, cycle-time statistics, faults and bus counters.
 //
@@ -25,6 +26,9 @@
 #include "cli_options.hpp"
 #include "commands.hpp"
 #include "model_field.hpp"
+#include "roam/port/canopen_codec.hpp"
+#include "roam/port/cia402.hpp"
+#include "roam/port/cia402_drive.hpp"
 #include "roam/port/linux/monotonic_clock.hpp"
 #include "roam/port/linux/realtime.hpp"
 #include "roam/port/linux/socketcan_transport.hpp"
@@ -64,6 +68,18 @@ struct StreamOptions {
   double current_limit_a = 0.0;
   int rt_priority = 0;
   bool mlock = false;
+  // cia402
+  double counts_per_turn = 4096.0;
+  double vel_units_per_turn_per_s = 4096.0;
+  std::string mode = "pv";
+  int master_node = 1;
+  int drive_heartbeat_ms = 100;
+  int master_heartbeat_ms = 100;
+  int master_heartbeat_timeout_ms = 300;
+  int rpdo_timeout_ms = 100;
+  double sdo_timeout_ms = 100.0;
+  const CLI::App* cmd = nullptr;  // which options were given explicitly
+  bool cia402() const { return protocol == "cia402"; }
 };
 
 struct Axis {
@@ -79,7 +95,9 @@ void require_positive(double v, const std::string& option) {
   }
 }
 
-std::vector<Axis> parse_axes(const std::vector<std::string>& specs, int dimension) {
+std::vector<Axis> parse_axes(const std::vector<std::string>& specs, int dimension, const StreamOptions& o) {
+  const long min_node = o.cia402() ? 1 : 0;
+  const long max_node = o.cia402() ? 127 : roam::port::odrive::kMaxNodeId;
   static const char kNames[] = {'x', 'y', 'z'};
   if (int(specs.size()) != dimension) {
     throw roam_host::InputError("--axis: the field is " + std::to_string(dimension) + "D, so give " +
@@ -91,10 +109,14 @@ std::vector<Axis> parse_axes(const std::vector<std::string>& specs, int dimensio
     const std::string& s = specs[i];
     char* end = nullptr;
     const long node = s.size() > 2 ? std::strtol(s.c_str() + 2, &end, 10) : -1;
-    if (s.size() < 3 || s[0] != kNames[i] || s[1] != '=' || *end != '\0' || node < 0 ||
-        node > roam::port::odrive::kMaxNodeId) {
-      throw roam_host::InputError(std::string("--axis: expected ") + kNames[i] +
-                                  "=NODE with NODE 0..63, in the order x, y[, z] (got \"" + s + "\")");
+    if (s.size() < 3 || s[0] != kNames[i] || s[1] != '=' || *end != '\0' || node < min_node ||
+        node > max_node) {
+      throw roam_host::InputError(std::string("--axis: expected ") + kNames[i] + "=NODE with NODE " +
+                                  std::to_string(min_node) + ".." + std::to_string(max_node) +
+                                  ", in the order x, y[, z] (got \"" + s + "\")");
+    }
+    if (o.cia402() && node == o.master_node) {
+      throw roam_host::InputError("--axis: node " + std::to_string(node) + " is the master's own node ID (--master-node)");
     }
     for (const Axis& a : axes) {
       if (a.node == node) throw roam_host::InputError("--axis: node " + std::to_string(node) + " used twice");
@@ -136,26 +158,120 @@ std::string stats_line(const roam::port::CycleStats& s) {
   return o.str();
 }
 
+const char* nmt_state_name(std::uint8_t s) {
+  switch (s) {
+    case roam::port::canopen::kNmtBootUp: return "boot-up";
+    case roam::port::canopen::kNmtStopped: return "stopped";
+    case roam::port::canopen::kNmtOperational: return "operational";
+    case roam::port::canopen::kNmtPreOp: return "pre-operational";
+    default: return "?";
+  }
+}
+
+const char* sdo_abort_meaning(std::uint32_t code) {
+  namespace co = roam::port::canopen;
+  switch (code) {
+    case co::kSdoAbortTimeout: return "SDO protocol timed out";
+    case co::kSdoAbortBadCommand: return "command specifier not valid";
+    case co::kSdoAbortUnsupported: return "unsupported access to the object";
+    case co::kSdoAbortReadOnly: return "attempt to write a read-only object";
+    case co::kSdoAbortNoObject: return "object does not exist";
+    case co::kSdoAbortPdoLength: return "PDO length exceeded";
+    case co::kSdoAbortLength: return "data type length does not match";
+    case co::kSdoAbortNoSub: return "sub-index does not exist";
+    case co::kSdoAbortValueRange: return "value range of parameter exceeded";
+    case co::kSdoAbortGeneral: return "general error";
+    default: return "see CiA 301 abort codes";
+  }
+}
+
+// Why a CiA 402 drive's start-up configuration failed, or "" if it did not.
+std::string config_failure(const roam::port::Cia402Drive& d, char axis) {
+  using roam::port::SdoStatus;
+  const roam::port::SdoResult& r = d.config_result();
+  if (r.status != SdoStatus::aborted && r.status != SdoStatus::timed_out && r.status != SdoStatus::tx_failed) {
+    return "";
+  }
+  char obj[96];
+  std::snprintf(obj, sizeof obj, "object 0x%04X:%02X (start-up write %d of %d", unsigned(r.index), unsigned(r.sub),
+                r.step + 1, d.startup_writes().size());
+  std::string value;
+  if (r.step >= 0 && r.step < d.startup_writes().size()) {
+    char b[48];
+    std::snprintf(b, sizeof b, ", value 0x%X", unsigned(d.startup_writes()[r.step].value));
+    value = b;
+  }
+  std::ostringstream m;
+  m << "roam stream: error: axis " << axis << " (node " << int(d.node_id()) << "): configuration failed: ";
+  if (r.status == SdoStatus::aborted) {
+    char c[16];
+    std::snprintf(c, sizeof c, "0x%08X", unsigned(r.code));
+    m << "SDO abort on " << obj << value << "), abort code " << c << " (" << sdo_abort_meaning(r.code) << ")";
+  } else if (r.status == SdoStatus::timed_out) {
+    m << "no SDO reply for " << obj << value << ") within --sdo-timeout-ms";
+  } else {
+    m << "could not send the SDO write of " << obj << value << ")";
+  }
+  return m.str();
+}
+
 template <int D, typename Field>
 void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
             const std::vector<double>& attractor) {
   using namespace roam::port;
   // ---- set-up: everything allocated here, nothing in the loop ----
-  CanFilter filters[2 * D];
+  CanFilter filters[5 * D];
+  int nf = 0;
   for (int k = 0; k < D; ++k) {
-    filters[2 * k].id = odrive::make_id(std::uint8_t(axes[std::size_t(k)].node), odrive::kHeartbeat);
-    filters[2 * k + 1].id = odrive::make_id(std::uint8_t(axes[std::size_t(k)].node), odrive::kEncoderEstimates);
+    const std::uint8_t n = std::uint8_t(axes[std::size_t(k)].node);
+    if (o.cia402()) {  // what Cia402Drive consumes: EMCY, TPDO1, TPDO2, SDO replies, heartbeat
+      for (std::uint32_t cob : {canopen::kCobEmcy, canopen::kCobTpdo1, canopen::kCobTpdo2, canopen::kCobSdoTx,
+                                canopen::kCobHeartbeat}) {
+        filters[nf++].id = cob + n;
+      }
+    } else {
+      filters[nf++].id = odrive::make_id(n, odrive::kHeartbeat);
+      filters[nf++].id = odrive::make_id(n, odrive::kEncoderEstimates);
+    }
   }
   SocketCanOptions so;
   so.filters = filters;
-  so.filter_count = 2 * D;
+  so.filter_count = nf;
   SocketCanTransport can;
   if (const int err = can.open(o.iface.c_str(), so)) {
     throw roam_host::InputError("--iface " + o.iface + ": cannot open the CAN interface: " + std::strerror(err));
   }
   std::vector<std::unique_ptr<OdriveDrive>> owned;
+  std::vector<std::unique_ptr<Cia402Drive>> owned402;
+  std::unique_ptr<CanopenMaster> master;
   VelocityDrive* drives[D];
-  for (int k = 0; k < D; ++k) {
+  if (o.cia402()) {
+    CanopenMasterConfig mc;
+    mc.node_id = std::uint8_t(o.master_node);
+    mc.sync_period_us = 0;  // one SYNC per cycle: the TPDOs answer it
+    mc.heartbeat_period_us = std::int64_t(o.master_heartbeat_ms) * 1000;
+    master = std::make_unique<CanopenMaster>(can, mc);
+  }
+  for (int k = 0; k < D && o.cia402(); ++k) {
+    Cia402DriveConfig c;
+    c.node_id = std::uint8_t(axes[std::size_t(k)].node);
+    c.mode = o.mode == "csv" ? cia402::kModeCyclicSyncVelocity : cia402::kModeProfileVelocity;
+    c.counts_per_turn = o.counts_per_turn;
+    c.vel_units_per_turn_per_s = o.vel_units_per_turn_per_s;
+    c.producer_heartbeat_ms = std::uint16_t(o.drive_heartbeat_ms);
+    c.heartbeat_timeout_us = std::int64_t(o.heartbeat_timeout_ms * 1000.0);
+    c.master_heartbeat_timeout_ms = std::uint16_t(o.master_heartbeat_timeout_ms);
+    c.rpdo_timeout_ms = std::uint16_t(o.rpdo_timeout_ms);
+    c.sdo_timeout_us = std::int64_t(o.sdo_timeout_ms * 1000.0);
+    c.arm_timeout_us = std::int64_t(o.arm_timeout_ms * 1000.0);
+    owned402.push_back(std::make_unique<Cia402Drive>(can, *master, c));
+    if (!owned402.back()->configured()) {
+      throw roam_host::InputError("--axis/--master-node/--counts-per-turn/--vel-units-per-turn-per-s: invalid CiA 402 "
+                                  "drive configuration for node " + std::to_string(axes[std::size_t(k)].node));
+    }
+    drives[k] = owned402.back().get();
+  }
+  for (int k = 0; k < D && !o.cia402(); ++k) {
     OdriveDriveConfig c;
     c.node_id = std::uint8_t(axes[std::size_t(k)].node);
     c.heartbeat_timeout_us = std::int64_t(o.heartbeat_timeout_ms * 1000.0);
@@ -220,10 +336,13 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
   for (std::int64_t t = clock.now_us(); t - t_stop < kSettleUs; t = clock.now_us()) {
     streamer.step(t);
     idle_confirmed = true;
-    for (VelocityDrive* d : drives) {
-      const DriveFeedback fb = d->feedback(t);
-      idle_confirmed = idle_confirmed && fb.drive_state == odrive::kStateIdle &&
-                       fb.heartbeat_age_us < t - t_stop;
+    for (int k = 0; k < D; ++k) {
+      const DriveFeedback fb = drives[k]->feedback(t);
+      // odrive: the heartbeat says IDLE; cia402: the heartbeat says pre-operational (the stop's
+      // NMT command: no PDOs, so no motion command is acted on)
+      const bool idle = o.cia402() ? owned402[std::size_t(k)]->nmt_state() == canopen::kNmtPreOp
+                                   : fb.drive_state == odrive::kStateIdle;
+      idle_confirmed = idle_confirmed && idle && fb.heartbeat_age_us < t - t_stop;
     }
     if (idle_confirmed) break;
     clock.sleep_until_us(t + 2000);
@@ -254,8 +373,16 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
     const DriveFeedback fb = drives[k]->feedback(clock.now_us());
     const DriveCounters& dc = drives[k]->counters();
     std::cout << "axis " << axes[std::size_t(k)].name << " (node " << axes[std::size_t(k)].node << "): "
-              << drive_state_name(fb.state) << ", drive " << odrive::axis_state_name(fb.drive_state)
-              << " error 0x" << std::hex << fb.drive_error << std::dec << "; heartbeats " << dc.heartbeats
+              << drive_state_name(fb.state) << ", drive ";
+    if (o.cia402()) {
+      const Cia402Drive& d = *owned402[std::size_t(k)];
+      std::cout << "last TPDO1 " << cia402::state_name(d.drive_402_state()) << " (statusword 0x" << std::hex
+                << fb.drive_state << std::dec << "), NMT " << nmt_state_name(d.nmt_state()) << ", EMCYs " << d.emcy_count()
+                << ", boot-ups " << d.boot_ups();
+    } else {
+      std::cout << odrive::axis_state_name(fb.drive_state);
+    }
+    std::cout << " error 0x" << std::hex << fb.drive_error << std::dec << "; heartbeats " << dc.heartbeats
               << ", misses " << dc.heartbeat_misses << ", estimates " << dc.feedback_frames << ", malformed "
               << dc.malformed_frames << ", commands " << dc.commands_sent << ", tx failures " << dc.tx_failures << "\n";
   }
@@ -264,7 +391,17 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
             << tc.tx_dropped << " (ENOBUFS/EAGAIN " << tc.tx_enobufs << "), rx " << tc.rx_frames
             << ", kernel rx drops " << tc.rx_overflow_drops << ", error frames " << tc.error_frames
             << ", bus-off events " << tc.bus_off_events << "\n";
+  if (master) {
+    std::cout << "master node " << o.master_node << ": SYNCs " << master->counters().syncs << ", heartbeats "
+              << master->counters().heartbeats << ", tx failures " << master->counters().tx_failures << "\n";
+  }
   std::cout << "drives idle after stop: " << (idle_confirmed ? "confirmed by heartbeat" : "NOT confirmed") << "\n";
+  std::string config_errors;
+  for (const std::unique_ptr<Cia402Drive>& d : owned402) {
+    const char name = axes[std::size_t(&d - owned402.data())].name;
+    const std::string e = config_failure(*d, name);
+    if (!e.empty()) config_errors += e + "\n";
+  }
 
   if (keep) {
     std::vector<std::string> header = {"t", "phase"};
@@ -288,11 +425,48 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
     if (log.dropped) std::cout << "log: the last " << log.dropped << " cycles were not kept\n";
   }
   std::cout.flush();
+  if (!config_errors.empty()) std::cerr << config_errors << std::flush;
   if (why == StopReason::fault) std::exit(kExitFault);
 }
 
 void run_stream(const StreamOptions& o) {
-  if (o.protocol != "odrive") throw roam_host::InputError("--protocol: only \"odrive\" is supported (got \"" + o.protocol + "\")");
+  if (o.protocol != "odrive" && o.protocol != "cia402") {
+    throw roam_host::InputError("--protocol: \"odrive\" or \"cia402\" (got \"" + o.protocol + "\")");
+  }
+  if (o.cia402()) {
+    if (o.cmd != nullptr && o.cmd->count("--current-limit-a") > 0) {
+      throw roam_host::InputError("--current-limit-a: only with --protocol odrive");
+    }
+    require_positive(o.counts_per_turn, "--counts-per-turn");
+    require_positive(o.vel_units_per_turn_per_s, "--vel-units-per-turn-per-s");
+    require_positive(o.sdo_timeout_ms, "--sdo-timeout-ms");
+    if (o.mode != "pv" && o.mode != "csv") throw roam_host::InputError("--mode: pv or csv (got \"" + o.mode + "\")");
+    if (o.master_node < 1 || o.master_node > 127) throw roam_host::InputError("--master-node: 1..127");
+    const auto ms = [](int v, const char* option, int lo) {
+      if (v < lo || v > 65535) {
+        throw roam_host::InputError(std::string(option) + ": " + std::to_string(lo) + "..65535 ms (got " +
+                                    std::to_string(v) + ")");
+      }
+    };
+    ms(o.drive_heartbeat_ms, "--drive-heartbeat-ms", 1);
+    ms(o.master_heartbeat_ms, "--master-heartbeat-ms", 1);
+    ms(o.master_heartbeat_timeout_ms, "--master-heartbeat-timeout-ms", 0);
+    ms(o.rpdo_timeout_ms, "--rpdo-timeout-ms", 0);
+    if (o.master_heartbeat_timeout_ms > 0 && o.master_heartbeat_timeout_ms <= o.master_heartbeat_ms) {
+      throw roam_host::InputError("--master-heartbeat-timeout-ms: must exceed --master-heartbeat-ms (or be 0: off)");
+    }
+    if (o.heartbeat_timeout_ms <= double(o.drive_heartbeat_ms)) {
+      throw roam_host::InputError("--heartbeat-timeout-ms: must exceed --drive-heartbeat-ms");
+    }
+  } else {
+    for (const char* opt : {"--counts-per-turn", "--vel-units-per-turn-per-s", "--mode", "--master-node",
+                            "--drive-heartbeat-ms", "--master-heartbeat-ms", "--master-heartbeat-timeout-ms",
+                            "--rpdo-timeout-ms", "--sdo-timeout-ms"}) {
+      if (o.cmd != nullptr && o.cmd->count(opt) > 0) {
+        throw roam_host::InputError(std::string(opt) + ": only with --protocol cia402");
+      }
+    }
+  }
   if (o.model.empty() == o.scene.empty()) {
     throw roam_host::InputError("roam stream: give --model (with optional --obstacles) or --scene");
   }
@@ -319,7 +493,7 @@ void run_stream(const StreamOptions& o) {
     const std::optional<roam_host::AnyScene> obstacles = load_scene_option(o.obstacles, o.method);
     const roam_host::ModelData model = roam_host::read_model_file(o.model);
     if (obstacles) roam_host::check_scene_for_model(*obstacles, model.dimension, o.obstacles);
-    const std::vector<Axis> axes = parse_axes(o.axes, model.dimension);
+    const std::vector<Axis> axes = parse_axes(o.axes, model.dimension, o);
     const std::vector<double> attractor = model.physical_attractor();
     const auto run = [&](auto dim) {
       constexpr int D = decltype(dim)::value;
@@ -333,7 +507,7 @@ void run_stream(const StreamOptions& o) {
   } else {
     const std::optional<roam_host::AnyScene> scene = load_scene_option(o.scene, o.method);
     const int dimension = roam_host::dimension_of(*scene);
-    const std::vector<Axis> axes = parse_axes(o.axes, dimension);
+    const std::vector<Axis> axes = parse_axes(o.axes, dimension, o);
     std::visit([&](const auto& s) {
       constexpr int D = std::decay_t<decltype(s.dynamics.attractor)>::RowsAtCompileTime;
       const std::vector<double> attractor(s.dynamics.attractor.data(), s.dynamics.attractor.data() + D);
@@ -356,9 +530,19 @@ void add_stream_command(CLI::App& roam) {
       "confirmed by heartbeat); stops (zero, then IDLE) within --tolerance of the attractor, "
       "after --duration-s, on SIGINT/SIGTERM, or on a latched fault: heartbeat loss, drive "
       "error, stale feedback, bus-off, a stalled loop, a non-finite value (exit code 3). "
-      "Enable the ODrive watchdog: it is what stops the motors if this program dies.\n");
+      "Enable the ODrive watchdog: it is what stops the motors if this program dies.\n"
+      "--protocol cia402: --axis x=NODE with CANopen node IDs 1..127; arming = NMT pre-op, "
+      "SDO start-up writes (PDO maps, 0x1016 consumer of the master heartbeat, 0x1017, 0x6060 "
+      "mode, 0x6007 = quick stop, RPDO2 timer), NMT start, 0x06/0x07/0x0F until TPDO1 says "
+      "Operation enabled; each cycle SYNC + RPDO2 target velocity; the master heartbeat comes "
+      "from the loop. Stop: target 0, 0x07, 0x06, NMT pre-op; on a fault: target 0, quick "
+      "stop 0x02, NMT pre-op. A refused configuration (SDO abort) names the object and the "
+      "abort code (exit 3).\n");
   cmd->add_option("--iface", o->iface, "CAN interface")->capture_default_str();
-  cmd->add_option("--protocol", o->protocol, "Drive protocol (odrive)")->capture_default_str();
+  o->cmd = cmd;
+  cmd->add_option("--protocol", o->protocol, "Drive protocol: odrive (CAN Simple) or cia402 (CANopen)")
+      ->check(CLI::IsMember({"odrive", "cia402"}))
+      ->capture_default_str();
   cmd->add_option("--axis", o->axes, "Axis to node: x=NODE, y=NODE[, z=NODE], in this order")->required();
   cmd->add_option("--model", o->model, "Learned model file (JSON, from roam learn)");
   cmd->add_option("--obstacles", o->obstacles, "Scene file whose obstacles the model's motion avoids");
@@ -379,6 +563,26 @@ void add_stream_command(CLI::App& roam) {
   cmd->add_option("--current-limit-a", o->current_limit_a, "Send Set_Limits with this current limit (0: don't)");
   cmd->add_option("--realtime-priority", o->rt_priority, "SCHED_FIFO priority 1..99 (0: off)")->capture_default_str();
   cmd->add_flag("--mlock", o->mlock, "mlockall before the loop");
+  cmd->add_option("--counts-per-turn", o->counts_per_turn, "cia402: position units (0x6064) per motor turn")
+      ->capture_default_str();
+  cmd->add_option("--vel-units-per-turn-per-s", o->vel_units_per_turn_per_s,
+                  "cia402: velocity units (0x60FF, 0x606C) per turn/s")
+      ->capture_default_str();
+  cmd->add_option("--mode", o->mode, "cia402: pv (profile velocity, 3) or csv (cyclic sync velocity, 9)")
+      ->check(CLI::IsMember({"pv", "csv"}))
+      ->capture_default_str();
+  cmd->add_option("--master-node", o->master_node, "cia402: the master's node ID (its heartbeat)")->capture_default_str();
+  cmd->add_option("--drive-heartbeat-ms", o->drive_heartbeat_ms, "cia402: drive heartbeat period written to 0x1017")
+      ->capture_default_str();
+  cmd->add_option("--master-heartbeat-ms", o->master_heartbeat_ms, "cia402: the master's heartbeat period")
+      ->capture_default_str();
+  cmd->add_option("--master-heartbeat-timeout-ms", o->master_heartbeat_timeout_ms,
+                  "cia402: drive-side master heartbeat consumer 0x1016 (0: off)")
+      ->capture_default_str();
+  cmd->add_option("--rpdo-timeout-ms", o->rpdo_timeout_ms, "cia402: RPDO2 event timer 0x1401:05 (0: off)")
+      ->capture_default_str();
+  cmd->add_option("--sdo-timeout-ms", o->sdo_timeout_ms, "cia402: SDO reply timeout during configuration")
+      ->capture_default_str();
   cmd->callback([o] { run_stream(*o); });
 }
 
