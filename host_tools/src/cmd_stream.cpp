@@ -522,7 +522,7 @@ void run_stream(const StreamOptions& o) {
 void add_stream_command(CLI::App& roam) {
   auto o = std::make_shared<StreamOptions>();
   CLI::App* cmd = roam.add_subcommand(
-      "stream", "Stream velocity commands over CAN (ODrive CAN Simple) from a model or scene to the attractor");
+      "stream", "Stream velocity commands over CAN (ODrive CAN Simple or CiA 402) from a model or scene to the attractor");
   cmd->footer(
       "Each cycle: the latest encoder estimates -> position (turns / --turns-per-unit) -> "
       "field -> saturation (--max-vel-turns-per-s) and slew (--max-accel-turns-per-s2) -> "
