@@ -12,6 +12,9 @@ endif()
 if(ROAM_BUILD_PORT)
   add_subdirectory(port)     # codecs, streamer and simulated drives on the loopback transport
 endif()
+if(ROAM_FUZZ)
+  add_subdirectory(fuzz)     # libFuzzer targets on their committed corpora (label fuzz)
+endif()
 
 # roam installs and exports: a downstream project finds roam::core with find_package(roam).
 add_test(NAME install_find_package

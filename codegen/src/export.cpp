@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <type_traits>
 #include <vector>
@@ -36,6 +37,14 @@ class Writer {
   /// One value as a C++ expression of the scalar type. `what` names it in range errors.
   std::string number(double v, const std::string& what) const {
     char buf[64];
+    // A table value the scalar cannot hold (a derived bound can overflow where the model's own
+    // numbers do not) is an export error, never an `inf` in the header.
+    const double limit = type_ == ScalarType::float32 ? double(std::numeric_limits<float>::max())
+                                                      : std::numeric_limits<double>::max();
+    if (type_ != ScalarType::q16_16 && !(std::abs(v) <= limit)) {
+      throw roam_host::InputError(source_ + ": " + what + " = " + std::to_string(v) + " does not fit " +
+                                  scalar_name(type_) + "; export as double or rescale the model");
+    }
     switch (type_) {
       case ScalarType::float64:
         std::snprintf(buf, sizeof buf, "%.17g", v);

@@ -76,11 +76,14 @@ void require_regular_file(const std::string& path) {
 
 // ---- MAT-file integrity ------------------------------------------------------------------------
 
-// Inflates one miCOMPRESSED element to its end, output discarded: only zlib's own checks
-// (valid codes, the Adler-32 of the whole stream) and the inflated size matter. Empty string
-// when it is intact.
+// A variable bigger than this (inflated) is no LASA demonstration file (those hold ~1 MB).
+constexpr std::size_t kMaxCheckedElement = std::size_t(256) << 20;
+
+// Inflates one miCOMPRESSED element to its end: zlib's own checks (valid codes, the Adler-32 of
+// the whole stream) and the inflated size; its first kMaxCheckedElement bytes are kept in
+// `kept` for the structure check. Empty string when it is intact.
 std::string zlib_stream_problem(const std::vector<unsigned char>& compressed,
-                                std::uintmax_t& inflated_size) {
+                                std::uintmax_t& inflated_size, std::vector<unsigned char>& kept) {
   z_stream stream{};
   if (inflateInit(&stream) != Z_OK) return "zlib: cannot start";
   std::vector<unsigned char> scratch(1 << 16);
@@ -91,6 +94,10 @@ std::string zlib_stream_problem(const std::vector<unsigned char>& compressed,
     stream.next_out = scratch.data();
     stream.avail_out = static_cast<uInt>(scratch.size());
     status = inflate(&stream, Z_NO_FLUSH);
+    // The first kMaxCheckedElement bytes are kept for elements_structure_problem.
+    const std::size_t produced = scratch.size() - stream.avail_out;
+    const std::size_t room = kMaxCheckedElement > kept.size() ? kMaxCheckedElement - kept.size() : 0;
+    kept.insert(kept.end(), scratch.begin(), scratch.begin() + std::ptrdiff_t(std::min(produced, room)));
   }
   std::string problem;
   if (status == Z_BUF_ERROR) {
@@ -103,6 +110,113 @@ std::string zlib_stream_problem(const std::vector<unsigned char>& compressed,
   return problem;
 }
 
+// libmatio sizes allocations from a variable's own numbers before it reads the data behind
+// them (Mat_VarReadInfo included): a damaged sub-element length (of a name, of the dimensions)
+// or dimensions that claim more cells or fields than the variable's bytes can hold make it
+// allocate gigabytes, and no checksum guards an uncompressed file (or a well-formed compressed
+// one written that way). So every data element inside a miMATRIX must fit its parent, nested
+// matrices (cells, struct fields) alike, and a cell array or struct may claim no more children
+// than its bytes can hold (each child is a tagged element of at least 8 bytes). Empty when the
+// `size` bytes at `data` — the contents of one miMATRIX element — are sound; else what is not.
+std::string matrix_structure_problem(const unsigned char* data, std::size_t size, bool swapped,
+                                     int depth) {
+  if (depth > 32) return "matrices nested more than 32 deep";
+  const auto u32 = [&](std::size_t at) {
+    std::uint32_t value = 0;
+    for (std::size_t i = 0; i < 4; ++i) {
+      const std::size_t byte = swapped ? at + 3 - i : at + i;
+      value |= static_cast<std::uint32_t>(data[byte]) << (8 * i);
+    }
+    return value;
+  };
+  std::uint32_t array_class = 0;
+  std::uintmax_t elements = 1;  // product of the dimensions
+  std::uint32_t field_name_length = 0;
+  std::uintmax_t children = 0;  // cells, or elements × fields
+  std::size_t offset = 0;
+  for (int index = 0; offset < size; ++index) {
+    // Array flags: libmatio reads them as tag + 8 bytes whatever length they claim, and takes
+    // the class from their first word; what follows starts after those 16 bytes.
+    if (index == 0) {
+      if (size - offset < 16) return "array flags cut short";
+      array_class = u32(offset + 8) & 0xFFu;
+      offset += 16;
+      continue;
+    }
+    if (size - offset < 8) return "a data element tag cut short";
+    std::uint32_t type = u32(offset);
+    std::size_t length = 0;
+    std::size_t payload = offset + 8;
+    std::size_t next = 0;
+    if ((type >> 16) != 0) {  // small data element: 2-byte length, 2-byte type, 4 bytes of data
+      length = type >> 16;
+      type &= 0xFFFFu;
+      if (length > 4) return "a small data element of " + std::to_string(length) + " bytes";
+      payload = offset + 4;
+      next = offset + 8;
+    } else {
+      length = u32(offset + 4);
+      if (length > size - offset - 8) {
+        return "a data element of " + std::to_string(length) + " bytes where " +
+               std::to_string(size - offset - 8) + " remain";
+      }
+      next = offset + 8 + ((length + 7) & ~std::size_t(7));
+    }
+    if (index == 1) {  // dimensions
+      for (std::size_t i = 0; i + 4 <= length; i += 4) {
+        const std::uintmax_t extent = u32(payload + i);
+        // Saturated just above what any child count may be: the test below fails either way.
+        if (extent != 0 && elements > std::uintmax_t(size) / extent) {
+          elements = std::uintmax_t(size) + 1;
+        } else {
+          elements *= extent;
+        }
+      }
+    }
+    if (array_class == MAT_C_STRUCT && index == 3 && payload + 4 <= size) {
+      field_name_length = u32(payload);
+    }
+    if (array_class == MAT_C_STRUCT && index == 4 && field_name_length > 0) {
+      const std::uintmax_t fields = length / field_name_length;
+      children = fields != 0 && elements > std::uintmax_t(size) / fields ? std::uintmax_t(size) + 1
+                                                                          : elements * fields;
+    }
+    if (array_class == MAT_C_CELL && index == 1) children = elements;
+    if (type == MAT_T_MATRIX && length > 0) {
+      const std::string problem =
+          matrix_structure_problem(data + offset + 8, length, swapped, depth + 1);
+      if (!problem.empty()) return problem;
+    }
+    offset = std::max(next, offset + 8);
+  }
+  if (children > size / 8) {
+    return "a " + std::string(array_class == MAT_C_CELL ? "cell array" : "struct") +
+           " that claims " + std::to_string(children) + " children in " + std::to_string(size) +
+           " bytes";
+  }
+  return "";
+}
+
+// The same for a sequence of top-level data elements (what a compressed element inflates to).
+std::string elements_structure_problem(const std::vector<unsigned char>& bytes, bool swapped) {
+  // One miMATRIX element: its tag, then its contents.
+  if (bytes.size() < 8) return "";
+  std::uint32_t type = 0, length = 0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    type |= static_cast<std::uint32_t>(bytes[swapped ? 3 - i : i]) << (8 * i);
+    length |= static_cast<std::uint32_t>(bytes[swapped ? 7 - i : 4 + i]) << (8 * i);
+  }
+  if (type != MAT_T_MATRIX) return "";
+  if (length > bytes.size() - 8) {
+    return bytes.size() >= kMaxCheckedElement ? "a variable larger than " +
+                                                    std::to_string(kMaxCheckedElement >> 20) + " MB"
+                                              : "a variable of " + std::to_string(length) +
+                                                    " bytes inflates to only " +
+                                                    std::to_string(bytes.size() - 8);
+  }
+  return matrix_structure_problem(bytes.data() + 8, length, swapped, 0);
+}
+
 // The integrity of a MATLAB v5 file, checked before libmatio sees it. libmatio reads a damaged
 // file without complaint: after a cut or a garbled stretch of compressed data, the rest comes
 // back as empty cells and missing fields, or — when the damage falls into a field we do not
@@ -110,10 +224,12 @@ std::string zlib_stream_problem(const std::vector<unsigned char>& compressed,
 // plausible numbers. So: walk the top-level data elements (8-byte tag: type, byte count), which
 // finds every cut, and inflate each compressed one completely: invalid codes and the Adler-32
 // of the whole stream catch garbled bytes. It costs one extra decompression of a ~350 kB file.
-// A v7.3 (HDF5) file is left to libmatio; MAT v4 files, which have no header, are refused here:
-// they cannot hold the `demos` cell array, and libmatio's v4 fallback "opens" any small file.
+// v7.3 (HDF5) files are refused: nothing here can vouch for their structure, and HDF5 1.10
+// reads out of bounds on damaged ones (found by tests/fuzz/lasa_mat); the LASA files are v5.
+// MAT v4 files, which have no header, are refused too: they cannot hold the `demos` cell array,
+// and libmatio's v4 fallback "opens" any small file.
 // Returns the most bytes any one variable of the file holds (inflated), the bound of
-// check_claimed_sizes; for v7.3 files, no bound.
+// check_claimed_sizes.
 std::uintmax_t check_mat_file_integrity(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open");
@@ -142,8 +258,9 @@ std::uintmax_t check_mat_file_integrity(const std::string& path) {
                                          : header[at] | header[at + 1] << 8);
   };
   const unsigned version = u16(124);
-  if (version == 0x0200) {  // v7.3: HDF5 from byte 512 on, libmatio's business
-    return std::numeric_limits<std::uintmax_t>::max();
+  if (version == 0x0200) {
+    fail(path, "a MATLAB v7.3 (HDF5) MAT-file, which roam does not read; save it as v7 or "
+               "older (save(..., '-v7')), like the LASA files");
   }
   if (version != 0x0100) {
     char hex[8];
@@ -184,13 +301,32 @@ std::uintmax_t check_mat_file_integrity(const std::string& path) {
         fail(path, "read failed");
       }
       std::uintmax_t inflated = 0;
-      const std::string problem = zlib_stream_problem(compressed, inflated);
+      std::vector<unsigned char> contents;
+      const std::string problem = zlib_stream_problem(compressed, inflated, contents);
       if (!problem.empty()) {
         fail(path, "damaged MAT-file: the compressed data element at byte " +
                        std::to_string(offset) + " does not decompress (" + problem + ")");
       }
+      const std::string structure = elements_structure_problem(contents, swapped);
+      if (!structure.empty()) {
+        fail(path, "damaged MAT-file: the compressed data element at byte " +
+                       std::to_string(offset) + " holds " + structure);
+      }
       largest = std::max(largest, inflated);
     } else {
+      if (type == MAT_T_MATRIX && length > tag.size()) {
+        std::vector<unsigned char> contents(static_cast<std::size_t>(length - tag.size()));
+        if (!in.read(reinterpret_cast<char*>(contents.data()),
+                     static_cast<std::streamsize>(contents.size()))) {
+          fail(path, "read failed");
+        }
+        const std::string structure =
+            matrix_structure_problem(contents.data(), contents.size(), swapped, 0);
+        if (!structure.empty()) {
+          fail(path, "damaged MAT-file: the data element at byte " + std::to_string(offset) +
+                         " holds " + structure);
+        }
+      }
       largest = std::max(largest, length);
     }
     offset += length;

@@ -27,8 +27,6 @@
 namespace roam_host {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 template <int D>
 using Vec = Eigen::Matrix<double, D, 1>;
 

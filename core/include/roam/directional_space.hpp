@@ -19,6 +19,20 @@
 
 namespace roam {
 
+namespace detail {
+/// The size of the rounding noise in the part of a unit vector orthogonal to another (a few
+/// ulps of 1): below it, two unit vectors count as (anti)parallel. 0 for fixed point, whose
+/// rounding the tests of roam/fixed_point.hpp pin down as it is.
+template <typename S>
+constexpr S direction_noise() {
+  if constexpr (std::numeric_limits<S>::is_iec559) {
+    return S(64) * std::numeric_limits<S>::epsilon();
+  } else {
+    return S(0);
+  }
+}
+}  // namespace detail
+
 /// A deterministic unit vector orthogonal to the unit vector `v` (2D: `v` turned by +90°).
 template <typename S, int D>
 inline Vector<S, D> any_perpendicular(const Vector<S, D>& v) {
@@ -94,8 +108,12 @@ template <typename S, int D>
 inline Vector<S, D> log_map(const Vector<S, D>& b0, const VectorArg<S, D>& v) {
   const S c = b0.dot(v);
   Vector<S, D> t = v - c * b0;
+  // Near ±b0 the rounding of c·b0 is as large as t itself (float: ~1e-7), so t is neither
+  // tangent nor meaningful, and exp_map of it is no unit vector: project once more
+  // (Gram–Schmidt twice), and below the rounding noise take v as exactly ±b0.
+  t -= b0.dot(t) * b0;
   const S s = math::norm(t);
-  if (!(s > S(0))) {
+  if (!(s > detail::direction_noise<S>())) {
     if (c >= S(0)) return Vector<S, D>::Zero();
     return math::pi<S>() * any_perpendicular(b0);
   }
@@ -115,8 +133,9 @@ inline Vector<S, D> exp_map(const Vector<S, D>& b0, const VectorArg<S, D>& t) {
 template <typename S, int D>
 inline Vector<S, D> plane_direction(const Vector<S, D>& a, const VectorArg<S, D>& b) {
   Vector<S, D> e = b - a.dot(b) * a;
+  e -= a.dot(e) * a;  // Gram–Schmidt twice, as in log_map: rotate_in_plane needs e ⊥ a
   const S n = math::norm(e);
-  if (!(n > S(1e-12))) return any_perpendicular(a);
+  if (!(n > math::max(S(1e-12), detail::direction_noise<S>()))) return any_perpendicular(a);
   return e / n;
 }
 

@@ -375,9 +375,14 @@ class Fixed {
     const T scaled = v * T(raw_one);
     if (scaled >= T(4294967296.0L)) return saturate(std::int64_t(raw_max) + 1).raw_;
     if (scaled <= T(-4294967296.0L)) return saturate(std::int64_t(raw_min) - 1).raw_;
-    const std::int64_t r =
-        scaled >= T(0) ? std::int64_t(scaled + T(0.5)) : -std::int64_t(-scaled + T(0.5));
-    return saturate(r).raw_;
+    // Half away from zero without adding 0.5 in T, which rounds by itself (ties to even) once
+    // |scaled| ≥ 2^(digits − 1) — float inputs ≥ 128 came out one LSB off — and turns
+    // 0.49999997 into 1 (found by tests/fuzz/fixed_point). The truncation and the difference
+    // are exact.
+    const T m = scaled >= T(0) ? scaled : -scaled;
+    std::int64_t r = std::int64_t(m);
+    if (m - T(r) >= T(0.5)) ++r;
+    return saturate(scaled >= T(0) ? r : -r).raw_;
   }
 
   static constexpr Storage sqrt_raw(Storage a) {

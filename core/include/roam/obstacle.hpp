@@ -61,6 +61,19 @@ constexpr S gamma_max() {
   return std::numeric_limits<S>::max();
 }
 
+/// ‖v‖ for turning v into a unit vector: for float and double the scaled math::safe_norm,
+/// because where v is tiny (near an obstacle's center or reference point) its squares fall into
+/// the denormal range, lose their digits, and v/‖v‖ is no unit vector; fixed point's math::norm
+/// is exact already.
+template <typename S, int D>
+inline S normalizing_norm(const Vector<S, D>& v) {
+  if constexpr (std::numeric_limits<S>::is_iec559) {
+    return math::safe_norm(v);
+  } else {
+    return math::norm(v);
+  }
+}
+
 // Ellipse Γ and normal in the obstacle frame.
 template <typename S, int D>
 inline void ellipse_gamma_normal(const Vector<S, D>& xo, Vector<S, D> a, S* gamma,
@@ -75,8 +88,11 @@ inline void ellipse_gamma_normal(const Vector<S, D>& xo, Vector<S, D> a, S* gamm
   } else {
     *gamma = pn;
   }
-  Vector<S, D> n = scaled.cwiseQuotient(a);
-  const S nn = math::norm(n);
+  // The normal is the direction of the gradient x_o ⊘ a²; dividing by a/max(a) instead of a
+  // keeps it the size of `scaled`: for large semi-axes x_o ⊘ a² is a few LSB in fixed point
+  // (underflows in float) and its direction is lost (found by tests/fuzz/fixed_point).
+  Vector<S, D> n = scaled.cwiseQuotient(a / a.maxCoeff());
+  const S nn = normalizing_norm(n);
   *normal_o = nn > S(0) ? Vector<S, D>(n / nn) : Vector<S, D>(Vector<S, D>::Unit(0));
 }
 
@@ -93,7 +109,7 @@ inline void box_gamma_normal(const Vector<S, D>& xo, const Vector<S, D>& a, S ma
   S depth;  // distance from xo to the rounded surface, for points inside it
   if (outside_core) {
     Vector<S, D> out = rel.cwiseMax(S(0));
-    const S dist = math::norm(out);
+    const S dist = normalizing_norm(out);
     // Gradient of the distance to the core box: face or corner direction, with signs.
     for (int i = 0; i < D; ++i) out[i] = xo[i] < S(0) ? -out[i] : out[i];
     *normal_o = out / dist;
@@ -145,7 +161,7 @@ inline Surface<S, D> surface_at(const Obstacle<S, D>& obs, const Vector<S, D>& x
   out.gamma = gamma;
 
   const Vector<S, D> to_ref = obs.center + obs.rotation * obs.reference_point - x;
-  const S rn = math::norm(to_ref);
+  const S rn = detail::normalizing_norm(to_ref);
   out.reference_direction = rn > S(0) ? Vector<S, D>(to_ref / rn)
                                       : Vector<S, D>(Vector<S, D>::Constant(
                                             S(1) / math::sqrt(S(D))));
