@@ -11,6 +11,7 @@ if(ROAM_BUILD_TOOLS)
 endif()
 if(ROAM_BUILD_PORT)
   add_subdirectory(port)     # codecs, streamer and simulated drives on the loopback transport
+  add_subdirectory(hil)      # the same on real SocketCAN: vcan, natively or in a VM (label hil)
 endif()
 if(ROAM_FUZZ)
   add_subdirectory(fuzz)     # libFuzzer targets on their committed corpora (label fuzz)

@@ -1,0 +1,75 @@
+# case_lib.sh — shared by the HIL case scripts (sourced). Runs inside scripts/vcan-run.sh, on
+# vcan0, as root. Usage of a case: case_NAME.sh BIN_DIR ARTIFACT_DIR SOURCE_DIR
+#   BIN_DIR       where roam and roam-hil-min-gamma are
+#   ARTIFACT_DIR  where <case>.log (candump -L) and the outputs go (kept after the run)
+#   SOURCE_DIR    the repository (example scenes)
+set -u
+BIN=$1
+ART=$2
+SRC=$3
+CASE=${CASE:?}
+LASA=${ROAM_LASA_DIR:-$SRC/../shared/datasets/lasa}
+mkdir -p "$ART"
+OUT=$ART/$CASE
+rm -f "$OUT".*
+PIDS=()
+
+fail() { echo "HIL $CASE: FAIL: $*" >&2; exit 1; }
+note() { echo "HIL $CASE: $*" >&2; }
+cleanup() {
+  for p in "${PIDS[@]:-}"; do [ -n "$p" ] && kill "$p" 2>/dev/null; done
+  wait 2>/dev/null
+}
+trap cleanup EXIT
+
+start_candump() {
+  candump -L vcan0 > "$OUT.log" 2>/dev/null &
+  PIDS+=($!)
+  sleep 0.2
+}
+# start_sim ARGS...: roam drive-sim on vcan0 in the background (stderr → $OUT.sim.err)
+start_sim() {
+  "$BIN/roam" drive-sim --iface vcan0 "$@" > "$OUT.sim.out" 2> "$OUT.sim.err" &
+  SIM=$!
+  PIDS+=($SIM)
+  sleep 0.3
+}
+stop_sim() {
+  kill -TERM "$SIM" 2>/dev/null
+  wait "$SIM" 2>/dev/null
+}
+# learn_angle: the LASA Angle model (demos 1-4), learned here, never committed
+learn_angle() {
+  [ -f "$LASA/Angle.mat" ] || fail "LASA dataset not found at $LASA (set ROAM_LASA_DIR)"
+  "$BIN/roam" learn --lasa "$LASA/Angle.mat" --demos 1,2,3,4 --subsample 2 --out "$OUT.model.json" \
+    > /dev/null 2>&1 || fail "roam learn failed"
+}
+# candump -L lines: (secs.usecs) vcan0 ID#DATA → "secs ID DATA"
+frames() { awk '{gsub(/[()]/,"",$1); split($3,a,"#"); print $1, a[1], a[2]}' "$OUT.log"; }
+# ---- CiA 402 (case_cia402_*.sh) ----
+# h2d for awk programs (mawk has no strtonum): awk "$AWK_H2D"' ... h2d("1A") ...'
+AWK_H2D='function h2d(h,  i, v) { v = 0; h = toupper(h); for (i = 1; i <= length(h); i++) v = v * 16 + index("0123456789ABCDEF", substr(h, i, 1)) - 1; return v }'
+# statuswords NODE: "time statusword enabled" per TPDO1 (0x180+NODE) in the log; statusword in
+# hex, enabled 1 when the 402 state is Operation enabled (statusword & 0x6F == 0x27)
+statuswords() {
+  local id
+  id=$(printf '%03X' $((0x180 + $1)))
+  frames | awk "$AWK_H2D"' $2 == id { sw = h2d(substr($3, 3, 2) substr($3, 1, 2)); printf "%s %04X %d\n", $1, sw, (sw % 128 - (int(sw % 128 / 16) % 2) * 16) == 39 }' id="$id"
+}
+# cob NODE BASE: the COB-ID BASE+NODE as candump prints it (3 hex digits)
+cob() { printf '%03X' $(($2 + $1)); }
+# start_candump_big: start_candump with an 8 MiB socket receive buffer (candump -r): in the VM
+# candump is starved for whole streaming bursts and the default buffer drops most frames
+start_candump_big() {
+  candump -L -r 8388608 vcan0 > "$OUT.log" 2>/dev/null &
+  PIDS+=($!)
+  sleep 0.2
+}
+# use_shm: keep this case's files (candump log, sim and stream outputs) in /dev/shm while it
+# runs and copy them to ARTIFACT_DIR at exit: in the VM, ARTIFACT_DIR is a 9p share and writes
+# to it can stall a process for 100+ ms on a loaded host. Call right after sourcing.
+use_shm() {
+  SHM_DIR=$(mktemp -d /dev/shm/roam-hil.XXXXXX) || fail "no /dev/shm"
+  OUT=$SHM_DIR/$CASE
+  trap 'cleanup; cp -f "$SHM_DIR"/* "$ART"/ 2>/dev/null; rm -rf "$SHM_DIR"' EXIT
+}

@@ -1,0 +1,16 @@
+# HIL cases of the SocketCAN port (label hil): `roam drive-sim` and `roam stream` on a real
+# (virtual) CAN bus through scripts/vcan-run.sh — natively where the kernel has vcan, else in
+# the VM. Each case keeps a `candump -L` log and its outputs in build/hil-artifacts/<case>.*.
+# Included at the end of tests/hil/CMakeLists.txt.
+add_executable(roam-hil-min-gamma ${CMAKE_CURRENT_LIST_DIR}/case_min_gamma.cpp)
+target_link_libraries(roam-hil-min-gamma PRIVATE roam_host roam_warnings)
+
+set(roam_hil_artifacts ${PROJECT_BINARY_DIR}/hil-artifacts)
+foreach(hil_case closed_loop obstacle heartbeat_loss sigkill_watchdog bus_noise)
+  add_test(NAME hil_${hil_case}
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout-s 120 --
+                   ${CMAKE_CURRENT_LIST_DIR}/case_${hil_case}.sh $<TARGET_FILE_DIR:roam>
+                   ${roam_hil_artifacts} ${PROJECT_SOURCE_DIR})
+  # Serial: the cases measure timing (heartbeat loss within 300 ms, the watchdog) on 2 cores.
+  set_tests_properties(hil_${hil_case} PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 300)
+endforeach()

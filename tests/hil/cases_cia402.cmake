@@ -1,0 +1,13 @@
+# HIL cases of the CiA 402 path (label hil): `roam drive-sim --protocol cia402` and `roam stream
+# --protocol cia402` on a real (virtual) CAN bus through scripts/vcan-run.sh — natively where
+# the kernel has vcan, else in the VM. Each case keeps a `candump -L` log and its outputs in
+# build/hil-artifacts/<case>.*. Included at the end of tests/hil/CMakeLists.txt.
+set(roam_hil_artifacts ${PROJECT_BINARY_DIR}/hil-artifacts)
+foreach(hil_case closed_loop heartbeat_loss reboot sdo_abort sigkill drive_fault)
+  add_test(NAME hil_cia402_${hil_case}
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout-s 120 --
+                   ${CMAKE_CURRENT_LIST_DIR}/case_cia402_${hil_case}.sh $<TARGET_FILE_DIR:roam>
+                   ${roam_hil_artifacts} ${PROJECT_SOURCE_DIR})
+  # Serial: the cases measure timing (heartbeat loss within 300 ms, the consumer) on 2 cores.
+  set_tests_properties(hil_cia402_${hil_case} PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 300)
+endforeach()
