@@ -13,7 +13,7 @@ cangen vcan0 -g 5 -I 009 -L 3 > /dev/null 2>&1 & PIDS+=($!)
 cangen vcan0 -g 5 -I 021 -L 5 > /dev/null 2>&1 & PIDS+=($!)
 cangen vcan0 -g 10 -I 029 -R > /dev/null 2>&1 & PIDS+=($!)
 sleep 0.3
-"$BIN/roam" stream --iface vcan0 --axis x=0 --axis y=1 --scene "$SRC/examples/scenes/ellipse_2d.json" \
+"$BIN/roam" stream "${STREAM_VM_OPTS[@]}" --iface vcan0 --axis x=0 --axis y=1 --scene "$SRC/examples/scenes/ellipse_2d.json" \
   --rate-hz 500 --turns-per-unit 0.5 --tolerance 0.1 --duration-s 20 --log "$OUT.run.csv" > "$OUT.stream.out" 2>&1
 rc=$?
 stop_sim

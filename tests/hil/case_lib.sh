@@ -13,6 +13,11 @@ mkdir -p "$ART"
 OUT=$ART/$CASE
 rm -f "$OUT".*
 PIDS=()
+# The streamer's host watchdog (--setpoint-timeout-ms, 100 ms by default) latches when a cycle
+# comes that late. Under software emulation on a busy 2-core machine the whole VM stalls for
+# 100-200 ms now and then; the cases test other things (the watchdog has its unit tests), so
+# they allow 500 ms.
+STREAM_VM_OPTS=(--setpoint-timeout-ms 500)
 
 fail() { echo "HIL $CASE: FAIL: $*" >&2; exit 1; }
 note() { echo "HIL $CASE: $*" >&2; }

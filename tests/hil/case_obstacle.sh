@@ -11,7 +11,7 @@ learn_angle
 "$BIN/roam-hil-min-gamma" "$SCENE" "$OUT.free.csv" --expect-below 1 >&2 || fail "without avoidance the path misses the obstacles: the case proves nothing"
 start_candump
 start_sim --node 0 --node 1 --start-turns 0=-0.4 --start-turns 1=0 --watchdog-timeout-ms 200
-"$BIN/roam" stream --iface vcan0 --axis x=0 --axis y=1 --model "$OUT.model.json" --obstacles "$SCENE" \
+"$BIN/roam" stream "${STREAM_VM_OPTS[@]}" --iface vcan0 --axis x=0 --axis y=1 --model "$OUT.model.json" --obstacles "$SCENE" \
   --rate-hz 500 --turns-per-unit 0.01 --tolerance 1.0 --duration-s 20 --log "$OUT.run.csv" > "$OUT.stream.out" 2>&1
 rc=$?
 stop_sim
