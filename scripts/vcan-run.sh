@@ -349,6 +349,10 @@ select_kernel() {
     if [[ -z $pkg ]]; then
       need apt-cache apt
       pkg=$(find_kernel_pkg)
+      # A fresh machine may have no package lists yet (as root, fetch them once).
+      if [[ -z $pkg ]] && ((EUID == 0)) && apt-get -qq update > /dev/null 2>&1; then
+        pkg=$(find_kernel_pkg)
+      fi
       [[ -n $pkg ]] || die "no Debian kernel package found (apt-cache search linux-image-*-amd64-unsigned; run apt-get update?)"
     fi
     fetch_kernel "$pkg"
