@@ -1,6 +1,11 @@
 #!/usr/bin/env bash
-# The whole test suite, through ctest: the release build (unit, property, reference, no-heap,
-# host-tool and CLI tests) and the same tests built with AddressSanitizer + UBSan.
+# The whole test suite, through ctest, in three tiers:
+#   release   unit, property, reference, no-heap, host-tool, CLI, export, install and port tests,
+#             the Cortex-M images in QEMU (label target) and SocketCAN on vcan (label hil, in a
+#             VM where the kernel has no CAN)
+#   sanitize  the host tests again, built with AddressSanitizer + UBSan
+#   fuzz      every libFuzzer target over its committed corpus (clang)
+# It installs what it needs first (scripts/deps.sh all).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
