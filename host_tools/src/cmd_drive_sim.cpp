@@ -36,6 +36,20 @@ namespace {
 
 constexpr int kMaxAxes = 16;
 
+/// --node values: each within [lo, hi] (`range` says so in the message), none twice.
+void check_node_ids(const std::vector<int>& nodes, int lo, int hi, const char* range) {
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (nodes[i] < lo || nodes[i] > hi) {
+      throw roam_host::InputError(std::string("--node: ") + range + " (got " + std::to_string(nodes[i]) + ")");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (nodes[j] == nodes[i]) {
+        throw roam_host::InputError("--node: node " + std::to_string(nodes[i]) + " given twice");
+      }
+    }
+  }
+}
+
 struct DriveSimOptions {
   std::string iface = "vcan0";
   std::string protocol = "odrive";
@@ -107,16 +121,7 @@ void run_drive_sim(const DriveSimOptions& o) {
   if (o.nodes.size() > std::size_t(kMaxAxes)) {
     throw roam_host::InputError("--node: at most " + std::to_string(kMaxAxes) + " axes");
   }
-  for (std::size_t i = 0; i < o.nodes.size(); ++i) {
-    if (o.nodes[i] < 0 || o.nodes[i] > roam::port::odrive::kMaxNodeId) {
-      throw roam_host::InputError("--node: node IDs are 0..63 (got " + std::to_string(o.nodes[i]) + ")");
-    }
-    for (std::size_t j = 0; j < i; ++j) {
-      if (o.nodes[j] == o.nodes[i]) {
-        throw roam_host::InputError("--node: node " + std::to_string(o.nodes[i]) + " given twice");
-      }
-    }
-  }
+  check_node_ids(o.nodes, 0, roam::port::odrive::kMaxNodeId, "node IDs are 0..63");
   require_positive(o.vel_limit, "--vel-limit-turns-per-s");
   require_positive(o.accel_limit, "--accel-limit-turns-per-s2");
   require_positive(o.time_constant_ms, "--time-constant-ms", true);
@@ -278,16 +283,7 @@ void run_cia402_sim(const DriveSimOptions& o) {
   if (o.nodes.size() > std::size_t(kMaxAxes)) {
     throw roam_host::InputError("--node: at most " + std::to_string(kMaxAxes) + " drives");
   }
-  for (std::size_t i = 0; i < o.nodes.size(); ++i) {
-    if (o.nodes[i] < 1 || o.nodes[i] > 127) {
-      throw roam_host::InputError("--node: CANopen node IDs are 1..127 (got " + std::to_string(o.nodes[i]) + ")");
-    }
-    for (std::size_t j = 0; j < i; ++j) {
-      if (o.nodes[j] == o.nodes[i]) {
-        throw roam_host::InputError("--node: node " + std::to_string(o.nodes[i]) + " given twice");
-      }
-    }
-  }
+  check_node_ids(o.nodes, 1, 127, "CANopen node IDs are 1..127");
   require_positive(o.counts_per_turn, "--counts-per-turn");
   require_positive(o.vel_units_per_turn_per_s, "--vel-units-per-turn-per-s");
   require_positive(o.time_constant_ms, "--time-constant-ms", true);
