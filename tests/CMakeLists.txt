@@ -11,11 +11,8 @@ if(ROAM_BUILD_TOOLS)
 endif()
 if(ROAM_BUILD_PORT)
   add_subdirectory(port)     # codecs, streamer and simulated drives on the loopback transport
-  # The same on real SocketCAN: vcan, natively or in a VM (label hil). Release tier only: the
-  # sanitized binaries under the VM's emulation are too slow for the drives' 200 ms watchdogs.
-  if(NOT ROAM_SANITIZE)
-    add_subdirectory(hil)
-  endif()
+  # The same on real SocketCAN: vcan, natively or in a VM (label hil); in both tiers.
+  add_subdirectory(hil)
 endif()
 if(ROAM_FUZZ)
   add_subdirectory(fuzz)     # libFuzzer targets on their committed corpora (label fuzz)

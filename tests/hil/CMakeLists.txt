@@ -82,31 +82,37 @@ function(roam_add_hil_test)
   endif()
 endfunction()
 
-# ---- the harness itself ---------------------------------------------------------------------
+# ---- the harness itself (release tier: the sanitize tier reruns only what it builds) ---------
+if(NOT ROAM_SANITIZE)
+  # Real SocketCAN in the VM: vcan0 is a vcan, candump -L logs exactly what cansend sent. Forced
+  # into the VM so that the VM path stays tested on hosts that have vcan.
+  roam_add_hil_test(NAME hil_vcan_smoke VM TIMEOUT 60
+                    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke_vcan.sh vcan0)
 
-# Real SocketCAN in the VM: vcan0 is a vcan, candump -L logs exactly what cansend sent. Forced
-# into the VM so that the VM path stays tested on hosts that have vcan.
-roam_add_hil_test(NAME hil_vcan_smoke VM TIMEOUT 60
-                  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke_vcan.sh vcan0)
+  # The harness's contract, run as a CMake script around vcan-run.sh --vm: the command's exit
+  # status (3), its stdout and stderr apart, the working directory, ROAM_* variables passed in,
+  # files written in the VM present on the host, two interfaces, 124 for a command over its
+  # limit (also one that ignores SIGTERM), 125 for bad usage.
+  add_test(NAME hil_vcan_exit_status
+           COMMAND ${CMAKE_COMMAND} -DVCAN_RUN=${ROAM_VCAN_RUN} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/exit_status
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_exit_status.cmake)
+  set_tests_properties(hil_vcan_exit_status PROPERTIES LABELS hil TIMEOUT 600)
 
-# The harness's contract, run as a CMake script around vcan-run.sh --vm: the command's exit
-# status (3), its stdout and stderr apart, the working directory, ROAM_* variables passed in,
-# files written in the VM present on the host, two interfaces, 124 for a command over its
-# limit (also one that ignores SIGTERM), 125 for bad usage.
-add_test(NAME hil_vcan_exit_status
-         COMMAND ${CMAKE_COMMAND} -DVCAN_RUN=${ROAM_VCAN_RUN} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/exit_status
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_exit_status.cmake)
-set_tests_properties(hil_vcan_exit_status PROPERTIES LABELS hil TIMEOUT 600)
-
-# The native mode, where the only kernel with vcan is the VM's: the harness run inside the VM
-# with --native (network and PID namespaces with their own vcan0) runs the smoke test. The
-# ENVIRONMENT proves that roam_add_hil_test gets it into the VM (smoke_vcan.sh checks it).
-roam_add_hil_test(NAME hil_vcan_native_in_vm VM TIMEOUT 120 ENVIRONMENT HIL_SMOKE_ENV=arrived
-                  COMMAND ${ROAM_VCAN_RUN} --native --iface vcan0 --timeout-s 60 --
-                          ${CMAKE_CURRENT_SOURCE_DIR}/smoke_vcan.sh vcan0 HIL_SMOKE_ENV=arrived)
-
+  # The native mode, where the only kernel with vcan is the VM's: the harness run inside the VM
+  # with --native (network and PID namespaces with their own vcan0) runs the smoke test. The
+  # ENVIRONMENT proves that roam_add_hil_test gets it into the VM (smoke_vcan.sh checks it).
+  roam_add_hil_test(NAME hil_vcan_native_in_vm VM TIMEOUT 120 ENVIRONMENT HIL_SMOKE_ENV=arrived
+                    COMMAND ${ROAM_VCAN_RUN} --native --iface vcan0 --timeout-s 60 --
+                            ${CMAKE_CURRENT_SOURCE_DIR}/smoke_vcan.sh vcan0 HIL_SMOKE_ENV=arrived)
+endif()
 
 # The port's cases: ODrive CAN Simple and CiA 402 drives simulated by `roam drive-sim`, streamed
-# to by `roam stream`, on the vcan bus.
+# to by `roam stream`, on the vcan bus. In the sanitize tier they run the sanitized roam, and
+# ROAM_HIL_SANITIZED gives it the room case_lib.sh describes (vcan-run.sh passes ROAM_* on).
+if(ROAM_SANITIZE)
+  set(ROAM_HIL_CASE_ENV "ROAM_HIL_SANITIZED=1")
+else()
+  set(ROAM_HIL_CASE_ENV "ROAM_HIL_SANITIZED=0")
+endif()
 include(${CMAKE_CURRENT_LIST_DIR}/cases.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/cases_cia402.cmake)

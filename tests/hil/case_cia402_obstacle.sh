@@ -13,7 +13,7 @@ learn_angle
 start_candump_big
 start_sim --protocol cia402 --node 2 --node 3 --start-turns 2=-0.4 --start-turns 3=0
 "$BIN/roam" stream "${STREAM_VM_OPTS[@]}" --protocol cia402 --iface vcan0 --axis x=2 --axis y=3 --model "$OUT.model.json" \
-  --obstacles "$SCENE" --rate-hz 500 --turns-per-unit 0.01 --tolerance 1.0 --duration-s 20 \
+  --obstacles "$SCENE" --rate-hz "$RATE_HZ" --turns-per-unit 0.01 --tolerance 1.0 --duration-s 20 \
   --log "$OUT.run.csv" > "$OUT.stream.out" 2>&1
 rc=$?
 sleep 0.2
@@ -22,7 +22,7 @@ cat "$OUT.stream.out" >&2
 [ $rc -eq 0 ] || fail "roam stream exited $rc"
 grep -q "stopped: goal reached" "$OUT.stream.out" || fail "the attractor was not reached"
 # As for ODrive: the obstacle itself is never entered; its margin may be cut a little by the
-# drives' lag (reported, Γ ≥ 0.98 required there).
+# drives' lag (reported, Γ ≥ MARGIN_MIN required there: case_lib.sh).
 "$BIN/roam-hil-min-gamma" "$SCENE" "$OUT.run.csv" --running-only --no-margin --expect-at-least 1 >&2 || fail "the path entered an obstacle"
-"$BIN/roam-hil-min-gamma" "$SCENE" "$OUT.run.csv" --running-only --expect-at-least 0.98 >&2 || fail "the path cut deep into an obstacle's margin"
+"$BIN/roam-hil-min-gamma" "$SCENE" "$OUT.run.csv" --running-only --expect-at-least "$MARGIN_MIN" >&2 || fail "the path cut deep into an obstacle's margin"
 note "pass"

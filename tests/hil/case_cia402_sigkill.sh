@@ -11,14 +11,14 @@ use_shm
 start_candump_big
 start_sim --protocol cia402 --node 2 --node 3 --start-turns 2=0.4 --start-turns 3=0.4
 "$BIN/roam" stream --protocol cia402 --iface vcan0 --axis x=2 --axis y=3 --scene "$SRC/examples/scenes/ellipse_2d.json" \
-  --rate-hz 500 --turns-per-unit 0.01 --max-vel-turns-per-s 0.02 --duration-s 30 --rpdo-timeout-ms 0 --setpoint-timeout-ms 500 \
+  --rate-hz "$RATE_HZ" --turns-per-unit 0.01 --max-vel-turns-per-s 0.02 --duration-s 30 --rpdo-timeout-ms 0 --setpoint-timeout-ms 500 \
   > "$OUT.stream.out" 2>&1 &
 STREAM=$!
 PIDS+=($STREAM)
-sleep 2
 for n in 2 3; do
-  grep -q "node $n: operation enabled" "$OUT.sim.err" || fail "node $n never reached Operation enabled"
+  wait_for 15 grep -q "node $n: operation enabled" "$OUT.sim.err" || fail "node $n never reached Operation enabled"
 done
+sleep 1   # streaming
 kill -0 $STREAM 2>/dev/null || fail "roam stream ended before the kill: $(head -n 1 "$OUT.stream.out")"
 kill -KILL $STREAM
 wait $STREAM 2>/dev/null

@@ -6,7 +6,7 @@ learn_angle
 start_candump
 # start (-40, 0) in task units (mm), 0.01 turn per unit → (-0.4, 0) turns
 start_sim --node 0 --node 1 --start-turns 0=-0.4 --start-turns 1=0 --watchdog-timeout-ms 200
-"$BIN/roam" stream "${STREAM_VM_OPTS[@]}" --iface vcan0 --axis x=0 --axis y=1 --model "$OUT.model.json" --rate-hz 500 \
+"$BIN/roam" stream "${STREAM_VM_OPTS[@]}" --iface vcan0 --axis x=0 --axis y=1 --model "$OUT.model.json" --rate-hz "$RATE_HZ" \
   --turns-per-unit 0.01 --tolerance 1.0 --duration-s 20 --log "$OUT.run.csv" > "$OUT.stream.out" 2>&1
 rc=$?
 stop_sim

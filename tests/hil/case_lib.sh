@@ -18,6 +18,17 @@ PIDS=()
 # 100-200 ms now and then; the cases test other things (the watchdog has its unit tests), so
 # they allow 500 ms.
 STREAM_VM_OPTS=(--setpoint-timeout-ms 500)
+# ROAM_HIL_SANITIZED=1 (the sanitize tier sets it): roam is built with ASan + UBSan and runs 2-4
+# times slower, in the VM's emulation, on one emulated CPU it shares with the simulated drives
+# and cangen. The cases make the same checks, with room for that: the streamer runs at 250 Hz
+# instead of 500, the cangen floods are a quarter as dense (FLOOD_X multiplies their gaps), and
+# the bound on how far the drives' lag may cut into an obstacle's margin is Γ ≥ 0.95 instead of
+# 0.98 (the obstacle itself is never entered, in both tiers). The latency bounds stay.
+if [ "${ROAM_HIL_SANITIZED:-0}" = 1 ]; then
+  RATE_HZ=250 FLOOD_X=4 MARGIN_MIN=0.95
+else
+  RATE_HZ=500 FLOOD_X=1 MARGIN_MIN=0.98
+fi
 
 fail() { echo "HIL $CASE: FAIL: $*" >&2; exit 1; }
 note() { echo "HIL $CASE: $*" >&2; }
@@ -26,6 +37,19 @@ cleanup() {
   wait 2>/dev/null
 }
 trap cleanup EXIT
+# gap MS: a cangen gap (-g) of MS milliseconds, stretched by FLOOD_X
+gap() { echo $(($1 * FLOOD_X)); }
+# wait_for SECONDS CMD...: poll CMD every 0.1 s until it succeeds (0) or SECONDS pass (1); for
+# start-up, which takes longer for the sanitized binaries than a fixed sleep would allow
+wait_for() {
+  local tries=$(($1 * 10))
+  shift
+  until "$@"; do
+    tries=$((tries - 1))
+    [ "$tries" -gt 0 ] || return 1
+    sleep 0.1
+  done
+}
 
 start_candump() {
   candump -L vcan0 > "$OUT.log" 2>/dev/null &

@@ -12,14 +12,14 @@ learn_angle
 start_candump
 start_sim --node 0 --node 1 --start-turns 0=-0.4 --start-turns 1=0 --watchdog-timeout-ms 200
 "$BIN/roam" stream "${STREAM_VM_OPTS[@]}" --iface vcan0 --axis x=0 --axis y=1 --model "$OUT.model.json" --obstacles "$SCENE" \
-  --rate-hz 500 --turns-per-unit 0.01 --tolerance 1.0 --duration-s 20 --log "$OUT.run.csv" > "$OUT.stream.out" 2>&1
+  --rate-hz "$RATE_HZ" --turns-per-unit 0.01 --tolerance 1.0 --duration-s 20 --log "$OUT.run.csv" > "$OUT.stream.out" 2>&1
 rc=$?
 stop_sim
 cat "$OUT.stream.out" >&2
 [ $rc -eq 0 ] || fail "roam stream exited $rc"
 grep -q "stopped: goal reached" "$OUT.stream.out" || fail "the attractor was not reached"
 # The obstacle itself is never entered (Γ ≥ 1 without the margin); the margin (the clearance
-# the field keeps) may be cut a little by the drives' lag: report it, require Γ ≥ 0.98 there.
+# the field keeps) may be cut a little by the drives' lag: report it, require Γ ≥ MARGIN_MIN there.
 "$BIN/roam-hil-min-gamma" "$SCENE" "$OUT.run.csv" --running-only --no-margin --expect-at-least 1 >&2 || fail "the path entered an obstacle"
-"$BIN/roam-hil-min-gamma" "$SCENE" "$OUT.run.csv" --running-only --expect-at-least 0.98 >&2 || fail "the path cut deep into an obstacle's margin"
+"$BIN/roam-hil-min-gamma" "$SCENE" "$OUT.run.csv" --running-only --expect-at-least "$MARGIN_MIN" >&2 || fail "the path cut deep into an obstacle's margin"
 note "pass"

@@ -6,10 +6,10 @@ CASE=sigkill_watchdog
 start_candump
 start_sim --node 0 --node 1 --start-turns 0=0.4 --start-turns 1=0.4 --watchdog-timeout-ms 200
 "$BIN/roam" stream "${STREAM_VM_OPTS[@]}" --iface vcan0 --axis x=0 --axis y=1 --scene "$SRC/examples/scenes/ellipse_2d.json" \
-  --rate-hz 500 --turns-per-unit 0.01 --max-vel-turns-per-s 0.02 --duration-s 30 > "$OUT.stream.out" 2>&1 &
+  --rate-hz "$RATE_HZ" --turns-per-unit 0.01 --max-vel-turns-per-s 0.02 --duration-s 30 > "$OUT.stream.out" 2>&1 &
 STREAM=$!
-sleep 2
-grep -q CLOSED_LOOP_CONTROL "$OUT.sim.err" || fail "the drives never entered closed loop"
+wait_for 15 grep -q CLOSED_LOOP_CONTROL "$OUT.sim.err" || fail "the drives never entered closed loop"
+sleep 1   # streaming
 kill -KILL $STREAM
 wait $STREAM 2>/dev/null
 sleep 0.6

@@ -12,5 +12,6 @@ foreach(hil_case closed_loop obstacle heartbeat_loss sigkill_watchdog bus_noise)
                    ${CMAKE_CURRENT_LIST_DIR}/case_${hil_case}.sh $<TARGET_FILE_DIR:roam>
                    ${roam_hil_artifacts} ${PROJECT_SOURCE_DIR})
   # Serial: the cases measure timing (heartbeat loss within 300 ms, the watchdog) on 2 cores.
-  set_tests_properties(hil_${hil_case} PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 300)
+  set_tests_properties(hil_${hil_case} PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 300
+                       ENVIRONMENT "${ROAM_HIL_CASE_ENV}")
 endforeach()
