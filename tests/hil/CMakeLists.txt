@@ -116,3 +116,15 @@ else()
 endif()
 include(${CMAKE_CURRENT_LIST_DIR}/cases.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/cases_cia402.cmake)
+
+# The soak (tests/hil/soak_run.sh; scripts/soak.sh runs it for minutes, on demand) for 20 s per
+# protocol, so that it keeps working: the streamer runs the whole time under a cangen flood
+# without a fault, a drop, or growing memory.
+foreach(protocol odrive cia402)
+  add_test(NAME hil_soak_${protocol}
+           COMMAND ${ROAM_VCAN_RUN} --timeout-s 120 --
+                   ${CMAKE_CURRENT_SOURCE_DIR}/soak_run.sh $<TARGET_FILE_DIR:roam>
+                   ${PROJECT_BINARY_DIR}/hil-artifacts ${PROJECT_SOURCE_DIR} ${protocol} 20)
+  set_tests_properties(hil_soak_${protocol} PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 300
+                       ENVIRONMENT "${ROAM_HIL_CASE_ENV}")
+endforeach()
