@@ -20,3 +20,12 @@ target_link_libraries(roam-port-freestanding PRIVATE roam::port_headers roam_war
 target_compile_options(roam-port-freestanding PRIVATE -fno-exceptions -fno-rtti)
 add_test(NAME port_freestanding COMMAND roam-port-freestanding)
 set_tests_properties(port_freestanding PROPERTIES LABELS port)
+
+# No heap after start-up: the streamer with either protocol, through arming, garbage, a
+# latched fault and re-arm. It replaces malloc, as AddressSanitizer does: release tier only.
+if(NOT ROAM_SANITIZE)
+  add_executable(roam-port-no-heap test_no_heap.cpp)
+  target_link_libraries(roam-port-no-heap PRIVATE roam::port roam::core roam_example_scenes doctest::doctest roam_warnings)
+  add_test(NAME port_no_heap COMMAND roam-port-no-heap)
+  set_tests_properties(port_no_heap PROPERTIES LABELS port)
+endif()
