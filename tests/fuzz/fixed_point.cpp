@@ -153,7 +153,7 @@ void scalar_ops(roam_fuzz::ByteReader& in) {
           const long double ref = std::pow(va, vb) * kOne;
           // ln a is carried in Q.30 (±~1e-9 with the log's own error) and multiplied by b, so
           // the relative error grows with |b|: up to 3.4e-5 at |b| = 32768 (found by this
-          // target; the header's "5e-9 relative" holds only for |b| of a few units).
+          // target; the header now says so: 5e-9 for |b| ≤ 4, 1e-8 + 2e-9·|b| in general).
           const long double rel = 1e-8L + std::abs(vb) * 2e-9L;
           expect_close("pow", a, b, ref, 1.0L + rel * ref, got);
         }

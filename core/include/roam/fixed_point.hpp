@@ -44,7 +44,9 @@
 // Accuracy in Q16.16 (measured by tests/unit/test_fixed_point.cpp): every function within
 // 0.5 LSB, i.e. correctly rounded from an internal result good to ~1e−9 (Q2.30 or finer: CORDIC
 // with 30 iterations for atan2, Taylor polynomials of degree 8–11 for exp/sin/cos, a 32-entry
-// table and degree 5 for log), plus 1e−9 (exp) and 5e−9 (pow) relative for results above 1.
+// table and degree 5 for log), plus 1e−9 (exp) and 5e−9 (pow, |b| ≤ 4) relative for results
+// above 1. pow(a, b) is e^(b ln a): the ~1e−9 error of ln a is multiplied by b, so in general
+// pow is within 1e−8 + 2e−9·|b| relative (3.4e−5 at |b| = 32767; the fuzz target checks this).
 //
 // Norms. Eigen's v.norm() squares every coefficient in the scalar type: squares below one LSB
 // vanish (‖(0.003, 0.001)‖ comes out 0, a unit vector built from it is garbage) and squares
