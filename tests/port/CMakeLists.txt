@@ -9,7 +9,8 @@ add_executable(roam-port-tests
   test_odrive_drive.cpp
   test_streamer.cpp
   test_canopen_codec.cpp
-  test_cia402_drive.cpp)
+  test_cia402_drive.cpp
+  test_failsafe.cpp)
 target_link_libraries(roam-port-tests PRIVATE roam::port roam::core doctest::doctest roam_warnings)
 add_test(NAME port_unit COMMAND roam-port-tests)
 set_tests_properties(port_unit PROPERTIES LABELS port)

@@ -25,7 +25,8 @@ class Clock {
 };
 
 /// Time moves by advance_us/set_us, or by sleep_until_us (which jumps to the deadline and
-/// calls the optional hook first, so a simulation can run "while the caller sleeps").
+/// calls the optional hook first, so a simulation can run "while the caller sleeps"; a hook
+/// that advances the clock past the deadline oversleeps: the time is never set back).
 class ManualClock final : public Clock {
  public:
   using SleepHook = void (*)(void* context, std::int64_t from_us, std::int64_t to_us);
@@ -35,7 +36,7 @@ class ManualClock final : public Clock {
   bool sleep_until_us(std::int64_t deadline_us) override {
     if (deadline_us > now_us_) {
       if (hook_ != nullptr) hook_(hook_context_, now_us_, deadline_us);
-      now_us_ = deadline_us;
+      if (now_us_ < deadline_us) now_us_ = deadline_us;  // a hook may have moved past it
     }
     return true;
   }

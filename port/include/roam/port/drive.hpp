@@ -42,6 +42,7 @@ enum DriveFault : std::uint32_t {
   kDriveFaultNonFinite = 1u << 6,        ///< a non-finite command or field value
   kDriveFaultSetpointTimeout = 1u << 7,  ///< the host did not produce a setpoint in time
   kDriveFaultTx = 1u << 8,               ///< a safety-relevant frame could not be sent
+  kDriveFaultClock = 1u << 9,            ///< the host clock went backwards (its timeouts are void)
 };
 
 inline constexpr std::int64_t kAgeNever = INT64_MAX;
@@ -99,11 +100,12 @@ inline const char* drive_state_name(DriveState s) {
 inline const char* drive_fault_names(std::uint32_t faults, char* buf, int size) {
   static constexpr const char* kNames[] = {"heartbeat-lost", "drive-error",   "unexpected-state",
                                            "arm-timeout",    "stale-feedback", "bus-off",
-                                           "non-finite",     "setpoint-timeout", "tx-failure"};
+                                           "non-finite",     "setpoint-timeout", "tx-failure",
+                                           "clock-backwards"};
   int n = 0;
   if (size <= 0) return buf;
   buf[0] = '\0';
-  for (int bit = 0; bit < 9; ++bit) {
+  for (int bit = 0; bit < 10; ++bit) {
     if (!(faults & (1u << bit))) continue;
     for (const char* p = n ? " " : ""; *p && n < size - 1; ++p) buf[n++] = *p;
     for (const char* p = kNames[bit]; *p && n < size - 1; ++p) buf[n++] = *p;

@@ -14,7 +14,8 @@
 //     and hand every frame to the drives; frames no drive claims are counted (unknown IDs);
 //  2. act on the bus (S7): a bus-off event, or the bus being off or down, latches bus-off;
 //  3. the host watchdog (S2): more than setpoint_timeout_us since the previous cycle means the
-//     setpoints are not fresh: latch setpoint-timeout;
+//     setpoints are not fresh: latch setpoint-timeout; a time before the previous cycle's (the
+//     clock went backwards: every timeout would wait out the jump) latches clock-backwards;
 //  4. drive timeouts (heartbeat, arming); any drive fault stops every drive (zero, then idle)
 //     and the streamer latches: only rearm() (explicit) starts again (S10);
 //  5. arming: zero to every drive until all confirm; running: x_k = pos_k / turns_per_unit_k +
@@ -23,9 +24,14 @@
 //     stale_feedback_us is refused (S15): the target becomes 0 (counted) and after
 //     feedback_timeout_us of it the streamer latches stale-feedback. A field fault or a
 //     non-finite value gives zero and latches non-finite.
-// Every command is finite, |cmd| ≤ max_vel_turns_per_s and |Δcmd| ≤ max_accel·Δt.
+// Every command is finite, |cmd| ≤ max_vel_turns_per_s and |Δcmd| ≤ max_accel·Δt (Δt between
+// the two cycles' times; none while time stands still). The one exception is the safe stop:
+// its zero may break the slew limit, and the adapter follows it at once with idle / disable /
+// quick stop. After a stop only zeros are sent until start() or rearm(), after a fault until
+// rearm(), and a re-armed axis ramps from zero again (tests/port/test_failsafe.cpp).
 // run() paces step() on Clock::sleep_until_us (absolute deadlines), counts overruns and skips
-// missed cycles instead of catching up (S14), stops on the flag (SIGINT/SIGTERM), the
+// missed cycles instead of catching up (S14), steps at once rather than sleep out a clock that
+// went back during a cycle (that step latches), stops on the flag (SIGINT/SIGTERM), the
 // duration, the goal or a fault, and always ends with the drives stopped (S9).
 // No allocation, no exceptions; one thread.
 #ifndef ROAM_PORT_STREAMER_HPP_INCLUDED
@@ -149,6 +155,9 @@ class Streamer {
       if (have_last_step_ && now_us - last_step_us_ > config_.setpoint_timeout_us) {
         latch(kDriveFaultSetpointTimeout, true, now_us);
       }
+      // A clock going backwards voids every timeout (heartbeat, stale feedback, this
+      // watchdog): they would wait out the jump before acting. Latch instead.
+      if (have_last_step_ && now_us < last_step_us_) latch(kDriveFaultClock, true, now_us);
     }
     bus_off_seen_ = tc.bus_off_events;
     for (VelocityDrive* d : drives_) d->poll(now_us);
@@ -217,6 +226,10 @@ class Streamer {
         const std::int64_t missed = (end - next) / config_.period_us + 1;
         counters_.overruns += std::uint64_t(missed);
         next += missed * config_.period_us;
+      } else if (next - end > config_.period_us) {
+        // The clock went back during this cycle: sleeping until the old deadline would wait
+        // out the jump. Step again now; that step latches clock-backwards.
+        next = end;
       }
       while (!clock.sleep_until_us(next)) {
         if (stop_flag != nullptr && stop_flag->load(std::memory_order_relaxed)) break;
