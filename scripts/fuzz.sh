@@ -4,7 +4,8 @@
 #
 #   scripts/fuzz.sh [TARGET|all] [SECONDS] [JOBS]
 #     TARGET   scene_json, model_json, export_roundtrip, lasa_mat, csv, core_eval, fixed_point,
-#              or all (the default); a name from `ls tests/fuzz/*.cpp`
+#              odrive_frames, canopen_frames, sdo_client (the port's CAN input: codecs, drive
+#              adapters, SDO client), or all (the default); a name from `ls tests/fuzz/*.cpp`
 #     SECONDS  time per target (-max_total_time), default 300
 #     JOBS     targets run side by side, default 1 (the machine's cores are shared: keep it ≤ 2)
 #
@@ -53,6 +54,7 @@ dict_of() {
     scene_json | model_json | export_roundtrip) echo tests/fuzz/json.dict ;;
     lasa_mat) echo tests/fuzz/mat.dict ;;
     csv) echo tests/fuzz/csv.dict ;;
+    # odrive_frames, canopen_frames, sdo_client: binary operation streams, no dictionary
     *) echo "" ;;
   esac
 }

@@ -54,10 +54,10 @@ constexpr bool is_valid(const CanFrame& f) {
   return f.len <= kCanClassicMaxLen;
 }
 
-/// Classic, standard-ID data frame (what ODrive CAN Simple uses).
+/// Classic, standard-ID data frame (what ODrive CAN Simple and CANopen use): no flag at all,
+/// so also no bit-rate switch (an FD-only flag: is_valid() refuses it on a classic frame).
 constexpr bool is_classic_standard_data(const CanFrame& f) {
-  return (f.flags & (kFlagExtended | kFlagRemote | kFlagFd)) == 0 && f.len <= kCanClassicMaxLen &&
-         f.id <= kCanStandardIdMask;
+  return f.flags == 0 && f.len <= kCanClassicMaxLen && f.id <= kCanStandardIdMask;
 }
 
 }  // namespace roam::port

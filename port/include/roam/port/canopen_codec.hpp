@@ -133,12 +133,14 @@ inline Decode check(const CanFrame& f, std::uint32_t base, std::uint8_t len, std
 }  // namespace detail
 
 // ---- NMT, SYNC, heartbeat -------------------------------------------------------------------
+/// One of the five NMT command specifiers of CiA 301.
+constexpr bool is_nmt_command(std::uint8_t cs) {
+  return cs == kNmtStart || cs == kNmtStop || cs == kNmtPreOperational || cs == kNmtResetNode ||
+         cs == kNmtResetCommunication;
+}
 inline bool encode_nmt(std::uint8_t cs, std::uint8_t node_id, CanFrame* f) {
   if (node_id > kMaxNodeId) return false;  // 0 = all nodes
-  if (cs != kNmtStart && cs != kNmtStop && cs != kNmtPreOperational && cs != kNmtResetNode &&
-      cs != kNmtResetCommunication) {
-    return false;
-  }
+  if (!is_nmt_command(cs)) return false;
   detail::start(f, kCobNmt, 2);
   f->data[0] = cs;
   f->data[1] = node_id;
@@ -148,7 +150,8 @@ inline Decode decode_nmt(const CanFrame& f, std::uint8_t* cs, std::uint8_t* node
   if (!is_classic_standard_data(f)) return Decode::bad_frame;
   if (f.id != kCobNmt) return Decode::wrong_id;
   if (f.len != 2) return Decode::bad_length;
-  if (f.data[1] > kMaxNodeId) return Decode::bad_value;
+  // An unknown command specifier is a field the message cannot carry (as encode_nmt refuses it).
+  if (f.data[1] > kMaxNodeId || !is_nmt_command(f.data[0])) return Decode::bad_value;
   *cs = f.data[0];
   *node_id = f.data[1];
   return Decode::ok;

@@ -103,8 +103,11 @@ class CanopenMaster {
  private:
   static std::int64_t reschedule(std::int64_t due, std::int64_t period, std::int64_t now) {
     if (period <= 0) return now;
-    due += period;
-    return due <= now ? now + period : due;  // far behind: restart, no burst
+    // Saturating at INT64_MAX (a huge period, or a clock near the end of its range): never a
+    // signed overflow.
+    due = due > INT64_MAX - period ? INT64_MAX : due + period;
+    if (due > now) return due;
+    return now > INT64_MAX - period ? INT64_MAX : now + period;  // far behind: restart, no burst
   }
   void send(const CanFrame& f, std::uint64_t* sent) {
     if (transport_.send(f) == TxStatus::ok) {
@@ -155,9 +158,10 @@ class Cia402Drive final : public VelocityDrive {
     st.abort_connection_option = config.abort_connection_option;
     st.rpdo_timeout_ms = config.rpdo_timeout_ms;
     st.map_pdos = config.map_pdos;
-    configured_ = build_cia402_startup(st, &writes_) && config.counts_per_turn != 0.0 &&
-                  std::isfinite(config.counts_per_turn) && config.vel_units_per_turn_per_s != 0.0 &&
-                  std::isfinite(config.vel_units_per_turn_per_s) && config.max_vel_units > 0.0 &&
+    // A scale must turn every I32 reading into a finite value: non-zero is not enough (a
+    // subnormal or 1e-300 counts_per_turn makes 2^31 / scale overflow to Inf).
+    configured_ = build_cia402_startup(st, &writes_) && usable_scale(config.counts_per_turn) &&
+                  usable_scale(config.vel_units_per_turn_per_s) && config.max_vel_units > 0.0 &&
                   config.max_vel_units <= 2147483647.0;
   }
 
@@ -322,6 +326,11 @@ class Cia402Drive final : public VelocityDrive {
   std::uint64_t boot_ups() const { return boot_ups_; }
 
  private:
+  static bool usable_scale(double units_per_turn) {
+    return units_per_turn != 0.0 && std::isfinite(units_per_turn) &&
+           std::isfinite(2147483648.0 / units_per_turn);
+  }
+
   void after_sdo(std::int64_t now_us) {
     if (phase_ != Phase::configuring) return;
     if (sdo_.failed()) {

@@ -10,7 +10,8 @@
 //
 // Behaviour (the VelocityDrive contracts, plus):
 //  - arming: heartbeats carrying an error are ignored while arming (one may have been sent
-//    before the drive saw Clear_Errors); the drive must confirm within arm_timeout_us.
+//    before the drive saw Clear_Errors), and so are heartbeats received (frame timestamp)
+//    before arm(); the drive must confirm within arm_timeout_us.
 //  - armed: a heartbeat with an axis error or a state other than CLOSED_LOOP_CONTROL latches
 //    a fault (drive-error / unexpected-state); no heartbeat for heartbeat_timeout_us latches
 //    heartbeat-lost (counted in heartbeat_misses). Monitoring starts at arm().
@@ -168,13 +169,19 @@ class OdriveDrive final : public VelocityDrive {
  private:
   void on_heartbeat(const odrive::Heartbeat& hb, std::int64_t stamp_us, std::int64_t now_us) {
     ++counters_.heartbeats;
-    heartbeat_seen_ = true;
+    // A heartbeat received before arm() (its kernel timestamp is older; read in a later drain)
+    // was sent before the drive saw the arm sequence: it neither confirms arming nor counts
+    // as monitoring for this sequence.
+    const bool since_arm = stamp_us >= arm_started_us_;
+    if (since_arm) heartbeat_seen_ = true;
     heartbeat_ever_ = true;
     heartbeat_stamp_us_ = stamp_us;
     axis_error_ = hb.axis_error;
     axis_state_ = hb.axis_state;
     if (state_ == DriveState::arming) {
-      if (hb.axis_error == 0 && hb.axis_state == odrive::kStateClosedLoop) state_ = DriveState::armed;
+      if (since_arm && hb.axis_error == 0 && hb.axis_state == odrive::kStateClosedLoop) {
+        state_ = DriveState::armed;
+      }
     } else if (state_ == DriveState::armed) {
       if (hb.axis_error != 0) {
         latch_fault(kDriveFaultDriveError, now_us);

@@ -146,9 +146,10 @@ class SdoClient {
     result_.status = SdoStatus::timed_out;
     result_.code = canopen::kSdoAbortTimeout;
     CanFrame f;  // tell the server (CiA 301: the client aborts a transfer it gives up)
-    if (canopen::encode_sdo_abort(node_, result_.index, result_.sub, canopen::kSdoAbortTimeout,
-                                  true, &f)) {
-      transport_.send(f);
+    if (!canopen::encode_sdo_abort(node_, result_.index, result_.sub, canopen::kSdoAbortTimeout,
+                                   true, &f) ||
+        transport_.send(f) != TxStatus::ok) {
+      ++counters_.tx_failures;  // the result stays timed_out: the abort is only a courtesy
     }
   }
 
