@@ -9,11 +9,14 @@
 //    zero); sqrt, exp, log, sin, cos, atan2 within 1 LSB (plus 1e-9 relative for exp); pow
 //    within 1 LSB plus the error of ln a in Q.30 carried through |b| (2e-9·|b| relative).
 // The scene evaluation (ROAM, modulation, none; 2D; raw values for every parameter) must not
-// trip a sanitizer, and a fault must come with zero velocity. ROAM's bound ‖v‖ ≤ ‖f‖ + 2.6·V
-// (1% slack, no counted overflow) is checked only with ROAM_FUZZ_STRICT_FIXED=1: KNOWN ISSUE,
-// found here and open — Q16.16 evaluations of some scenes without any counted overflow exceed
-// it by up to ~10% (unit vectors built from vectors a few LSB long); two such causes are fixed
-// (ellipse normal, float conversion), the rest is for the fixed-point work to take up.
+// trip a sanitizer, and a fault must come with zero velocity; and without a counted overflow,
+// ROAM keeps ‖v‖ ≤ (‖f‖ + 2.6·V)(1 + 1%) + 64 LSB. That bound holds because every unit vector
+// the core forms in fixed point is unit within 1.5 LSB however short the vector it comes from
+// (math::unit: exact doubling, then the exact norm; found here: a normal built from (−1, 2) LSB
+// deep inside a 26214 × 15352 ellipse was 11.8% long and ROAM ran 11% faster than f). What 16
+// fraction bits still limit is the direction of vectors that really are a few LSB long (x
+// within a few LSB of a center, reference point or corner): about 1 LSB / ‖v‖ rad, which does
+// not affect the bound.
 #include <roam/fixed_point.hpp>
 #include <roam/roam.hpp>
 
@@ -289,11 +292,7 @@ void scene_evaluation(roam_fuzz::ByteReader& in) {
     const roam::Result<Q, 2> r = roam::evaluate(scene, x);
     const bool clean = roam::fixed_point_overflows() == 0;
     if (!r.ok()) ROAM_FUZZ_CHECK(r.velocity.isZero(Q(0)), "fixed point: fault without zero velocity");
-    static const bool strict = [] {
-      const char* v = std::getenv("ROAM_FUZZ_STRICT_FIXED");
-      return v != nullptr && std::string(v) == "1";
-    }();
-    if (!strict || !clean || m != roam::Method::rotation) continue;
+    if (!clean || m != roam::Method::rotation) continue;
     const auto ld = [](const roam::Vector<Q, 2>& v) {
       return std::hypot(static_cast<long double>(double(v[0])), static_cast<long double>(double(v[1])));
     };

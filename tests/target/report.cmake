@@ -3,7 +3,8 @@
 # targets: M4F float learned + two obstacles ≤ 20,000 instructions and one ellipse ≤ 2,000,
 # stack per evaluation ≤ 2 KiB — a miss fails the test. The M3 target (≤ 3× the M4F) is not
 # met yet (README, "On the target"): the ratio is reported in "targets_missed" and the test
-# holds it to what is measured now (≤ 7×), so that it can only get better.
+# holds it to what is measured now (≤ 7.25×: 7.1× since Q16.16 forms unit vectors of short
+# vectors exactly, math::unit), so that it can only get better.
 #   -DOUT_DIR -DIMAGES=m4f_float,m3_q16
 string(REPLACE "," ";" IMAGES "${IMAGES}")
 set(report "{\"images\": {}}")
@@ -43,8 +44,8 @@ foreach(w ellipse_roam learned learned_two_obstacles)
   if(ratio_x100 GREATER 300)
     list(APPEND missed "M3 Q16.16 ${w}: ${whole}.${frac}x the M4F float instructions (target <= 3x)")
   endif()
-  if(ratio_x100 GREATER 700)
-    list(APPEND failures "M3 Q16.16 ${w}: ${whole}.${frac}x the M4F float instructions (regression bound 7x)")
+  if(ratio_x100 GREATER 725)
+    list(APPEND failures "M3 Q16.16 ${w}: ${whole}.${frac}x the M4F float instructions (regression bound 7.25x)")
   endif()
 endforeach()
 string(JSON report SET "${report}" m3_q16_over_m4f_float "${ratios}")

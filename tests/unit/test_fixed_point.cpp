@@ -658,3 +658,86 @@ TEST_CASE("fixed point: saturated positions give bounded velocities and are flag
   CHECK(roam::fixed_point_overflows() > 0);
   roam::reset_fixed_point_overflows();
 }
+
+namespace {
+
+template <typename S>
+roam::Scene<S, 2, 3> huge_ellipse_scene() {
+  // tests/fuzz/corpus/fixed_point/roam-short-normal-11pct-fast, decoded: one ellipse of semi-axes
+  // 26214 × 15352 centred 0.63 from x = 0 (deep inside: Γ < 1), smoothness 26214, sticky.
+  const auto v = [](std::int32_t r) { return S(double(r) / 65536.0); };  // exact in both
+  roam::Scene<S, 2, 3> scene;
+  roam::Obstacle<S, 2> o;
+  o.center = roam::Vector<S, 2>(v(32760), v(24672));
+  o.semi_axes = roam::Vector<S, 2>(v(1717977872), v(1006108672));
+  o.rotation = roam::rotation_2d(v(1717986858));
+  scene.obstacles.push_back(o);
+  scene.roam.smoothness = v(1717986918);
+  scene.roam.sticky_surface = true;
+  scene.dynamics.attractor = roam::Vector<S, 2>(v(102), v(-143963069));
+  return scene;
+}
+
+double length(const roam::Vector<Q, 2>& u) { return std::hypot(double(u[0]), double(u[1])); }
+
+}  // namespace
+
+TEST_CASE("fixed point: unit vectors of vectors a few LSB long are unit") {
+  // ‖(2, 1) LSB‖ = √5 LSB rounds to 2 LSB: dividing by it gave (1, 0.5), 11.8% long. The
+  // fuzz target fixed_point found ROAM 11% faster than f from such a normal (the scene below).
+  roam::reset_fixed_point_overflows();
+  const roam::Vector<Q, 2> tiny(raw(2), raw(1));
+  const roam::Vector<Q, 2> u = roam::math::unit(tiny, roam::math::norm(tiny));
+  CHECK(std::abs(length(u) - 1) <= 2 * kLsb);
+  CHECK(std::abs(double(u[0]) - 2 / std::sqrt(5.0)) <= kLsb);
+  CHECK(std::abs(double(u[1]) - 1 / std::sqrt(5.0)) <= kLsb);
+  // Float and double: exactly the quotient, bit for bit.
+  const roam::Vector<double, 2> d(3e-300, 1e-300);
+  CHECK(roam::math::unit(d, roam::math::safe_norm(d)) == d / roam::math::safe_norm(d));
+
+  // A box normal 2 × 1 LSB outside a corner, a reference direction (2, 1) LSB from the reference
+  // point: both were (1, 0.5).
+  roam::Obstacle<Q, 2> box;
+  box.shape = roam::Shape::box;
+  roam::Surface<Q, 2> s = roam::surface_at(box, roam::Vector<Q, 2>(raw(65536 + 2), raw(65536 + 1)));
+  CHECK(std::abs(length(s.normal) - 1) <= 2 * kLsb);
+  CHECK(std::abs(double(s.normal[1]) - 1 / std::sqrt(5.0)) <= kLsb);
+  s = roam::surface_at(box, roam::Vector<Q, 2>(raw(-2), raw(-1)));
+  CHECK(std::abs(length(s.reference_direction) - 1) <= 2 * kLsb);
+  CHECK(std::abs(double(s.reference_direction[1]) - 1 / std::sqrt(5.0)) <= kLsb);
+
+  // A thin ellipse seen from afar: x_o ⊘ a ⊘ (a / max a) saturated (a counted overflow on an
+  // ordinary position); the normal is now formed with ratios ≤ 1.
+  roam::Obstacle<Q, 2> thin;
+  thin.semi_axes = roam::Vector<Q, 2>(Q(1), Q(0.01));
+  roam::Obstacle<double, 2> thin_d;
+  thin_d.semi_axes = roam::Vector<double, 2>(1, double(Q(0.01)));
+  s = roam::surface_at(thin, roam::Vector<Q, 2>(Q(3), Q(20)));
+  const roam::Vector<double, 2> nd = roam::surface_at(thin_d, roam::Vector<double, 2>(3, 20)).normal;
+  CHECK(std::abs(double(s.normal[0]) - nd[0]) <= 2 * kLsb);
+  CHECK(std::abs(double(s.normal[1]) - nd[1]) <= 2 * kLsb);
+  CHECK(roam::fixed_point_overflows() == 0);
+}
+
+TEST_CASE("fixed point: ROAM deep inside a huge ellipse keeps the speed and matches double") {
+  // Found by tests/fuzz/fixed_point: |v| = 2455.97 for |f| = 2196.70
+  // without any counted overflow. x_o ⊘ a was (−1, 1) LSB, the normal (−1.104, 0.175): 21° off
+  // and 11.8% long, so ROAM turned f by 9° and lengthened it by that much. Double leaves f as it is.
+  const auto sq = huge_ellipse_scene<Q>();
+  const auto sd = huge_ellipse_scene<double>();
+  const roam::Vector<Q, 2> x(Q(0), Q(0));
+  roam::reset_fixed_point_overflows();
+  const roam::Surface<Q, 2> s = roam::surface_at(sq.obstacles[0], x);
+  const roam::Vector<double, 2> nd = roam::surface_at(sd.obstacles[0], roam::Vector<double, 2>(0, 0)).normal;
+  CHECK(std::abs(length(s.normal) - 1) <= 2 * kLsb);
+  CHECK(angle<2>(s.normal.cast<double>(), nd) < 1e-4);
+  const auto rq = roam::evaluate(sq, x);
+  const auto rd = roam::evaluate(sd, roam::Vector<double, 2>(0, 0));
+  CHECK(rq.ok());
+  CHECK(roam::fixed_point_overflows() == 0);
+  const roam::Vector<double, 2> vq = rq.velocity.cast<double>();
+  const double f = sq.dynamics.evaluate(x).cast<double>().norm();
+  CHECK(vq.norm() <= f * (1 + 1e-4));
+  CHECK(angle<2>(vq, rd.velocity) < 1e-4);
+  CHECK(std::abs(vq.norm() / rd.velocity.norm() - 1) < 1e-4);
+}

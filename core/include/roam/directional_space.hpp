@@ -136,7 +136,7 @@ inline Vector<S, D> plane_direction(const Vector<S, D>& a, const VectorArg<S, D>
   e -= a.dot(e) * a;  // Gram–Schmidt twice, as in log_map: rotate_in_plane needs e ⊥ a
   const S n = math::norm(e);
   if (!(n > math::max(S(1e-12), detail::direction_noise<S>()))) return any_perpendicular(a);
-  return e / n;
+  return math::unit(e, n);
 }
 
 /// Rotation of `y` by `phi` in the plane spanned by the orthonormal pair (e1, e2), turning e1

@@ -235,7 +235,7 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
     c_dir = detail::row<S, D>(m.centers, m.parent[k]) - detail::row<S, D>(m.centers, k);
     c_norm = math::norm(c_dir);
   }
-  const Vector<S, D> c_hat = c_dir / c_norm;
+  const Vector<S, D> c_hat = math::unit(c_dir, c_norm);
 
   Vector<S, D> dir;
   const S rho = math::sqrt(best);

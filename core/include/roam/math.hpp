@@ -143,6 +143,47 @@ inline typename Derived::Scalar norm(const Eigen::MatrixBase<Derived>& v) {
   return detail::NormImpl<typename Derived::Scalar>::run(v);
 }
 
+namespace detail {
+/// True when v ≠ 0 and every coefficient lies strictly inside (−h, h). (Compares instead of
+/// taking abs, which saturates — and counts — at a fixed-point type's lowest().)
+template <typename S, int D>
+inline bool nonzero_below(const Vector<S, D>& v, S h) {
+  bool nonzero = false;
+  for (int i = 0; i < D; ++i) {
+    if (!(v[i] < h) || !(-h < v[i])) return false;
+    if (v[i] != S(0)) nonzero = true;
+  }
+  return nonzero;
+}
+
+/// Fixed point: v doubled until some coefficient reaches h (exact: no doubling rounds, none
+/// can saturate below h ≤ max/2); v itself when it is zero or already that long.
+template <typename S, int D>
+inline Vector<S, D> doubled_up_to(Vector<S, D> v, S h) {
+  for (int i = 0; i < std::numeric_limits<S>::digits && nonzero_below(v, h); ++i) v += v;
+  return v;
+}
+}  // namespace detail
+
+/// The unit vector of v ≠ 0, given the norm n > 0 the caller computed for it: for float and
+/// double exactly v / n. In fixed point ‖v‖ is a whole number of LSB, so dividing a vector a
+/// few LSB long by its (correctly rounded) norm misses unit length by up to 0.5/‖v‖_LSB —
+/// ‖(2, 1) LSB‖ = √5 rounds to 2, and (1, 0.5) is 11.8% long (found by tests/fuzz/fixed_point:
+/// the normal deep inside a huge ellipse made ROAM 11% faster than f). There v is doubled
+/// first (exactly) until a coefficient reaches 1/2, and divided by its own norm, ≥ 2^(F−1) LSB:
+/// the length is 1 within 1.5 LSB however short v was. (The direction is of course no better
+/// than the few digits v has.) A v with a coefficient ≥ 1/2 is divided by n as it is.
+template <typename S, int D>
+inline Vector<S, D> unit(const Vector<S, D>& v, S n) {
+  if constexpr (std::numeric_limits<S>::is_iec559) {
+    return v / n;
+  } else {
+    const Vector<S, D> u = detail::doubled_up_to(v, S(0.5));
+    if (u == v) return v / n;  // long enough already: the caller's norm is as good (no second norm)
+    return u / norm(u);
+  }
+}
+
 /// True when every coefficient is finite.
 template <typename Derived>
 inline bool all_finite(const Eigen::MatrixBase<Derived>& v) {

@@ -43,7 +43,7 @@ inline Result<S, D> modulation_avoid(const Vector<S, D>& x, const Vector<S, D>& 
   const Vector<S, D> f_rel = f - v_obs;
   const S f_norm = math::safe_norm(f_rel);
   if (!(f_norm > S(0))) return res;
-  const Vector<S, D> f_hat = f_rel / f_norm;
+  const Vector<S, D> f_hat = math::unit(f_rel, f_norm);
 
   // Only the first close.count entries are written and read; GCC's -Wmaybe-uninitialized
   // cannot see that through the weighted sum's loop.
@@ -66,7 +66,7 @@ inline Result<S, D> modulation_avoid(const Vector<S, D>& x, const Vector<S, D>& 
     const Vector<S, D> y = e.partialPivLu().solve(f_hat);
     const Vector<S, D> m = e * lambda.cwiseProduct(y);
     const S mn = m.norm();
-    directions[k] = mn > S(0) ? Vector<S, D>(m / mn) : f_hat;
+    directions[k] = mn > S(0) ? math::unit(m, mn) : f_hat;
     speed += close.weight[k] * mn;
     if (k == 0) single = directions[0];
   }

@@ -91,9 +91,25 @@ inline void ellipse_gamma_normal(const Vector<S, D>& xo, Vector<S, D> a, S* gamm
   // The normal is the direction of the gradient x_o ⊘ a²; dividing by a/max(a) instead of a
   // keeps it the size of `scaled`: for large semi-axes x_o ⊘ a² is a few LSB in fixed point
   // (underflows in float) and its direction is lost (found by tests/fuzz/fixed_point).
-  Vector<S, D> n = scaled.cwiseQuotient(a / a.maxCoeff());
+  Vector<S, D> n;
+  if constexpr (std::numeric_limits<S>::is_iec559) {
+    n = scaled.cwiseQuotient(a / a.maxCoeff());
+  } else {
+    // Fixed point: `scaled` itself is a few LSB where x_o is small against a (0.6 from the
+    // center of a 26214 × 15352 ellipse: (−1, 1) LSB, the normal 21° off; found by
+    // tests/fuzz/fixed_point), and ⊘ (a/max a) saturates for thin ellipses far away. Instead
+    // n = (2^k x_o) ⊙ (min a / a)², with x_o doubled (exactly) up to 1/128 of the range: the
+    // ratios are ≤ 1, so nothing saturates, and n keeps the digits of x_o (an axis whose ratio
+    // rounds to 0, beyond 2^17 : 1, drops out of the normal).
+    const Vector<S, D> xs = math::detail::doubled_up_to(xo, std::numeric_limits<S>::max() / S(128));
+    const S a_min = a.minCoeff();
+    for (int i = 0; i < D; ++i) {
+      const S ratio = a_min / a[i];
+      n[i] = xs[i] * ratio * ratio;
+    }
+  }
   const S nn = normalizing_norm(n);
-  *normal_o = nn > S(0) ? Vector<S, D>(n / nn) : Vector<S, D>(Vector<S, D>::Unit(0));
+  *normal_o = nn > S(0) ? math::unit(n, nn) : Vector<S, D>(Vector<S, D>::Unit(0));
 }
 
 // Box Γ and normal in the obstacle frame; `a` are the core semi-axes, the margin rounds them.
@@ -112,7 +128,7 @@ inline void box_gamma_normal(const Vector<S, D>& xo, const Vector<S, D>& a, S ma
     const S dist = normalizing_norm(out);
     // Gradient of the distance to the core box: face or corner direction, with signs.
     for (int i = 0; i < D; ++i) out[i] = xo[i] < S(0) ? -out[i] : out[i];
-    *normal_o = out / dist;
+    *normal_o = math::unit(out, dist);
     if (dist > margin) {
       *gamma = S(1) + (dist - margin);
       return;
@@ -162,7 +178,7 @@ inline Surface<S, D> surface_at(const Obstacle<S, D>& obs, const Vector<S, D>& x
 
   const Vector<S, D> to_ref = obs.center + obs.rotation * obs.reference_point - x;
   const S rn = detail::normalizing_norm(to_ref);
-  out.reference_direction = rn > S(0) ? Vector<S, D>(to_ref / rn)
+  out.reference_direction = rn > S(0) ? math::unit(to_ref, rn)
                                       : Vector<S, D>(Vector<S, D>::Constant(
                                             S(1) / math::sqrt(S(D))));
   return out;

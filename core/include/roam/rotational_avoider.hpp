@@ -210,7 +210,7 @@ inline Result<S, D> rotational_avoid(const Vector<S, D>& x, const Vector<S, D>& 
   const Vector<S, D> f_rel = f - v_obs;
   const S f_norm = math::safe_norm(f_rel);
   if (!(f_norm > S(0))) return res;  // at rest relative to the obstacles: nothing to rotate
-  const Vector<S, D> f_hat = f_rel / f_norm;
+  const Vector<S, D> f_hat = math::unit(f_rel, f_norm);
   const S c_norm = math::safe_norm(c);
 
   // Only the first close.count entries are written and read; GCC's -Wmaybe-uninitialized
@@ -221,7 +221,7 @@ inline Result<S, D> rotational_avoid(const Vector<S, D>& x, const Vector<S, D>& 
 #endif
   Vector<S, D> directions[Capacity];
   Vector<S, D> single = f_hat;
-  const Vector<S, D> c_hat = c_norm > S(0) ? Vector<S, D>(c / c_norm) : f_hat;
+  const Vector<S, D> c_hat = c_norm > S(0) ? math::unit(c, c_norm) : f_hat;
   const bool f_is_c = (c_hat - f_hat).isZero(S(0));  // linear dynamics without moving obstacles
   for (int k = 0; k < close.count; ++k) {
     directions[k] = c_norm > S(0)
