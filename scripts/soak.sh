@@ -10,7 +10,8 @@
 # Builds roam with the preset, then runs tests/hil/soak_run.sh (what it does and checks is in
 # its header) once per protocol; each run prints its summary: cycles, overruns, drops, faults,
 # malformed frames, frames on the bus, the streamer's cycle-time statistics and resident memory.
-# The outputs stay in <build dir>/soak/ (soak_<protocol>.stream.out, .summary, .sim.err). Exit
+# The outputs stay in <build dir>/soak/ (soak_<protocol>.stream.out, .summary, .sim.err, and
+# soak-<protocol>-harness.log: everything the run printed on stderr). Exit
 # status 0 when every run passed. The ctest tests hil_soak_odrive/hil_soak_cia402 run the same
 # for 20 s each.
 set -euo pipefail
@@ -46,11 +47,13 @@ mkdir -p "$artifacts"
 status=0
 for p in "${protocols[@]}"; do
   echo "== soak: $p for $minutes min ($preset build; outputs in $artifacts/)"
+  # (not soak_$p.*: soak_run.sh clears those when it starts)
+  log=$artifacts/soak-$p-harness.log
   if scripts/vcan-run.sh --timeout-s $((seconds + 120)) -- \
-       tests/hil/soak_run.sh "$PWD/$build/bin" "$artifacts" "$PWD" "$p" "$seconds" 2> "$artifacts/soak_$p.log"; then
+       tests/hil/soak_run.sh "$PWD/$build/bin" "$artifacts" "$PWD" "$p" "$seconds" 2> "$log"; then
     result=pass
   else
-    result="FAIL ($(grep -m1 'FAIL' "$artifacts/soak_$p.log" || tail -n 1 "$artifacts/soak_$p.log"))"
+    result="FAIL ($( (grep -m1 'FAIL' "$log" || tail -n 1 "$log") 2> /dev/null || true))"
     status=1
   fi
   echo "soak $p: $result"

@@ -3,7 +3,7 @@
 #   release   unit, property, reference, no-heap, host-tool, CLI, export, install and port tests,
 #             the Cortex-M images in QEMU (label target) and SocketCAN on vcan (label hil, in a
 #             VM where the kernel has no CAN)
-#   sanitize  the host tests again, built with AddressSanitizer + UBSan
+#   sanitize  the host and HIL tests again, built with AddressSanitizer + UBSan (+ LeakSanitizer)
 #   fuzz      every libFuzzer target over its committed corpus (clang)
 # It installs what it needs first (scripts/deps.sh all).
 set -euo pipefail

@@ -20,7 +20,7 @@ use_shm
 
 case $PROTOCOL in
   odrive)
-    start_sim --node 0 --node 1 --start-turns 0=1 --start-turns 1=-1 --watchdog-timeout-ms 200
+    start_sim --node 0 --node 1 --start-turns 0=1 --start-turns 1=-1 --watchdog-timeout-ms 500
     cangen vcan0 -g "$(gap 1)" -I 7A5 -L r -D r > /dev/null 2>&1 & PIDS+=($!)
     cangen vcan0 -g "$(gap 1)" -e -L r > /dev/null 2>&1 & PIDS+=($!)
     cangen vcan0 -g "$(gap 5)" -I 009 -L 3 > /dev/null 2>&1 & PIDS+=($!)   # heartbeat is 8 bytes
@@ -29,7 +29,7 @@ case $PROTOCOL in
     STREAM_ARGS=(--axis x=0 --axis y=1)
     ;;
   cia402)
-    # half the ODrive flood, RPDO timer 300 ms: as in case_cia402_bus_noise.sh
+    # half the ODrive flood, as in case_cia402_bus_noise.sh
     start_sim --protocol cia402 --node 2 --node 3 --start-turns 2=1 --start-turns 3=-1
     cangen vcan0 -g "$(gap 2)" -I 7A5 -L r -D r > /dev/null 2>&1 & PIDS+=($!)
     cangen vcan0 -g "$(gap 2)" -e -L r > /dev/null 2>&1 & PIDS+=($!)
@@ -37,7 +37,7 @@ case $PROTOCOL in
     cangen vcan0 -g "$(gap 5)" -I 282 -L 3 > /dev/null 2>&1 & PIDS+=($!)   # TPDO2 is 8 bytes
     cangen vcan0 -g "$(gap 10)" -I 702 -L 2 > /dev/null 2>&1 & PIDS+=($!)  # heartbeat is 1 byte
     cangen vcan0 -g "$(gap 10)" -I 182 -R > /dev/null 2>&1 & PIDS+=($!)
-    STREAM_ARGS=(--protocol cia402 --axis x=2 --axis y=3 --rpdo-timeout-ms 300)
+    STREAM_ARGS=(--protocol cia402 --axis x=2 --axis y=3 --rpdo-timeout-ms 600 --master-heartbeat-timeout-ms 600)
     ;;
   *) fail "PROTOCOL must be odrive or cia402 (got '$PROTOCOL')" ;;
 esac
@@ -47,9 +47,13 @@ rx_frames() { awk '/RX:/ {getline; print $2; exit}' < <(ip -s link show vcan0); 
 # anonymous resident memory (heap, stacks; not the binary's pages, which come in as new code runs)
 rss_kib() { awk '/^RssAnon:/ {print $2}' "/proc/$1/status" 2> /dev/null; }
 bus0=$(rx_frames)
-# Sanitized, the streamer also allows 500 ms without a heartbeat (250 by default): over minutes
-# the emulated VM stalls that long now and then when the machine is busy.
-[ "${ROAM_HIL_SANITIZED:-0}" = 1 ] && STREAM_ARGS+=(--heartbeat-timeout-ms 500)
+# The watchdogs allow 500-600 ms (the streamer's heartbeat monitor 250 ms by default, the drives'
+# watchdog, RPDO timer and master-heartbeat consumer 200-300 ms in the cases), as STREAM_VM_OPTS
+# allows 500 ms between cycles: over minutes the emulated VM stalls for 300 ms now and then
+# (measured: a 306 ms wake-up in a 5-minute run faulted it on heartbeat loss). The soak reports
+# those stalls (wake-up latency, cycle period max) instead of dying on them; the latency of each
+# watchdog is the HIL cases' business.
+STREAM_ARGS+=(--heartbeat-timeout-ms 500)
 "$BIN/roam" stream "${STREAM_VM_OPTS[@]}" "${STREAM_ARGS[@]}" --iface vcan0 \
   --scene "$SRC/examples/scenes/ellipse_2d.json" --rate-hz "$RATE_HZ" --turns-per-unit 0.5 --tolerance 0 \
   --duration-s "$SECONDS_" > "$OUT.stream.out" 2>&1 &
