@@ -11,9 +11,8 @@
 # its header) once per protocol; each run prints its summary: cycles, overruns, drops, faults,
 # malformed frames, frames on the bus, the streamer's cycle-time statistics and resident memory.
 # The outputs stay in <build dir>/soak/ (soak_<protocol>.stream.out, .summary, .sim.err, and
-# soak-<protocol>-harness.log: everything the run printed on stderr). Exit
-# status 0 when every run passed. The ctest tests hil_soak_odrive/hil_soak_cia402 run the same
-# for 20 s each.
+# soak-<protocol>-harness.log: everything the run printed on stderr). Exit status 0 when every
+# run passed. The ctest tests hil_soak_odrive/hil_soak_cia402 run the same for 20 s each.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 

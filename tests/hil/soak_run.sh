@@ -9,8 +9,9 @@
 # malformed frames on the IDs the streamer listens to) for SECONDS. Reports the streamer's
 # cycles, overruns, drops (kernel receive-queue drops, refused transmissions), faults and
 # malformed frames, the bus's frame count, and the streamer's anonymous resident memory at 10 s
-# and its largest after (it allocates nothing after start-up). Passes when the streamer ran the whole time without
-# a fault, no frame was dropped and (release build) the memory did not grow.
+# and its largest after (it allocates nothing after start-up). Passes when the streamer ran the
+# whole time without a fault or a missed heartbeat, no frame was dropped and (release build)
+# the memory did not grow. The watchdogs allow 500-600 ms (below: the VM's stalls).
 CASE=soak_$4
 . "$(dirname "$0")/case_lib.sh"
 PROTOCOL=$4
