@@ -8,11 +8,10 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
-#include <atomic>
 #include <cstdint>
 #include <cstdlib>
-#include <new>
 
+#include "counting_allocator.hpp"
 #include "example_scenes.hpp"
 #include "roam/port/cia402_drive.hpp"
 #include "roam/port/cia402_sim.hpp"
@@ -22,55 +21,11 @@
 #include "roam/port/odrive_sim.hpp"
 #include "roam/port/streamer.hpp"
 
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-extern "C" void __libc_free(void*);
-
-namespace {
-std::atomic<bool> g_armed{false};
-std::atomic<long> g_allocations{0};
-void note() {
-  if (g_armed.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-}  // namespace
-
-extern "C" void* malloc(std::size_t n) {
-  note();
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(std::size_t a, std::size_t b) {
-  note();
-  return __libc_calloc(a, b);
-}
-extern "C" void* realloc(void* p, std::size_t n) {
-  note();
-  return __libc_realloc(p, n);
-}
-extern "C" void free(void* p) { __libc_free(p); }
-
-void* operator new(std::size_t n) {
-  note();
-  if (void* p = __libc_malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
-
 namespace {
 
 using namespace roam::port;
 
-struct Armed {
-  Armed() {
-    g_allocations = 0;
-    g_armed = true;
-  }
-  ~Armed() { g_armed = false; }
-};
+using Armed = roam_test::AllocationsArmed;
 
 // The ROAM field of the ellipse-and-box scene, through the core's evaluate.
 struct SceneField {
@@ -129,7 +84,7 @@ TEST_CASE("the counters see an allocation (so the next tests can fail)") {
     delete p;
     void* volatile q = std::malloc(16);
     std::free(q);
-    seen = g_allocations;
+    seen = armed.count();
   }
   CHECK(seen == 2);
 }
@@ -176,7 +131,7 @@ TEST_CASE("ODrive: arm, stream under garbage, heartbeat loss, stop, re-arm, stre
     s.rearm(clock.now_us());
     stream_for(s, clock, bus.endpoint(1), 1500, tick);
     cycles = s.counters().cycles;
-    seen = g_allocations;
+    seen = armed.count();
   }
   CHECK(after_loss == StreamPhase::faulted);
   CHECK(s.phase() == StreamPhase::running);
@@ -236,7 +191,7 @@ TEST_CASE("CiA 402: configure, arm, stream under garbage, heartbeat loss, stop, 
     s.rearm(clock.now_us());
     stream_for(s, clock, bus.endpoint(1), 1500, tick);
     cycles = s.counters().cycles;
-    seen = g_allocations;
+    seen = armed.count();
   }
   CHECK(before_loss == StreamPhase::running);
   INFO("faults: ", s.faults());

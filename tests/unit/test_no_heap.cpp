@@ -5,63 +5,18 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
+#include "counting_allocator.hpp"
 #include "example_scenes.hpp"
 
-#include <atomic>
 #include <cstdlib>
-#include <new>
 #include <random>
 
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-extern "C" void __libc_free(void*);
-
-namespace {
-std::atomic<bool> g_armed{false};
-std::atomic<long> g_allocations{0};
-void note() {
-  if (g_armed.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-}  // namespace
-
-extern "C" void* malloc(std::size_t n) {
-  note();
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(std::size_t a, std::size_t b) {
-  note();
-  return __libc_calloc(a, b);
-}
-extern "C" void* realloc(void* p, std::size_t n) {
-  note();
-  return __libc_realloc(p, n);
-}
-extern "C" void free(void* p) { __libc_free(p); }
-
-void* operator new(std::size_t n) {
-  note();
-  if (void* p = __libc_malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
-
 namespace {
 
-struct Armed {
-  Armed() {
-    g_allocations = 0;
-    Eigen::internal::set_is_malloc_allowed(false);
-    g_armed = true;
-  }
-  ~Armed() {
-    g_armed = false;
-    Eigen::internal::set_is_malloc_allowed(true);
-  }
+// Counting, and Eigen's own check.
+struct Armed : roam_test::AllocationsArmed {
+  Armed() { Eigen::internal::set_is_malloc_allowed(false); }
+  ~Armed() { Eigen::internal::set_is_malloc_allowed(true); }
 };
 
 template <typename S, int D, int N>
@@ -90,7 +45,7 @@ TEST_CASE("the counters see an allocation (so the next test can fail)") {
     delete p;
     void* volatile q = std::malloc(16);
     std::free(q);
-    seen = g_allocations;
+    seen = armed.count();
   }
   CHECK(seen == 2);
 }
@@ -107,7 +62,7 @@ TEST_CASE("evaluating every scene, method, dimension and scalar allocates nothin
     sink += run(roam_test::ellipsoid_3d<double>(), 1000);
     sink += run(roam_test::mixed_3d<double>(), 1000);
     sink += run(roam_test::hull_3d<float>(), 1000);
-    seen = g_allocations;
+    seen = armed.count();
   }
   CHECK(sink > 0);
   CHECK(seen == 0);
