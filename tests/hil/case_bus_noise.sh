@@ -5,13 +5,7 @@ CASE=bus_noise
 . "$(dirname "$0")/case_lib.sh"
 start_candump
 start_sim --node 0 --node 1 --start-turns 0=1 --start-turns 1=-1 --watchdog-timeout-ms 200
-# unknown standard IDs (random data, random length), extended random IDs, and malformed
-# frames on the IDs the streamer listens to (wrong lengths: never a valid heartbeat/estimate)
-cangen vcan0 -g "$(gap 1)" -I 7A5 -L r -D r > /dev/null 2>&1 & PIDS+=($!)
-cangen vcan0 -g "$(gap 1)" -e -L r > /dev/null 2>&1 & PIDS+=($!)
-cangen vcan0 -g "$(gap 5)" -I 009 -L 3 > /dev/null 2>&1 & PIDS+=($!)
-cangen vcan0 -g "$(gap 5)" -I 021 -L 5 > /dev/null 2>&1 & PIDS+=($!)
-cangen vcan0 -g "$(gap 10)" -I 029 -R > /dev/null 2>&1 & PIDS+=($!)
+flood_odrive  # case_lib.sh
 sleep 0.3
 "$BIN/roam" stream "${STREAM_VM_OPTS[@]}" --iface vcan0 --axis x=0 --axis y=1 --scene "$SRC/examples/scenes/ellipse_2d.json" \
   --rate-hz "$RATE_HZ" --turns-per-unit 0.5 --tolerance 0.1 --duration-s 20 --log "$OUT.run.csv" > "$OUT.stream.out" 2>&1

@@ -9,12 +9,7 @@ CASE=cia402_bus_noise
 use_shm
 start_candump_big
 start_sim --protocol cia402 --node 2 --node 3 --start-turns 2=1 --start-turns 3=-1
-cangen vcan0 -g "$(gap 2)" -I 7A5 -L r -D r > /dev/null 2>&1 & PIDS+=($!)
-cangen vcan0 -g "$(gap 2)" -e -L r > /dev/null 2>&1 & PIDS+=($!)
-cangen vcan0 -g "$(gap 5)" -I 182 -L 5 > /dev/null 2>&1 & PIDS+=($!)   # TPDO1 is 3 bytes
-cangen vcan0 -g "$(gap 5)" -I 282 -L 3 > /dev/null 2>&1 & PIDS+=($!)   # TPDO2 is 8 bytes
-cangen vcan0 -g "$(gap 10)" -I 702 -L 2 > /dev/null 2>&1 & PIDS+=($!)  # a heartbeat is 1 byte
-cangen vcan0 -g "$(gap 10)" -I 182 -R > /dev/null 2>&1 & PIDS+=($!)
+flood_cia402
 sleep 0.3
 "$BIN/roam" stream "${STREAM_VM_OPTS[@]}" --protocol cia402 --iface vcan0 --axis x=2 --axis y=3 \
   --scene "$SRC/examples/scenes/ellipse_2d.json" --rate-hz "$RATE_HZ" --turns-per-unit 0.5 --tolerance 0.1 \

@@ -51,6 +51,26 @@ wait_for() {
   done
 }
 
+# flood_odrive / flood_cia402: the cangen flood of the bus-noise cases and the soak, in the
+# background: unknown standard IDs (random data and length), extended random IDs, and malformed
+# frames on the IDs the streamer listens to (never a valid frame of its nodes). The CiA 402
+# flood is half as dense: the VM's one emulated CPU runs the generators, drives and master.
+flood_odrive() {  # nodes 0, 1
+  cangen vcan0 -g "$(gap 1)" -I 7A5 -L r -D r > /dev/null 2>&1 & PIDS+=($!)
+  cangen vcan0 -g "$(gap 1)" -e -L r > /dev/null 2>&1 & PIDS+=($!)
+  cangen vcan0 -g "$(gap 5)" -I 009 -L 3 > /dev/null 2>&1 & PIDS+=($!)   # Encoder_Estimates is 8 bytes
+  cangen vcan0 -g "$(gap 5)" -I 021 -L 5 > /dev/null 2>&1 & PIDS+=($!)   # a heartbeat is 8 bytes
+  cangen vcan0 -g "$(gap 10)" -I 029 -R > /dev/null 2>&1 & PIDS+=($!)    # an RTR
+}
+flood_cia402() {  # node 2
+  cangen vcan0 -g "$(gap 2)" -I 7A5 -L r -D r > /dev/null 2>&1 & PIDS+=($!)
+  cangen vcan0 -g "$(gap 2)" -e -L r > /dev/null 2>&1 & PIDS+=($!)
+  cangen vcan0 -g "$(gap 5)" -I 182 -L 5 > /dev/null 2>&1 & PIDS+=($!)   # TPDO1 is 3 bytes
+  cangen vcan0 -g "$(gap 5)" -I 282 -L 3 > /dev/null 2>&1 & PIDS+=($!)   # TPDO2 is 8 bytes
+  cangen vcan0 -g "$(gap 10)" -I 702 -L 2 > /dev/null 2>&1 & PIDS+=($!)  # a heartbeat is 1 byte
+  cangen vcan0 -g "$(gap 10)" -I 182 -R > /dev/null 2>&1 & PIDS+=($!)
+}
+
 start_candump() {
   candump -L vcan0 > "$OUT.log" 2>/dev/null &
   PIDS+=($!)

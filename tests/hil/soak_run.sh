@@ -22,22 +22,12 @@ use_shm
 case $PROTOCOL in
   odrive)
     start_sim --node 0 --node 1 --start-turns 0=1 --start-turns 1=-1 --watchdog-timeout-ms 500
-    cangen vcan0 -g "$(gap 1)" -I 7A5 -L r -D r > /dev/null 2>&1 & PIDS+=($!)
-    cangen vcan0 -g "$(gap 1)" -e -L r > /dev/null 2>&1 & PIDS+=($!)
-    cangen vcan0 -g "$(gap 5)" -I 009 -L 3 > /dev/null 2>&1 & PIDS+=($!)   # heartbeat is 8 bytes
-    cangen vcan0 -g "$(gap 5)" -I 021 -L 5 > /dev/null 2>&1 & PIDS+=($!)
-    cangen vcan0 -g "$(gap 10)" -I 029 -R > /dev/null 2>&1 & PIDS+=($!)
+    flood_odrive
     STREAM_ARGS=(--axis x=0 --axis y=1)
     ;;
   cia402)
-    # half the ODrive flood, as in case_cia402_bus_noise.sh
     start_sim --protocol cia402 --node 2 --node 3 --start-turns 2=1 --start-turns 3=-1
-    cangen vcan0 -g "$(gap 2)" -I 7A5 -L r -D r > /dev/null 2>&1 & PIDS+=($!)
-    cangen vcan0 -g "$(gap 2)" -e -L r > /dev/null 2>&1 & PIDS+=($!)
-    cangen vcan0 -g "$(gap 5)" -I 182 -L 5 > /dev/null 2>&1 & PIDS+=($!)   # TPDO1 is 3 bytes
-    cangen vcan0 -g "$(gap 5)" -I 282 -L 3 > /dev/null 2>&1 & PIDS+=($!)   # TPDO2 is 8 bytes
-    cangen vcan0 -g "$(gap 10)" -I 702 -L 2 > /dev/null 2>&1 & PIDS+=($!)  # heartbeat is 1 byte
-    cangen vcan0 -g "$(gap 10)" -I 182 -R > /dev/null 2>&1 & PIDS+=($!)
+    flood_cia402
     STREAM_ARGS=(--protocol cia402 --axis x=2 --axis y=3 --rpdo-timeout-ms 600 --master-heartbeat-timeout-ms 600)
     ;;
   *) fail "PROTOCOL must be odrive or cia402 (got '$PROTOCOL')" ;;
