@@ -6,7 +6,7 @@ CASE=heartbeat_loss
 . "$(dirname "$0")/case_lib.sh"
 start_candump
 start_sim --node 0 --node 1 --start-turns 0=1 --start-turns 1=1 --watchdog-timeout-ms 200 \
-  --fault heartbeat-stop --fault-node 1 --fault-after-s 1.5
+  --fault heartbeat-stop --fault-node 1 --fault-after-s "$FAULT_AFTER_S"
 "$BIN/roam" stream "${STREAM_VM_OPTS[@]}" --iface vcan0 --axis x=0 --axis y=1 --scene "$SRC/examples/scenes/ellipse_2d.json" \
   --rate-hz "$RATE_HZ" --turns-per-unit 0.01 --max-vel-turns-per-s 0.02 --duration-s 10 > "$OUT.stream.out" 2>&1
 rc=$?

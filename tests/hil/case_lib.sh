@@ -23,11 +23,14 @@ STREAM_VM_OPTS=(--setpoint-timeout-ms 500)
 # and cangen. The cases make the same checks, with room for that: the streamer runs at 250 Hz
 # instead of 500, the cangen floods are a quarter as dense (FLOOD_X multiplies their gaps), and
 # the bound on how far the drives' lag may cut into an obstacle's margin is Γ ≥ 0.95 instead of
-# 0.98 (the obstacle itself is never entered, in both tiers). The latency bounds stay.
+# 0.98 (the obstacle itself is never entered, in both tiers), and injected drive faults come
+# FAULT_AFTER_S = 5 s after the simulator starts instead of 3. (Either way after the streamer
+# has started, which takes about a second in the VM, and configured and armed the drives: a
+# CiA 402 drive rebooting during its configuration is rightly no fault.) The latency bounds stay.
 if [ "${ROAM_HIL_SANITIZED:-0}" = 1 ]; then
-  RATE_HZ=250 FLOOD_X=4 MARGIN_MIN=0.95
+  RATE_HZ=250 FLOOD_X=4 MARGIN_MIN=0.95 FAULT_AFTER_S=5
 else
-  RATE_HZ=500 FLOOD_X=1 MARGIN_MIN=0.98
+  RATE_HZ=500 FLOOD_X=1 MARGIN_MIN=0.98 FAULT_AFTER_S=3
 fi
 
 fail() { echo "HIL $CASE: FAIL: $*" >&2; exit 1; }
@@ -76,11 +79,14 @@ start_candump() {
   PIDS+=($!)
   sleep 0.2
 }
-# start_sim ARGS...: roam drive-sim on vcan0 in the background (stderr → $OUT.sim.err)
+# start_sim ARGS...: roam drive-sim on vcan0 in the background (stderr → $OUT.sim.err); returns
+# once it is on the bus (its first line; the sanitized binary can take over a second to get
+# there) and has sent its boot-up messages, so that the streamer never sees those
 start_sim() {
   "$BIN/roam" drive-sim --iface vcan0 "$@" > "$OUT.sim.out" 2> "$OUT.sim.err" &
   SIM=$!
   PIDS+=($SIM)
+  wait_for 20 grep -q "^roam drive-sim: " "$OUT.sim.err" || fail "roam drive-sim did not start: $(head -c 300 "$OUT.sim.err")"
   sleep 0.3
 }
 stop_sim() {
