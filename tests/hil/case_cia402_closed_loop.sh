@@ -9,7 +9,7 @@ learn_angle
 start_candump_big
 # start (-40, 0) in task units (mm), 0.01 turn per unit → (-0.4, 0) turns
 start_sim --protocol cia402 --node 2 --node 3 --start-turns 2=-0.4 --start-turns 3=0
-"$BIN/roam" stream "${STREAM_VM_OPTS[@]}" --protocol cia402 --iface vcan0 --axis x=2 --axis y=3 --model "$OUT.model.json" \
+"$BIN/roam" stream "${STREAM_VM_OPTS[@]}" "${CIA_VM_OPTS[@]}" --protocol cia402 --iface vcan0 --axis x=2 --axis y=3 --model "$OUT.model.json" \
   --rate-hz "$RATE_HZ" --turns-per-unit 0.01 --tolerance 1.0 --duration-s 20 --log "$OUT.run.csv" > "$OUT.stream.out" 2>&1
 rc=$?
 sleep 0.2

@@ -8,7 +8,7 @@ use_shm
 start_candump_big
 start_sim --protocol cia402 --node 2 --node 3 --start-turns 2=1 --start-turns 3=1 \
   --fault reboot --fault-node 3 --fault-after-s "$FAULT_AFTER_S"
-"$BIN/roam" stream "${STREAM_VM_OPTS[@]}" --protocol cia402 --iface vcan0 --axis x=2 --axis y=3 --scene "$SRC/examples/scenes/ellipse_2d.json" \
+"$BIN/roam" stream "${STREAM_VM_OPTS[@]}" "${CIA_VM_OPTS[@]}" --protocol cia402 --iface vcan0 --axis x=2 --axis y=3 --scene "$SRC/examples/scenes/ellipse_2d.json" \
   --rate-hz "$RATE_HZ" --turns-per-unit 0.01 --max-vel-turns-per-s 0.02 --duration-s 10 > "$OUT.stream.out" 2>&1
 rc=$?
 sleep 0.3

@@ -27,10 +27,14 @@ STREAM_VM_OPTS=(--setpoint-timeout-ms 500)
 # FAULT_AFTER_S = 5 s after the simulator starts instead of 3. (Either way after the streamer
 # has started, which takes about a second in the VM, and configured and armed the drives: a
 # CiA 402 drive rebooting during its configuration is rightly no fault.) The latency bounds stay.
+# Sanitized, the CiA 402 drives' RPDO event timer is 300 ms (CIA_VM_OPTS, for the cases that do
+# not set it) instead of 100: a 180 ms stall of the VM at the start of streaming fired it once.
 if [ "${ROAM_HIL_SANITIZED:-0}" = 1 ]; then
   RATE_HZ=250 FLOOD_X=4 MARGIN_MIN=0.95 FAULT_AFTER_S=5
+  CIA_VM_OPTS=(--rpdo-timeout-ms 300)
 else
   RATE_HZ=500 FLOOD_X=1 MARGIN_MIN=0.98 FAULT_AFTER_S=3
+  CIA_VM_OPTS=()
 fi
 
 fail() { echo "HIL $CASE: FAIL: $*" >&2; exit 1; }
