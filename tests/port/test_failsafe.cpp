@@ -45,6 +45,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "rig.hpp"
 #include "roam/port/canopen_codec.hpp"
 #include "roam/port/cia402.hpp"
 #include "roam/port/cia402_drive.hpp"
@@ -215,27 +216,10 @@ struct OdriveBench {
   double vel_tol = 0.0;   // |cmd| bound slack
   double slew_tol = 0.0;  // |Δcmd| bound slack
 
-  static OdriveDriveConfig drive_config(std::uint8_t node) {
-    OdriveDriveConfig c;
-    c.node_id = node;
-    c.heartbeat_timeout_us = 250'000;
-    c.arm_timeout_us = 500'000;
-    return c;
-  }
-  static OdriveSimConfig sim_config(std::uint8_t node, double pos) {
-    OdriveSimConfig c;
-    c.node_id = node;
-    c.vel_time_constant_s = 0.01;
-    c.accel_limit_turns_per_s2 = 100.0;
-    c.vel_limit_turns_per_s = 20.0;
-    c.watchdog_timeout_us = 100'000;
-    c.initial_pos_turns = pos;
-    return c;
-  }
   OdriveBench(const Clock& host_clock, const Scenario& sc, double x0, double y0)
-      : host(bus.endpoint(0), host_clock, true_now), x(host, drive_config(0)), y(host, drive_config(1)) {
-    sim.axis(0).configure(sim_config(0, x0));
-    sim.axis(1).configure(sim_config(1, y0));
+      : host(bus.endpoint(0), host_clock, true_now), x(host, rig::drive_config(0)), y(host, rig::drive_config(1)) {
+    sim.axis(0).configure(rig::sim_config(0, x0));  // the port tests' ODrive settings
+    sim.axis(1).configure(rig::sim_config(1, y0));
     vel_tol = sc.cfg.max_vel_turns_per_s * 1e-6;
     slew_tol = sc.cfg.max_vel_turns_per_s * 2e-6;
   }
