@@ -77,16 +77,7 @@ void stream_for(Streamer<2, SceneField>& s, ManualClock& clock, Transport& noise
 }  // namespace
 
 TEST_CASE("the counters see an allocation (so the next tests can fail)") {
-  long seen;
-  {
-    Armed armed;
-    int* volatile p = new int(3);
-    delete p;
-    void* volatile q = std::malloc(16);
-    std::free(q);
-    seen = armed.count();
-  }
-  CHECK(seen == 2);
+  CHECK(roam_test::allocations_seen_by_probe() == 2);
 }
 
 TEST_CASE("ODrive: arm, stream under garbage, heartbeat loss, stop, re-arm, stream: no allocation") {

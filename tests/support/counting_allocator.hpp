@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdlib>
 #include <new>
 
 extern "C" void* __libc_malloc(std::size_t);
@@ -34,6 +35,16 @@ struct AllocationsArmed {
   AllocationsArmed(const AllocationsArmed&) = delete;
   AllocationsArmed& operator=(const AllocationsArmed&) = delete;
 };
+/// One operator new and one malloc while armed: what the counters saw, 2 when they work. Each
+/// no-heap test checks it first, so that its zero can fail.
+inline long allocations_seen_by_probe() {
+  AllocationsArmed armed;
+  int* volatile p = new int(3);
+  delete p;
+  void* volatile q = std::malloc(16);
+  std::free(q);
+  return armed.count();
+}
 }  // namespace roam_test
 
 extern "C" void* malloc(std::size_t n) {

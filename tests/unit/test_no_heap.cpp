@@ -38,16 +38,7 @@ double run(roam::Scene<S, D, N> s, int points) {
 }  // namespace
 
 TEST_CASE("the counters see an allocation (so the next test can fail)") {
-  long seen;
-  {
-    Armed armed;
-    int* volatile p = new int(3);
-    delete p;
-    void* volatile q = std::malloc(16);
-    std::free(q);
-    seen = armed.count();
-  }
-  CHECK(seen == 2);
+  CHECK(roam_test::allocations_seen_by_probe() == 2);
 }
 
 TEST_CASE("evaluating every scene, method, dimension and scalar allocates nothing") {
