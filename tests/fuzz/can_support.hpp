@@ -2,7 +2,7 @@
 // share on top of fuzz_support.hpp: a CanFrame from fuzz bytes (any id, flags, length —
 // including lengths past 8 and past 64 — data and kernel timestamp), fake time that jumps
 // forwards (up to INT64_MAX) or is handed out backwards, the capture of what an adapter sends
-// (a LoopbackBus endpoint), and checks that counters only grow.
+// (a LoopbackBus endpoint), transmit faults (TxFaults), and checks that counters only grow.
 #ifndef ROAM_FUZZ_CAN_SUPPORT_HPP_INCLUDED
 #define ROAM_FUZZ_CAN_SUPPORT_HPP_INCLUDED
 
@@ -161,6 +161,27 @@ inline bool same_frame(const CanFrame& a, const CanFrame& b) {
   const int len = a.len < 64 ? a.len : 64;
   return std::memcmp(a.data, b.data, std::size_t(len)) == 0;
 }
+
+/// Transmit faults on a LoopbackBus's host endpoint (0), chosen by a fuzz byte: bit 0 toggles a
+/// full queue, else bit 1 puts it bus-off, else it recovers. works(): frames go out.
+struct TxFaults {
+  bool tx_blocked = false;
+  bool bus_off = false;
+  template <typename Bus>
+  void apply(std::uint8_t b, Bus& bus) {
+    if (b & 1u) {
+      tx_blocked = !tx_blocked;
+      bus.endpoint(0).set_tx_blocked(tx_blocked);
+    } else if (b & 2u) {
+      bus_off = true;
+      bus.set_bus_off(0);
+    } else {
+      bus_off = false;
+      bus.recover(0);
+    }
+  }
+  bool works() const { return !tx_blocked && !bus_off; }
+};
 
 #define ROAM_FUZZ_MONOTONE(before, after, field) \
   ROAM_FUZZ_CHECK((after).field >= (before).field, "counter " #field " went down")

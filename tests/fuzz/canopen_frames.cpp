@@ -393,7 +393,7 @@ void run(ByteReader& in) {
   CanopenMaster master(bus.endpoint(0), mc);
   Cia402Drive drive(bus.endpoint(0), master, c);
   const std::uint8_t n = c.node_id;
-  bool tx_blocked = false, bus_off = false;
+  roam_fuzz::TxFaults tx_faults;
   std::int64_t arm_time = 0, sdo_sent_time = 0;
   // The cooperative drive: its CiA 402 state and the controlwords it has seen.
   ds::State sim = ds::State::switch_on_disabled;
@@ -516,20 +516,9 @@ void run(ByteReader& in) {
         break;
       }
       case Op::time: time.op(in); break;
-      case Op::tx: {
-        const std::uint8_t b = in.byte();
-        if (b & 1u) {
-          tx_blocked = !tx_blocked;
-          bus.endpoint(0).set_tx_blocked(tx_blocked);
-        } else if (b & 2u) {
-          bus_off = true;
-          bus.set_bus_off(0);
-        } else {
-          bus_off = false;
-          bus.recover(0);
-        }
+      case Op::tx:
+        tx_faults.apply(in.byte(), bus);
         break;
-      }
       default: break;
     }
 
@@ -545,7 +534,7 @@ void run(ByteReader& in) {
 #endif
     const bool entered_fault = after.state == DriveState::fault && (before.state != DriveState::fault || op == Op::arm);
     const bool node_ok = co::valid_node(n);
-    const bool tx_ok = !tx_blocked && !bus_off;
+    const bool tx_ok = tx_faults.works();
 
     // What went out.
     int syncs = 0, master_hbs = 0, downloads = 0;

@@ -309,11 +309,8 @@ struct Harness {
   LoopbackBus<2, 64> bus;
   OdriveDriveConfig config;
   OdriveDrive* drive = nullptr;
-  bool tx_blocked = false;
-  bool bus_off = false;
+  roam_fuzz::TxFaults tx_faults;
   std::int64_t arm_time = 0;
-
-  bool tx_works() const { return !tx_blocked && !bus_off; }
 };
 
 template <typename Context>
@@ -458,20 +455,9 @@ void run(ByteReader& in) {
       case Op::time:
         time.op(in);
         break;
-      case Op::tx: {
-        const std::uint8_t b = in.byte();
-        if (b & 1u) {
-          h.tx_blocked = !h.tx_blocked;
-          h.bus.endpoint(0).set_tx_blocked(h.tx_blocked);
-        } else if (b & 2u) {
-          h.bus_off = true;
-          h.bus.set_bus_off(0);
-        } else {
-          h.bus_off = false;
-          h.bus.recover(0);
-        }
+      case Op::tx:
+        h.tx_faults.apply(in.byte(), h.bus);
         break;
-      }
       case Op::encode:
         check_encoders(in);
         break;
@@ -511,7 +497,7 @@ void run(ByteReader& in) {
     if (after.state != DriveState::fault) ROAM_FUZZ_CHECK(after.faults == 0, ctx() + ": fault bits outside the fault state");
     if (after.state == DriveState::fault) ROAM_FUZZ_CHECK(after.faults != 0, ctx() + ": fault state without a bit");
     // The bus takes frames and the node can be encoded (a node > 63 sends nothing at all).
-    const bool tx_ok = h.tx_works() && h.config.node_id <= od::kMaxNodeId;
+    const bool tx_ok = h.tx_faults.works() && h.config.node_id <= od::kMaxNodeId;
     if (after.state == DriveState::fault && before.state != DriveState::fault && tx_ok) {
       ROAM_FUZZ_CHECK(tx.size() >= 2, ctx() + ": fault latched without the safe stop");
       float v = 1.f, tq = 1.f;

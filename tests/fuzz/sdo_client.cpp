@@ -109,7 +109,7 @@ void run(ByteReader& in) {
   std::int64_t timeout = any_timeout(in);
   SdoClient<kCapacity> client(bus.endpoint(0), timeout);
   roam_fuzz::FuzzTime time(1'000'000);
-  bool tx_blocked = false, bus_off = false;
+  roam_fuzz::TxFaults tx_faults;
   // What the harness knows: the node of the last start(), its list, when the outstanding write went out.
   std::uint8_t node = 0;
   std::vector<SdoWrite> list;
@@ -121,7 +121,7 @@ void run(ByteReader& in) {
     const std::int64_t now = time.now();
     const SdoResult before = client.result();
     const SdoCounters counters = client.counters();
-    const bool tx_ok = !tx_blocked && !bus_off;
+    const bool tx_ok = tx_faults.works();
     bool returned = false;
     CanFrame f;
     bool frame_op = false;
@@ -202,20 +202,9 @@ void run(ByteReader& in) {
         timeout = any_timeout(in);
         client.set_timeout_us(timeout);
         break;
-      case Op::tx: {
-        const std::uint8_t b = in.byte();
-        if (b & 1u) {
-          tx_blocked = !tx_blocked;
-          bus.endpoint(0).set_tx_blocked(tx_blocked);
-        } else if (b & 2u) {
-          bus_off = true;
-          bus.set_bus_off(0);
-        } else {
-          bus_off = false;
-          bus.recover(0);
-        }
+      case Op::tx:
+        tx_faults.apply(in.byte(), bus);
         break;
-      }
       case Op::startup:
         check_startup_builder(in);
         break;
