@@ -1,5 +1,5 @@
 #!/bin/sh
-# /init of the vcan VM: PID 1 in the initramfs that scripts/vcan-run.sh builds (busybox ash).
+# /init of the vcan VM: PID 1 in the initramfs that scripts/vm/build-initramfs.sh builds (busybox ash).
 #
 # It loads the modules, mounts the host's file system (read-only 9p share "hostroot") at
 # /newroot with the writable shares over it at their host paths, creates the CAN interfaces,
@@ -68,7 +68,7 @@ P9_RW="trans=virtio,version=9p2000.L,msize=512000,cache=mmap"
 mkdir -p /scratch
 mount -t 9p -o "$P9_RW" scratch /scratch || fail "cannot mount the scratch share"
 [ -r /scratch/vm.conf ] || fail "no vm.conf in the scratch share"
-# shellcheck source=/dev/null  # written by vcan-run.sh
+# shellcheck source=/dev/null  # written by scripts/vm/boot.sh
 . /scratch/vm.conf
 
 # The host's root, read-only; page cache on (loose): nothing changes under it during a run.
