@@ -14,7 +14,7 @@ option(ROAM_BUILD_TOOLS "Build the host tools (the roam command)" ${PROJECT_IS_T
 option(ROAM_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(ROAM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(ROAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(ROAM_BUILD_PORT "Build the Linux SocketCAN port (roam_port) and its commands" ${PROJECT_IS_TOP_LEVEL})
+option(ROAM_BUILD_PORT "Build the CAN port (roam::port, roam::port_linux, roam::port_sim) and its commands" ${PROJECT_IS_TOP_LEVEL})
 option(ROAM_FUZZ "Build the libFuzzer targets (needs clang): cmake --preset fuzz" OFF)
 
 # Warnings are part of the contract: the core must compile clean with these on every target.
@@ -55,7 +55,8 @@ if(ROAM_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# ---- install and export: find_package(roam) gives roam::core -------------------------------
+# ---- install and export: find_package(roam) gives roam::core and (port/) roam::port, -------
+# ---- roam::port_linux, roam::port_sim ------------------------------------------------------
 include(CMakePackageConfigHelpers)
 if(ROAM_BUILD_TOOLS)
   # The exporter comes along so that roam_add_model works from an installed roam.

@@ -12,4 +12,4 @@ set(ROAM_BUILD_PORT ON CACHE BOOL "" FORCE)
 add_subdirectory(${ROAM_SOURCE_DIR} roam EXCLUDE_FROM_ALL)
 
 add_executable(host_controller host_controller.cpp)
-target_link_libraries(host_controller PRIVATE roam::core roam::port roam_warnings)
+target_link_libraries(host_controller PRIVATE roam::core roam::port_linux roam::port_sim roam_warnings)

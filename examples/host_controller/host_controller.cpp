@@ -21,7 +21,7 @@
 #include "roam/port/linux/stop_signals.hpp"
 #include "roam/port/loopback_transport.hpp"
 #include "roam/port/odrive_drive.hpp"
-#include "roam/port/odrive_sim.hpp"
+#include "roam/port/sim/odrive_sim.hpp"
 #include "roam/port/streamer.hpp"
 
 namespace {

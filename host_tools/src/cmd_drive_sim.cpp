@@ -1,9 +1,9 @@
 // roam drive-sim — simulated ODrive axes (CAN Simple) on a CAN interface, for people without
 // hardware and for the HIL tests: the axis state machine, velocity following with a
 // first-order lag and an acceleration limit, position integration, cyclic heartbeat and
-// encoder estimates, the watchdog, and fault injection. The model is roam/port/odrive_sim.hpp.
+// encoder estimates, the watchdog, and fault injection. The model is roam/port/sim/odrive_sim.hpp.
 // --protocol cia402: simulated CiA 402 drives (CANopen slaves) instead, one per --node
-// (roam/port/cia402_sim.hpp): object dictionary + SDO server, NMT, PDOs on SYNC, the 402 state
+// (roam/port/sim/cia402_sim.hpp): object dictionary + SDO server, NMT, PDOs on SYNC, the 402 state
 // machine, producer/consumer heartbeat, RPDO timer, and their fault injection.
 //
 // Runs until --duration-s or SIGINT/SIGTERM; state changes go to stderr as they happen, a
@@ -22,12 +22,12 @@
 #include "commands.hpp"
 #include "roam/port/canopen_codec.hpp"
 #include "roam/port/cia402.hpp"
-#include "roam/port/cia402_sim.hpp"
 #include "roam/port/linux/monotonic_clock.hpp"
 #include "roam/port/linux/socketcan_transport.hpp"
 #include "roam/port/linux/stop_signals.hpp"
 #include "roam/port/odrive_codec.hpp"
-#include "roam/port/odrive_sim.hpp"
+#include "roam/port/sim/cia402_sim.hpp"
+#include "roam/port/sim/odrive_sim.hpp"
 #include "roam_host/errors.hpp"
 
 namespace roam_cli {

@@ -57,9 +57,9 @@ roam_fuzz_target(csv RUNS 20000 DICT csv.dict LIBS roam_host)
 roam_fuzz_target(core_eval RUNS 15000 LIBS roam::core)
 roam_fuzz_target(fixed_point RUNS 50000 LIBS roam::core)
 # The port's CAN input boundary: codecs, drive adapters and the SDO client (header-only).
-roam_fuzz_target(odrive_frames RUNS 20000 LIBS roam::port_headers roam_warnings)
-roam_fuzz_target(canopen_frames RUNS 12000 LIBS roam::port_headers roam_warnings)
-roam_fuzz_target(sdo_client RUNS 80000 LIBS roam::port_headers roam_warnings)
+roam_fuzz_target(odrive_frames RUNS 20000 LIBS roam::port roam_warnings)
+roam_fuzz_target(canopen_frames RUNS 12000 LIBS roam::port roam_warnings)
+roam_fuzz_target(sdo_client RUNS 80000 LIBS roam::port roam_warnings)
 
 # The generator of corpus/lasa_mat/ (synthetic MAT-files; the LASA data may not be
 # redistributed). Run by hand when the layout changes: make_mat_seeds DIR, then -merge=1.

@@ -11,7 +11,7 @@
 #include "roam/port/loopback_transport.hpp"
 #include "roam/port/odrive_codec.hpp"
 #include "roam/port/odrive_drive.hpp"
-#include "roam/port/odrive_sim.hpp"
+#include "roam/port/sim/odrive_sim.hpp"
 
 namespace rig {
 

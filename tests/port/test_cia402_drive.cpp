@@ -13,9 +13,9 @@
 #include "roam/port/canopen_codec.hpp"
 #include "roam/port/cia402.hpp"
 #include "roam/port/cia402_drive.hpp"
-#include "roam/port/cia402_sim.hpp"
 #include "roam/port/clock.hpp"
 #include "roam/port/loopback_transport.hpp"
+#include "roam/port/sim/cia402_sim.hpp"
 #include "roam/port/streamer.hpp"
 
 using namespace roam::port;
@@ -554,4 +554,54 @@ TEST_CASE("a drive powering up during the first start-up write is no fault: the 
   CHECK(r.x.feedback(r.now()).state == DriveState::armed);
   CHECK(r.x.boot_ups() == 2);
   CHECK(r.x.sdo().counters().stale_replies == 1);  // the ack of the first, first request
+}
+
+// drive.hpp's contract, as the ODrive adapter keeps it too (test_odrive_drive.cpp).
+TEST_CASE("contract: while arming, zero once the node is started; nothing while configuring") {
+  Rig r;
+  CHECK_FALSE(r.x.command(1.5, r.now()));  // disarmed
+  REQUIRE(r.x.arm(r.now()));
+  REQUIRE(r.x.phase() == Cia402Drive::Phase::configuring);
+  r.sniff();
+  std::size_t from = r.log.size();
+  CHECK_FALSE(r.x.command(1.5, r.now()));  // the SDO writes run: no RPDO
+  r.sniff();
+  CHECK(r.frames(canopen::kCobRpdo2 + 2, from).empty());
+  for (int t = 0; t < 1000 && r.x.phase() == Cia402Drive::Phase::configuring; t += 2) r.run(2, 0.0, false);
+  REQUIRE(r.x.phase() == Cia402Drive::Phase::enabling);
+  REQUIRE(r.x.feedback(r.now()).state == DriveState::arming);
+  r.sniff();
+  from = r.log.size();
+  const std::uint64_t sent = r.x.counters().commands_sent;
+  CHECK(r.x.command(1.5, r.now()));
+  r.sniff();
+  const auto t = r.frames(canopen::kCobRpdo2 + 2, from);
+  REQUIRE(t.size() == 1);
+  CHECK(target_of(t[0]) == 0);
+  CHECK(r.x.counters().commands_sent == sent + 1);
+}
+
+TEST_CASE("contract: a non-finite command while arming latches non-finite and sends the safe stop") {
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 1e9}) {
+    CAPTURE(bad);
+    Rig r;
+    REQUIRE(r.x.arm(r.now()));
+    for (int t = 0; t < 1000 && r.x.phase() == Cia402Drive::Phase::configuring; t += 2) r.run(2, 0.0, false);
+    REQUIRE(r.x.phase() == Cia402Drive::Phase::enabling);
+    r.sniff();
+    const std::size_t from = r.log.size();
+    CHECK_FALSE(r.x.command(bad, r.now()));
+    r.sniff();
+    CHECK(r.x.feedback(r.now()).state == DriveState::fault);
+    CHECK(r.x.feedback(r.now()).faults == kDriveFaultNonFinite);
+    // The safe stop only: zero, quick stop, NMT pre-operational.
+    const auto t = r.frames(canopen::kCobRpdo2 + 2, from);
+    REQUIRE(t.size() == 1);
+    CHECK(target_of(t[0]) == 0);
+    const auto cws = r.controlwords(2, from);
+    REQUIRE(cws.size() == 1);
+    CHECK(cws[0] == cia402::kCwQuickStop);
+    REQUIRE(r.index_of(canopen::kCobNmt, from) >= 0);
+    CHECK(is_nmt(r.log[std::size_t(r.index_of(canopen::kCobNmt, from))], canopen::kNmtPreOperational, 2));
+  }
 }

@@ -46,15 +46,16 @@
 #include <vector>
 
 #include "rig.hpp"
+#include "roam/port/byte_order.hpp"
 #include "roam/port/canopen_codec.hpp"
 #include "roam/port/cia402.hpp"
 #include "roam/port/cia402_drive.hpp"
-#include "roam/port/cia402_sim.hpp"
 #include "roam/port/clock.hpp"
 #include "roam/port/loopback_transport.hpp"
 #include "roam/port/odrive_codec.hpp"
 #include "roam/port/odrive_drive.hpp"
-#include "roam/port/odrive_sim.hpp"
+#include "roam/port/sim/cia402_sim.hpp"
+#include "roam/port/sim/odrive_sim.hpp"
 #include "roam/port/streamer.hpp"
 
 using namespace roam::port;
@@ -69,14 +70,8 @@ std::int64_t irange(Rng& r, std::int64_t a, std::int64_t b) {
 }
 bool chance(Rng& r, double p) { return p > 0.0 && std::uniform_real_distribution<double>(0.0, 1.0)(r) < p; }
 
-void put_u32(std::uint8_t* p, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) p[i] = std::uint8_t(v >> (8 * i));
-}
-void put_f32(std::uint8_t* p, float v) {
-  std::uint32_t u = 0;
-  std::memcpy(&u, &v, 4);
-  put_u32(p, u);
-}
+using bytes::put_f32;
+using bytes::put_u32;
 
 // ---- time ----------------------------------------------------------------------------------
 

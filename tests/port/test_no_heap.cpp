@@ -14,11 +14,11 @@
 #include "counting_allocator.hpp"
 #include "example_scenes.hpp"
 #include "roam/port/cia402_drive.hpp"
-#include "roam/port/cia402_sim.hpp"
 #include "roam/port/clock.hpp"
 #include "roam/port/loopback_transport.hpp"
 #include "roam/port/odrive_drive.hpp"
-#include "roam/port/odrive_sim.hpp"
+#include "roam/port/sim/cia402_sim.hpp"
+#include "roam/port/sim/odrive_sim.hpp"
 #include "roam/port/streamer.hpp"
 
 namespace {

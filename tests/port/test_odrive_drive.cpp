@@ -241,3 +241,65 @@ TEST_CASE("disarm: zero, then idle") {
   CHECK(r.x.feedback(r.now()).state == DriveState::disarmed);
   CHECK_FALSE(r.x.command(1.0, r.now()));
 }
+
+// drive.hpp's contract, as the CiA 402 adapter keeps it too (test_cia402_drive.cpp).
+TEST_CASE("contract: while arming every command goes out as zero; disarmed or faulted nothing") {
+  Rig r;
+  r.tick_sim(1000);
+  r.host_poll();
+  CHECK_FALSE(r.x.command(1.5, r.now()));  // disarmed
+  r.sniff();
+  std::size_t from = r.log.size();
+  REQUIRE(r.x.arm(r.now()));
+  REQUIRE(r.x.feedback(r.now()).state == DriveState::arming);
+  r.sniff();
+  from = r.log.size();
+  CHECK(r.x.command(1.5, r.now()));
+  r.sniff();
+  const auto v = r.frames(odrive::make_id(0, odrive::kSetInputVel), from);
+  REQUIRE(v.size() == 1);
+  CHECK(rig::input_vel_of(v[0]) == 0.f);
+  CHECK(r.x.counters().commands_sent == 1);
+  r.x.latch_fault(kDriveFaultBusOff, r.now());
+  r.sniff();
+  from = r.log.size();
+  CHECK_FALSE(r.x.command(1.5, r.now()));  // faulted
+  r.sniff();
+  CHECK(r.host_commands(0, from).empty());
+}
+
+TEST_CASE("contract: a non-finite or unrepresentable command latches non-finite and sends the safe stop") {
+  for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL, 1e39}) {
+    for (bool armed : {true, false}) {
+      CAPTURE(bad);
+      CAPTURE(armed);
+      Rig r;
+      REQUIRE(r.x.arm(r.now()));
+      if (armed) run(r, 400, 1.0);
+      REQUIRE(r.x.feedback(r.now()).state == (armed ? DriveState::armed : DriveState::arming));
+      r.sniff();
+      const std::size_t from = r.log.size();
+      const std::uint64_t sent = r.x.counters().commands_sent;
+      CHECK_FALSE(r.x.command(bad, r.now()));
+      r.sniff();
+      CHECK(r.x.feedback(r.now()).state == DriveState::fault);
+      CHECK(r.x.feedback(r.now()).faults == kDriveFaultNonFinite);
+      CHECK(r.x.counters().faults_latched == 1);
+      CHECK(r.x.counters().commands_sent == sent);
+      // Only the safe stop: zero, then IDLE.
+      const std::vector<std::uint8_t> cmds = r.host_commands(0, from);
+      REQUIRE(cmds.size() == 2);
+      CHECK(cmds[0] == odrive::kSetInputVel);
+      CHECK(cmds[1] == odrive::kSetAxisState);
+      CHECK(rig::input_vel_of(r.frames(odrive::make_id(0, odrive::kSetInputVel), from)[0]) == 0.f);
+      std::uint32_t s = 0;
+      REQUIRE(odrive::decode_set_axis_state(r.frames(odrive::make_id(0, odrive::kSetAxisState), from)[0], &s) ==
+              odrive::Decode::ok);
+      CHECK(s == odrive::kStateIdle);
+      // Latched: re-armed only explicitly.
+      CHECK_FALSE(r.x.command(1.0, r.now()));
+      REQUIRE(r.x.arm(r.now()));
+      CHECK(r.x.feedback(r.now()).faults == 0);
+    }
+  }
+}

@@ -28,6 +28,7 @@
 
 #include <cstdint>
 
+#include "roam/port/byte_order.hpp"
 #include "roam/port/can_frame.hpp"
 
 namespace roam::port::canopen {
@@ -99,23 +100,12 @@ constexpr std::uint32_t mapping_entry(std::uint16_t index, std::uint8_t sub, std
 }
 
 namespace detail {
-inline void put_u16(std::uint8_t* p, std::uint16_t v) {
-  p[0] = std::uint8_t(v);
-  p[1] = std::uint8_t(v >> 8);
-}
-inline void put_u32(std::uint8_t* p, std::uint32_t v) {
-  p[0] = std::uint8_t(v);
-  p[1] = std::uint8_t(v >> 8);
-  p[2] = std::uint8_t(v >> 16);
-  p[3] = std::uint8_t(v >> 24);
-}
-inline std::uint16_t get_u16(const std::uint8_t* p) {
-  return std::uint16_t(p[0] | (p[1] << 8));
-}
-inline std::uint32_t get_u32(const std::uint8_t* p) {
-  return std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8) | (std::uint32_t(p[2]) << 16) |
-         (std::uint32_t(p[3]) << 24);
-}
+using bytes::get_i32;  // little-endian fields: byte_order.hpp
+using bytes::get_i8;
+using bytes::get_u16;
+using bytes::get_u32;
+using bytes::put_u16;
+using bytes::put_u32;
 inline void start(CanFrame* f, std::uint32_t id, std::uint8_t len) {
   *f = CanFrame{};
   f->id = id;
@@ -380,11 +370,6 @@ inline bool two_i32(std::uint32_t base, std::uint8_t node, std::int32_t a, std::
   put_u32(f->data + 4, std::uint32_t(b));
   return true;
 }
-inline std::int32_t get_i32(const std::uint8_t* p) {
-  const std::uint32_t u = get_u32(p);
-  return u <= 0x7FFFFFFFu ? std::int32_t(u) : -std::int32_t(~u) - 1;  // no UB before C++20
-}
-inline std::int8_t get_i8(std::uint8_t b) { return b <= 0x7F ? std::int8_t(b) : std::int8_t(int(b) - 256); }
 }  // namespace detail
 
 inline bool encode_rpdo1(std::uint8_t node_id, std::uint16_t controlword, std::int8_t mode, CanFrame* f) {

@@ -34,8 +34,10 @@
 //    arming it is recorded only (the fault reset of the arm sequence deals with it).
 //  - armed, a TPDO1 state other than Operation enabled latches drive-error (Fault) or
 //    unexpected-state (anything else).
-//  - command(): target = vel · vel_units_per_turn_per_s, rounded; a non-finite value or one
-//    beyond max_vel_units never reaches the wire: non-finite is latched (safe stop = zero).
+//  - command(): RPDO2 target = vel · vel_units_per_turn_per_s, rounded; while arming, from the
+//    NMT start on, target 0 (before it, while the SDO writes run: nothing). A non-finite value
+//    or one beyond max_vel_units never reaches the wire: non-finite is latched (the safe stop
+//    sends zero instead).
 //  - disarm(): RPDO2 zero, disable operation 0x07, shutdown 0x06, NMT pre-operational. The
 //    fault safe stop: RPDO2 zero, quick stop 0x02, NMT pre-operational.
 //  - feedback: TPDO2 position/velocity in turns; drive_state = the statusword.
@@ -49,6 +51,8 @@
 #include "roam/port/canopen_codec.hpp"
 #include "roam/port/cia402.hpp"
 #include "roam/port/drive.hpp"
+#include "roam/port/drive_base.hpp"
+#include "roam/port/schedule.hpp"
 #include "roam/port/sdo_client.hpp"
 #include "roam/port/transport.hpp"
 
@@ -87,28 +91,20 @@ class CanopenMaster {
       canopen::encode_sync(&f);
       send(f, &counters_.syncs);
       last_sync_us_ = now_us;
-      next_sync_us_ = reschedule(next_sync_us_, config_.sync_period_us, now_us);
+      next_sync_us_ = next_due(next_sync_us_, config_.sync_period_us, now_us);
     }
     if (now_us >= next_hb_us_) {
       CanFrame f;
       if (canopen::encode_heartbeat(config_.node_id, canopen::kNmtOperational, &f)) {
         send(f, &counters_.heartbeats);
       }
-      next_hb_us_ = reschedule(next_hb_us_, config_.heartbeat_period_us, now_us);
+      next_hb_us_ = next_due(next_hb_us_, config_.heartbeat_period_us, now_us);
     }
   }
   const CanopenMasterConfig& config() const { return config_; }
   const CanopenMasterCounters& counters() const { return counters_; }
 
  private:
-  static std::int64_t reschedule(std::int64_t due, std::int64_t period, std::int64_t now) {
-    if (period <= 0) return now;
-    // Saturating at INT64_MAX (a huge period, or a clock near the end of its range): never a
-    // signed overflow.
-    due = due > INT64_MAX - period ? INT64_MAX : due + period;
-    if (due > now) return due;
-    return now > INT64_MAX - period ? INT64_MAX : now + period;  // far behind: restart, no burst
-  }
   void send(const CanFrame& f, std::uint64_t* sent) {
     if (transport_.send(f) == TxStatus::ok) {
       ++*sent;
@@ -142,13 +138,13 @@ struct Cia402DriveConfig {
   bool map_pdos = true;
 };
 
-class Cia402Drive final : public VelocityDrive {
+class Cia402Drive final : public DriveBase<Cia402Drive> {
  public:
   static constexpr int kMaxWrites = 40;
   enum class Phase : std::uint8_t { idle, configuring, enabling, running };
 
   Cia402Drive(Transport& transport, CanopenMaster& master, const Cia402DriveConfig& config)
-      : transport_(transport), master_(master), config_(config), sdo_(transport, config.sdo_timeout_us) {
+      : DriveBase(transport), master_(master), config_(config), sdo_(transport, config.sdo_timeout_us) {
     Cia402Startup st;
     st.node_id = config.node_id;
     st.master_node_id = master.config().node_id;
@@ -181,8 +177,7 @@ class Cia402Drive final : public VelocityDrive {
       ++counters_.malformed_frames;
       return true;
     }
-    const std::int64_t stamp =
-        frame.timestamp_us > 0 && frame.timestamp_us <= now_us ? frame.timestamp_us : now_us;
+    const std::int64_t stamp = reception_time_us(frame, now_us);
     if (id == canopen::kCobSdoTx + n) {
       sdo_.on_frame(frame, now_us);
       after_sdo(now_us);
@@ -214,11 +209,8 @@ class Cia402Drive final : public VelocityDrive {
       if (canopen::decode_tpdo2(frame, &p) != canopen::Decode::ok) {
         ++counters_.malformed_frames;
       } else {
-        ++counters_.feedback_frames;
-        pos_turns_ = double(p.position_actual) / config_.counts_per_turn;
-        vel_turns_per_s_ = double(p.velocity_actual) / config_.vel_units_per_turn_per_s;
-        position_stamp_us_ = stamp;
-        has_position_ = true;
+        on_position(double(p.position_actual) / config_.counts_per_turn,
+                    double(p.velocity_actual) / config_.vel_units_per_turn_per_s, stamp);
       }
     }
     return true;
@@ -242,17 +234,14 @@ class Cia402Drive final : public VelocityDrive {
   }
 
   bool arm(std::int64_t now_us) override {
-    faults_ = kDriveFaultNone;
+    begin_arm(now_us);
     drive_error_ = 0;
     monitoring_ = false;
     last_cw_ = cia402::kCwShutdown;
-    arm_started_us_ = now_us;
     if (!configured_) {
-      state_ = DriveState::arming;
       latch_fault(kDriveFaultDriveError, now_us);
       return false;
     }
-    state_ = DriveState::arming;
     phase_ = Phase::configuring;
     CanFrame f;
     // PDO mapping is only writable in pre-operational (the drive may still be operational).
@@ -265,54 +254,13 @@ class Cia402Drive final : public VelocityDrive {
     return true;
   }
 
-  bool command(double vel_turns_per_s, std::int64_t now_us) override {
-    if (state_ != DriveState::armed && !(state_ == DriveState::arming && phase_ == Phase::enabling)) {
-      return false;
-    }
-    if (state_ == DriveState::arming) vel_turns_per_s = 0.0;  // only zero before enabled
-    const double units = vel_turns_per_s * config_.vel_units_per_turn_per_s;
-    if (!std::isfinite(units) || std::fabs(units) > config_.max_vel_units) {
-      latch_fault(kDriveFaultNonFinite, now_us);  // the safe stop sends zero instead
-      return false;
-    }
-    if (!send_target(std::int32_t(std::lround(units)))) return false;
-    ++counters_.commands_sent;
-    return true;
-  }
-
   void disarm(std::int64_t /*now_us*/) override {
     sdo_.cancel();
     if (state_ != DriveState::disarmed) stop(false);
     monitoring_ = false;
     phase_ = Phase::idle;
-    if (state_ != DriveState::fault) state_ = DriveState::disarmed;
+    end_disarm();
   }
-
-  void latch_fault(std::uint32_t fault, std::int64_t /*now_us*/) override {
-    faults_ |= fault;
-    if (state_ != DriveState::fault) {
-      ++counters_.faults_latched;
-      state_ = DriveState::fault;
-      sdo_.cancel();
-      stop(true);
-      monitoring_ = false;
-      phase_ = Phase::idle;
-    }
-  }
-
-  DriveFeedback feedback(std::int64_t now_us) const override {
-    DriveFeedback fb;
-    fb.pos_turns = pos_turns_;
-    fb.vel_turns_per_s = vel_turns_per_s_;
-    fb.position_age_us = has_position_ ? now_us - position_stamp_us_ : kAgeNever;
-    fb.heartbeat_age_us = heartbeat_ever_ ? now_us - heartbeat_stamp_us_ : kAgeNever;
-    fb.state = state_;
-    fb.faults = faults_;
-    fb.drive_error = drive_error_;
-    fb.drive_state = statusword_;
-    return fb;
-  }
-  const DriveCounters& counters() const override { return counters_; }
 
   std::uint8_t node_id() const { return config_.node_id; }
   Phase phase() const { return phase_; }
@@ -320,12 +268,31 @@ class Cia402Drive final : public VelocityDrive {
   const SdoResult& config_result() const { return sdo_.result(); }
   const SdoClient<kMaxWrites>& sdo() const { return sdo_; }
   const SdoWriteList<kMaxWrites>& startup_writes() const { return writes_; }
-  cia402::State drive_402_state() const { return cia402::decode_state(statusword_); }
+  cia402::State drive_402_state() const { return cia402::decode_state(std::uint16_t(drive_state_)); }
   std::uint8_t nmt_state() const { return nmt_state_; }
   std::uint64_t emcy_count() const { return emcy_count_; }
   std::uint64_t boot_ups() const { return boot_ups_; }
 
  private:
+  friend class DriveBase<Cia402Drive>;
+
+  // ---- DriveBase ----
+  /// RPDOs mean something only once configured and started (NMT start sent).
+  bool ready_for_setpoints() const { return phase_ == Phase::enabling; }
+  bool can_carry(double vel_turns_per_s) const {
+    const double units = vel_turns_per_s * config_.vel_units_per_turn_per_s;
+    return std::isfinite(units) && std::fabs(units) <= config_.max_vel_units;
+  }
+  bool send_velocity(double vel_turns_per_s) {
+    return send_target(std::int32_t(std::lround(vel_turns_per_s * config_.vel_units_per_turn_per_s)));
+  }
+  void safe_stop(std::int64_t /*now_us*/) {
+    sdo_.cancel();
+    stop(true);
+    monitoring_ = false;
+    phase_ = Phase::idle;
+  }
+
   static bool usable_scale(double units_per_turn) {
     return units_per_turn != 0.0 && std::isfinite(units_per_turn) &&
            std::isfinite(2147483648.0 / units_per_turn);
@@ -351,9 +318,7 @@ class Cia402Drive final : public VelocityDrive {
   }
 
   void on_heartbeat(const canopen::Heartbeat& hb, std::int64_t stamp_us, std::int64_t now_us) {
-    ++counters_.heartbeats;
-    heartbeat_ever_ = true;
-    heartbeat_stamp_us_ = stamp_us;
+    on_heartbeat_at(stamp_us);
     nmt_state_ = hb.state;
     if (hb.state == canopen::kNmtBootUp) {
       ++boot_ups_;
@@ -374,7 +339,7 @@ class Cia402Drive final : public VelocityDrive {
   }
 
   void on_status(const canopen::Tpdo1& p, std::int64_t now_us) {
-    statusword_ = p.statusword;
+    drive_state_ = p.statusword;
     mode_display_ = p.mode_display;
     const cia402::State s = cia402::decode_state(p.statusword);
     if (state_ == DriveState::armed) {
@@ -422,38 +387,19 @@ class Cia402Drive final : public VelocityDrive {
     CanFrame f;
     return canopen::encode_rpdo1(config_.node_id, cw, config_.mode, &f) && send(f);
   }
-  bool send(const CanFrame& f) {
-    if (transport_.send(f) == TxStatus::ok) return true;
-    ++counters_.tx_failures;
-    return false;
-  }
-
-  Transport& transport_;
   CanopenMaster& master_;
   Cia402DriveConfig config_;
   SdoWriteList<kMaxWrites> writes_;
   SdoClient<kMaxWrites> sdo_;
   bool configured_ = false;
-  DriveState state_ = DriveState::disarmed;
   Phase phase_ = Phase::idle;
-  std::uint32_t faults_ = kDriveFaultNone;
-  DriveCounters counters_;
-  std::int64_t arm_started_us_ = 0;
   std::uint16_t last_cw_ = 0;
   bool monitoring_ = false;
-  bool heartbeat_ever_ = false;
-  std::int64_t heartbeat_stamp_us_ = 0;
-  std::uint8_t nmt_state_ = canopen::kNmtBootUp;
-  std::uint16_t statusword_ = 0;
+  std::uint8_t nmt_state_ = canopen::kNmtBootUp;   // drive_state_ holds the statusword
   std::int8_t mode_display_ = 0;
-  std::uint32_t drive_error_ = 0;
   std::uint64_t emcy_count_ = 0;
   std::uint64_t boot_ups_ = 0;
   std::uint64_t acks_at_arm_ = 0;
-  double pos_turns_ = 0.0;
-  double vel_turns_per_s_ = 0.0;
-  std::int64_t position_stamp_us_ = 0;
-  bool has_position_ = false;
 };
 
 }  // namespace roam::port

@@ -1,19 +1,27 @@
 // roam/port/drive.hpp — the protocol-neutral velocity drive the streamer commands. A protocol
-// (ODrive CAN Simple now, CiA 402 next) is a pure codec plus one adapter implementing this
-// interface; the streamer never sees a frame layout.
+// (ODrive CAN Simple, CiA 402) is a pure codec plus one adapter implementing this interface on
+// top of drive_base.hpp; the streamer never sees a frame layout.
 //
 //   roam::port::VelocityDrive& d = odrive_axis;   // roam/port/odrive_drive.hpp
 //   d.arm(now);                                    // starts the arm sequence (non-blocking)
 //   for (each received frame) d.on_frame(frame, now);
 //   d.poll(now);                                   // timeouts: heartbeat, arming
-//   if (d.feedback(now).state == DriveState::armed) d.command(vel_turns_per_s, now);
+//   d.command(vel_turns_per_s, now);               // armed: the value; arming: zero
 //   d.disarm(now);                                 // zero velocity, then disable
 //
 // Contracts every adapter keeps (can-protocols.md §2):
 //  - An adapter sends frames only from these calls: there is no background keep-alive, so a
 //    drive-side watchdog is fed only by fresh setpoints of a live application (S2, S3).
-//  - command() sends only when armed and the value is finite; otherwise nothing is sent and it
-//    returns false.
+//  - command() while armed sends the value. While arming it sends zero, whatever the value,
+//    as soon as the protocol can carry a setpoint (ODrive: at once; CiA 402: once the
+//    configuration is written and the node started): the host's zeros keep the drive-side
+//    watchdogs (ODrive watchdog, CiA 402 RPDO event timer) fed until the drive confirms, and
+//    nothing but zero can move a drive that is not confirmed. Disarmed, in a fault, or
+//    arming before that point: nothing is sent, it returns false. It returns true only when
+//    the setpoint was sent (counted in commands_sent).
+//  - A value the protocol cannot carry — non-finite, or beyond its range (ODrive: a float;
+//    CiA 402: max_vel_units) — never reaches the wire, while armed or arming: command()
+//    latches non-finite (so the safe stop goes out) and returns false.
 //  - Faults latch (state `fault`, bits in `faults`): on latching, the adapter sends its safe
 //    stop (zero, then disable) once and refuses commands until an explicit arm() (S10).
 //  - arm() is the only way out of a fault: it clears the latched faults and re-runs the arm

@@ -21,8 +21,8 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 
+#include "roam/port/byte_order.hpp"
 #include "roam/port/can_frame.hpp"
 
 namespace roam::port::odrive {
@@ -75,29 +75,12 @@ constexpr std::uint32_t make_id(std::uint8_t node_id, std::uint8_t cmd) {
 constexpr std::uint8_t node_of(std::uint32_t id) { return std::uint8_t((id >> 5) & kMaxNodeId); }
 constexpr std::uint8_t command_of(std::uint32_t id) { return std::uint8_t(id & 0x1Fu); }
 
-// ---- wire helpers (endian-independent) ------------------------------------------------------
+// ---- wire helpers (endian-independent: byte_order.hpp) --------------------------------------
 namespace detail {
-inline void put_u32(std::uint8_t* p, std::uint32_t v) {
-  p[0] = std::uint8_t(v);
-  p[1] = std::uint8_t(v >> 8);
-  p[2] = std::uint8_t(v >> 16);
-  p[3] = std::uint8_t(v >> 24);
-}
-inline std::uint32_t get_u32(const std::uint8_t* p) {
-  return std::uint32_t(p[0]) | (std::uint32_t(p[1]) << 8) | (std::uint32_t(p[2]) << 16) |
-         (std::uint32_t(p[3]) << 24);
-}
-inline void put_f32(std::uint8_t* p, float v) {
-  std::uint32_t bits;
-  std::memcpy(&bits, &v, sizeof bits);
-  put_u32(p, bits);
-}
-inline float get_f32(const std::uint8_t* p) {
-  const std::uint32_t bits = get_u32(p);
-  float v;
-  std::memcpy(&v, &bits, sizeof v);
-  return v;
-}
+using bytes::get_f32;
+using bytes::get_u32;
+using bytes::put_f32;
+using bytes::put_u32;
 inline void start(CanFrame* f, std::uint8_t node_id, std::uint8_t cmd, std::uint8_t len) {
   *f = CanFrame{};
   f->id = make_id(node_id, cmd);

@@ -15,6 +15,8 @@
 //  - armed: a heartbeat with an axis error or a state other than CLOSED_LOOP_CONTROL latches
 //    a fault (drive-error / unexpected-state); no heartbeat for heartbeat_timeout_us latches
 //    heartbeat-lost (counted in heartbeat_misses). Monitoring starts at arm().
+//  - command(): Set_Input_Vel(v, 0); while arming Set_Input_Vel(0, 0). A non-finite value or
+//    one beyond a float's range never reaches the wire: non-finite is latched.
 //  - the safe stop is Set_Input_Vel(0, 0) then Set_Axis_State(IDLE).
 //  - encoder estimates are accepted from any state; their age comes from the frame's
 //    timestamp (kernel time) when it has one.
@@ -28,6 +30,7 @@
 
 #include "roam/port/can_frame.hpp"
 #include "roam/port/drive.hpp"
+#include "roam/port/drive_base.hpp"
 #include "roam/port/odrive_codec.hpp"
 #include "roam/port/transport.hpp"
 
@@ -43,10 +46,10 @@ struct OdriveDriveConfig {
   float current_limit_a = 0.f;
 };
 
-class OdriveDrive final : public VelocityDrive {
+class OdriveDrive final : public DriveBase<OdriveDrive> {
  public:
   OdriveDrive(Transport& transport, const OdriveDriveConfig& config)
-      : transport_(transport), config_(config) {}
+      : DriveBase(transport), config_(config) {}
 
   bool on_frame(const CanFrame& frame, std::int64_t now_us) override {
     if ((frame.flags & kFlagExtended) || frame.id > kCanStandardIdMask ||
@@ -57,9 +60,7 @@ class OdriveDrive final : public VelocityDrive {
       ++counters_.malformed_frames;
       return true;
     }
-    const std::int64_t stamp = frame.timestamp_us > 0 && frame.timestamp_us <= now_us
-                                   ? frame.timestamp_us
-                                   : now_us;
+    const std::int64_t stamp = reception_time_us(frame, now_us);
     switch (odrive::command_of(frame.id)) {
       case odrive::kHeartbeat: {
         odrive::Heartbeat hb;
@@ -76,11 +77,7 @@ class OdriveDrive final : public VelocityDrive {
           ++counters_.malformed_frames;
           return true;
         }
-        ++counters_.feedback_frames;
-        pos_turns_ = double(e.pos_turns);
-        vel_turns_per_s_ = double(e.vel_turns_per_s);
-        position_stamp_us_ = stamp;
-        has_position_ = true;
+        on_position(double(e.pos_turns), double(e.vel_turns_per_s), stamp);
         return true;
       }
       default:
@@ -103,9 +100,7 @@ class OdriveDrive final : public VelocityDrive {
   }
 
   bool arm(std::int64_t now_us) override {
-    faults_ = kDriveFaultNone;
-    state_ = DriveState::arming;
-    arm_started_us_ = now_us;
+    begin_arm(now_us);
     // Monitoring restarts: an old heartbeat must not count for this arm sequence.
     heartbeat_seen_ = false;
     CanFrame f;
@@ -123,61 +118,43 @@ class OdriveDrive final : public VelocityDrive {
     return sent;
   }
 
-  bool command(double vel_turns_per_s, std::int64_t /*now_us*/) override {
-    if (state_ != DriveState::armed && state_ != DriveState::arming) return false;
-    // While arming only zero goes out (it keeps a drive-side watchdog fed by a live host).
-    if (state_ == DriveState::arming) vel_turns_per_s = 0.0;
-    CanFrame f;
-    if (!std::isfinite(vel_turns_per_s) || std::fabs(vel_turns_per_s) > 3.0e38) return false;
-    if (!odrive::encode_set_input_vel(config_.node_id, float(vel_turns_per_s), 0.f, &f)) {
-      return false;
-    }
-    if (!send(f)) return false;
-    ++counters_.commands_sent;
-    return true;
+  void disarm(std::int64_t now_us) override {
+    safe_stop(now_us);
+    end_disarm();
   }
 
-  void disarm(std::int64_t /*now_us*/) override {
-    safe_stop();
-    if (state_ != DriveState::fault) state_ = DriveState::disarmed;
-  }
-
-  void latch_fault(std::uint32_t fault, std::int64_t /*now_us*/) override {
-    faults_ |= fault;
-    if (state_ != DriveState::fault) {
-      ++counters_.faults_latched;
-      state_ = DriveState::fault;
-      safe_stop();
-    }
-  }
-
-  DriveFeedback feedback(std::int64_t now_us) const override {
-    DriveFeedback fb;
-    fb.pos_turns = pos_turns_;
-    fb.vel_turns_per_s = vel_turns_per_s_;
-    fb.position_age_us = has_position_ ? now_us - position_stamp_us_ : kAgeNever;
-    fb.heartbeat_age_us = heartbeat_ever_ ? now_us - heartbeat_stamp_us_ : kAgeNever;
-    fb.state = state_;
-    fb.faults = faults_;
-    fb.drive_error = axis_error_;
-    fb.drive_state = axis_state_;
-    return fb;
-  }
-  const DriveCounters& counters() const override { return counters_; }
   std::uint8_t node_id() const { return config_.node_id; }
 
  private:
+  friend class DriveBase<OdriveDrive>;
+
+  // ---- DriveBase ----
+  /// Set_Input_Vel is accepted in any state: the zeros while arming go out at once.
+  bool ready_for_setpoints() const { return true; }
+  /// What a float carries (the encoder refuses the rest).
+  bool can_carry(double vel_turns_per_s) const {
+    return std::isfinite(vel_turns_per_s) && std::fabs(vel_turns_per_s) <= 3.0e38;
+  }
+  bool send_velocity(double vel_turns_per_s) {
+    CanFrame f;
+    return odrive::encode_set_input_vel(config_.node_id, float(vel_turns_per_s), 0.f, &f) && send(f);
+  }
+  /// Set_Input_Vel(0, 0), then Set_Axis_State(IDLE); also the disarm sequence.
+  void safe_stop(std::int64_t /*now_us*/) {
+    CanFrame f;
+    if (odrive::encode_set_input_vel(config_.node_id, 0.f, 0.f, &f)) send(f);
+    if (odrive::encode_set_axis_state(config_.node_id, odrive::kStateIdle, &f)) send(f);
+  }
+
   void on_heartbeat(const odrive::Heartbeat& hb, std::int64_t stamp_us, std::int64_t now_us) {
-    ++counters_.heartbeats;
     // A heartbeat received before arm() (its kernel timestamp is older; read in a later drain)
     // was sent before the drive saw the arm sequence: it neither confirms arming nor counts
     // as monitoring for this sequence.
     const bool since_arm = stamp_us >= arm_started_us_;
     if (since_arm) heartbeat_seen_ = true;
-    heartbeat_ever_ = true;
-    heartbeat_stamp_us_ = stamp_us;
-    axis_error_ = hb.axis_error;
-    axis_state_ = hb.axis_state;
+    on_heartbeat_at(stamp_us);
+    drive_error_ = hb.axis_error;
+    drive_state_ = hb.axis_state;
     if (state_ == DriveState::arming) {
       if (since_arm && hb.axis_error == 0 && hb.axis_state == odrive::kStateClosedLoop) {
         state_ = DriveState::armed;
@@ -191,33 +168,8 @@ class OdriveDrive final : public VelocityDrive {
     }
   }
 
-  void safe_stop() {
-    CanFrame f;
-    if (odrive::encode_set_input_vel(config_.node_id, 0.f, 0.f, &f)) send(f);
-    if (odrive::encode_set_axis_state(config_.node_id, odrive::kStateIdle, &f)) send(f);
-  }
-
-  bool send(const CanFrame& f) {
-    if (transport_.send(f) == TxStatus::ok) return true;
-    ++counters_.tx_failures;
-    return false;
-  }
-
-  Transport& transport_;
   OdriveDriveConfig config_;
-  DriveState state_ = DriveState::disarmed;
-  std::uint32_t faults_ = kDriveFaultNone;
-  DriveCounters counters_;
-  std::int64_t arm_started_us_ = 0;
-  std::int64_t heartbeat_stamp_us_ = 0;
   bool heartbeat_seen_ = false;   // since the last arm()
-  bool heartbeat_ever_ = false;
-  std::uint32_t axis_error_ = 0;
-  std::uint32_t axis_state_ = 0;
-  double pos_turns_ = 0.0;
-  double vel_turns_per_s_ = 0.0;
-  std::int64_t position_stamp_us_ = 0;
-  bool has_position_ = false;
 };
 
 }  // namespace roam::port

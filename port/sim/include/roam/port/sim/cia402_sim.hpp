@@ -1,9 +1,12 @@
-// roam/port/cia402_sim.hpp — a simulated CiA 402 drive (CANopen slave) on any Transport: the
-// drive side of the unit tests (loopback) and, later, of a SocketCAN drive simulator. No heap.
+// roam/port/sim/cia402_sim.hpp — a simulated CiA 402 drive (CANopen slave) on any Transport:
+// the drive side of the unit tests (loopback) and of `roam drive-sim --protocol cia402`
+// (SocketCAN). No heap. Target roam::port_sim: a test and tool model, not part of the headers
+// a firmware includes.
 //
 //   roam::port::Cia402SimConfig c;  c.node_id = 2;
 //   roam::port::Cia402Sim sim;      sim.configure(c);   // boots: sends 702#00, pre-operational
 //   sim.poll(transport, now_us);    // drain the bus, advance the physics, send what is due
+//   roam::port::sim::poll_nodes(transport, sims, 2, now_us);   // several drives on one bus
 //
 // Model (CiA 301 + 402, the subset the master of cia402_drive.hpp uses):
 //  - object dictionary of the objects used (PDO comm/mapping 0x1400/1401/1600/1601/1800/1801/
@@ -18,7 +21,8 @@
 //    is the note's layout (other layouts are not modelled: RPDOs ignored, TPDOs not sent).
 //  - TPDO1/TPDO2 on every SYNC (transmission type 1); RPDOs act on reception.
 //  - the 402 state machine of cia402.hpp; PV (3) and CSV (9): the velocity follows 0x60FF
-//    with a first-order lag and the 0x6083 acceleration limit, the position integrates it;
+//    with a first-order lag and the 0x6083 acceleration limit, the position integrates it
+//    (the motor of plant.hpp);
 //    quick-stop active ramps to zero at 0x6085, then → switch-on disabled (0x605A = 2).
 //  - producer heartbeat every 0x1017 ms; consumer heartbeat of 0x1016:01 (starts with the
 //    first heartbeat seen) and the RPDO2 event timer 0x1401:05 (starts with the first RPDO2
@@ -27,8 +31,8 @@
 //    Leaving operational while operation is enabled triggers the same reaction.
 //  - fault injection: stop the heartbeat, go silent (send nothing, SDO replies included), reboot (boot-up message), an SDO abort
 //    on a chosen object, a drive fault with its EMCY.
-#ifndef ROAM_PORT_CIA402_SIM_HPP_INCLUDED
-#define ROAM_PORT_CIA402_SIM_HPP_INCLUDED
+#ifndef ROAM_PORT_SIM_CIA402_SIM_HPP_INCLUDED
+#define ROAM_PORT_SIM_CIA402_SIM_HPP_INCLUDED
 
 #include <cmath>
 #include <cstdint>
@@ -36,6 +40,9 @@
 #include "roam/port/can_frame.hpp"
 #include "roam/port/canopen_codec.hpp"
 #include "roam/port/cia402.hpp"
+#include "roam/port/schedule.hpp"
+#include "roam/port/sim/drain.hpp"
+#include "roam/port/sim/plant.hpp"
 #include "roam/port/transport.hpp"
 
 namespace roam::port {
@@ -69,27 +76,18 @@ struct Cia402SimCounters {
 class Cia402Sim {
  public:
   static constexpr int kMaxEntries = 48;
-  static constexpr int kMaxFramesPerPoll = 4096;
+  static constexpr int kMaxFramesPerPoll = sim::kMaxFramesPerPoll;
 
   /// (Re)boots the drive with this configuration.
   void configure(const Cia402SimConfig& c) {
     config_ = c;
-    pos_units_ = std::isfinite(c.initial_pos_turns) ? c.initial_pos_turns * c.counts_per_turn : 0.0;
-    vel_units_ = 0.0;
-    have_time_ = false;
+    plant_.reset(std::isfinite(c.initial_pos_turns) ? c.initial_pos_turns * c.counts_per_turn : 0.0);
     boot();
   }
   const Cia402SimConfig& config() const { return config_; }
 
   /// Drains the transport (frames for others are ignored), then advances and sends what is due.
-  void poll(Transport& transport, std::int64_t now_us) {
-    CanFrame f;
-    for (int n = 0; n < kMaxFramesPerPoll; ++n) {
-      if (transport.receive(&f, 0) != RxStatus::frame) break;
-      on_frame(f, now_us, transport);
-    }
-    step(now_us, transport);
-  }
+  void poll(Transport& transport, std::int64_t now_us) { sim::poll_nodes(transport, this, 1, now_us); }
 
   void on_frame(const CanFrame& f, std::int64_t now_us, Transport& tx) {
     if ((f.flags & kFlagExtended) || f.id > kCanStandardIdMask) return;
@@ -175,8 +173,7 @@ class Cia402Sim {
         CanFrame f;
         if (canopen::encode_heartbeat(config_.node_id, nmt_, &f)) send(tx, f, &counters_.heartbeats_sent);
       }
-      next_hb_us_ += hb_us;
-      if (next_hb_us_ <= now_us) next_hb_us_ = now_us + hb_us;
+      next_hb_us_ = next_due(next_hb_us_, hb_us, now_us);
     }
   }
 
@@ -202,8 +199,8 @@ class Cia402Sim {
   cia402::State state() const { return state_; }
   std::uint8_t nmt_state() const { return nmt_; }
   std::uint16_t statusword() const { return statusword_now(); }
-  double pos_turns() const { return pos_units_ / config_.counts_per_turn; }
-  double vel_turns_per_s() const { return vel_units_ / config_.vel_units_per_turn_per_s; }
+  double pos_turns() const { return plant_.pos() / config_.counts_per_turn; }
+  double vel_turns_per_s() const { return plant_.vel() / config_.vel_units_per_turn_per_s; }
   std::int32_t target_velocity() const { return std::int32_t(get(0x60FF, 0)); }
   std::int8_t mode() const { return std::int8_t(std::uint8_t(get(0x6060, 0))); }
   std::uint16_t last_emcy() const { return last_emcy_; }
@@ -310,7 +307,7 @@ class Cia402Sim {
                                       cia402::kSwRemote);
     const double target = double(std::int32_t(get(0x60FF, 0)));
     if (state_ == cia402::State::operation_enabled &&
-        std::fabs(vel_units_ - target) <= 0.01 * config_.vel_units_per_turn_per_s) {
+        std::fabs(plant_.vel() - target) <= 0.01 * config_.vel_units_per_turn_per_s) {
       sw = std::uint16_t(sw | cia402::kSwTargetReached);
     }
     return sw;
@@ -338,8 +335,8 @@ class Cia402Sim {
       send(tx, f, &counters_.tpdos_sent);
     }
     if (pdo_active(0x1801, 0x1A01, kTpdo2Map) && get(0x1801, 2) == 1 &&
-        canopen::encode_tpdo2(config_.node_id, std::int32_t(std::lround(clamp_i32(pos_units_))),
-                              std::int32_t(std::lround(clamp_i32(vel_units_))), &f)) {
+        canopen::encode_tpdo2(config_.node_id, std::int32_t(std::lround(clamp_i32(plant_.pos()))),
+                              std::int32_t(std::lround(clamp_i32(plant_.vel()))), &f)) {
       send(tx, f, &counters_.tpdos_sent);
     }
   }
@@ -433,8 +430,8 @@ class Cia402Sim {
     switch (index) {
       case 0x6041: return statusword_now();
       case 0x6061: return get(0x6060, 0);
-      case 0x6064: return std::uint32_t(std::int32_t(std::lround(clamp_i32(pos_units_))));
-      case 0x606C: return std::uint32_t(std::int32_t(std::lround(clamp_i32(vel_units_))));
+      case 0x6064: return std::uint32_t(std::int32_t(std::lround(clamp_i32(plant_.pos()))));
+      case 0x606C: return std::uint32_t(std::int32_t(std::lround(clamp_i32(plant_.vel()))));
       default: return get(index, sub);
     }
   }
@@ -451,40 +448,27 @@ class Cia402Sim {
   }
 
   void advance(std::int64_t now_us) {
-    if (!have_time_) {
-      t_us_ = now_us;
-      have_time_ = true;
-      return;
+    plant_.advance(now_us, [this](double h) { substep(h); });
+  }
+  void substep(double h) {
+    const std::int8_t m = mode();
+    const bool velocity_mode = m == cia402::kModeProfileVelocity || m == cia402::kModeCyclicSyncVelocity;
+    sim::PlantInput in;
+    in.tau_s = sim::VelocityPlant::kCoastTimeConstantS;
+    in.accel = double(get(0x6083, 0));
+    in.pos_per_vel = config_.counts_per_turn / config_.vel_units_per_turn_per_s;
+    if (state_ == cia402::State::operation_enabled && velocity_mode) {
+      in.target = double(std::int32_t(get(0x60FF, 0)));
+      in.tau_s = config_.vel_time_constant_s;
+      in.limited = true;
+    } else if (state_ == cia402::State::quick_stop_active) {
+      in.accel = double(get(0x6085, 0));
+      in.tau_s = 0.0;
+      in.limited = true;
     }
-    while (t_us_ < now_us) {
-      const std::int64_t h_us = now_us - t_us_ < kMaxSubstepUs ? now_us - t_us_ : kMaxSubstepUs;
-      const double h = double(h_us) * 1e-6;
-      const std::int8_t m = mode();
-      const bool velocity_mode = m == cia402::kModeProfileVelocity || m == cia402::kModeCyclicSyncVelocity;
-      double target = 0.0;
-      double accel = double(get(0x6083, 0));
-      double tau = kCoastTimeConstantS;
-      bool driven = false;
-      if (state_ == cia402::State::operation_enabled && velocity_mode) {
-        target = double(std::int32_t(get(0x60FF, 0)));
-        tau = config_.vel_time_constant_s;
-        driven = true;
-      } else if (state_ == cia402::State::quick_stop_active) {
-        accel = double(get(0x6085, 0));
-        tau = 0.0;
-        driven = true;
-      }
-      double dv = tau > h ? (target - vel_units_) * h / tau : target - vel_units_;
-      if (driven) {
-        const double max_dv = accel * h;
-        dv = dv > max_dv ? max_dv : (dv < -max_dv ? -max_dv : dv);
-      }
-      vel_units_ += dv;
-      pos_units_ += vel_units_ * (config_.counts_per_turn / config_.vel_units_per_turn_per_s) * h;
-      t_us_ += h_us;
-      if (state_ == cia402::State::quick_stop_active && vel_units_ == 0.0) {
-        state_ = cia402::State::switch_on_disabled;  // 0x605A = 2: ramp, then switch-on disabled
-      }
+    plant_.integrate(h, in);
+    if (state_ == cia402::State::quick_stop_active && plant_.vel() == 0.0) {
+      state_ = cia402::State::switch_on_disabled;  // 0x605A = 2: ramp, then switch-on disabled
     }
   }
 
@@ -497,19 +481,13 @@ class Cia402Sim {
     }
   }
 
-  static constexpr double kCoastTimeConstantS = 0.1;
-  static constexpr std::int64_t kMaxSubstepUs = 500;
-
   Cia402SimConfig config_;
   Entry od_[kMaxEntries] = {};
   int count_ = 0;
   std::uint8_t nmt_ = canopen::kNmtPreOp;
   cia402::State state_ = cia402::State::switch_on_disabled;
   std::uint16_t last_cw_ = 0;
-  double pos_units_ = 0.0;
-  double vel_units_ = 0.0;
-  std::int64_t t_us_ = 0;
-  bool have_time_ = false;
+  sim::VelocityPlant plant_;  // position and velocity units
   bool boot_pending_ = false;
   std::int64_t next_hb_us_ = 0;
   bool master_hb_seen_ = false;
@@ -527,4 +505,4 @@ class Cia402Sim {
 
 }  // namespace roam::port
 
-#endif  // ROAM_PORT_CIA402_SIM_HPP_INCLUDED
+#endif  // ROAM_PORT_SIM_CIA402_SIM_HPP_INCLUDED

@@ -1,5 +1,6 @@
-// roam/port/odrive_sim.hpp — simulated ODrive axes speaking CAN Simple on any Transport: the
-// drive side of the unit tests (loopback) and of `roam drive-sim` (SocketCAN). No heap.
+// roam/port/sim/odrive_sim.hpp — simulated ODrive axes speaking CAN Simple on any Transport: the
+// drive side of the unit tests (loopback) and of `roam drive-sim` (SocketCAN). No heap. Target
+// roam::port_sim: a test and tool model, not part of the headers a firmware includes.
 //
 //   roam::port::OdriveSimConfig c;  c.node_id = 0;  c.watchdog_timeout_us = 200'000;
 //   roam::port::OdriveSim<2> sim;   sim.axis(0).configure(c);  ...
@@ -11,7 +12,8 @@
 //    at once (→ IDLE); other values set INVALID_STATE. Entering closed loop zeroes input_vel
 //    and feeds the watchdog.
 //  - velocity mode: the velocity follows the input (clamped to vel_limit) with a first-order
-//    lag (vel_time_constant_s) and an acceleration limit; the position integrates it. In
+//    lag (vel_time_constant_s) and an acceleration limit; the position integrates it (the
+//    motor of plant.hpp). In
 //    IDLE, or another control mode, the target is 0 (IDLE: the motor coasts down).
 //  - cyclic Heartbeat every heartbeat_period_us (100 ms) and Encoder_Estimates every
 //    encoder_period_us (10 ms), the ODrive defaults; late ticks are not sent in a burst.
@@ -21,14 +23,17 @@
 //  - fault injection: stop heartbeats, stop estimates, go silent (send nothing), report an
 //    axis error.
 // Malformed frames addressed to the axis are counted and ignored.
-#ifndef ROAM_PORT_ODRIVE_SIM_HPP_INCLUDED
-#define ROAM_PORT_ODRIVE_SIM_HPP_INCLUDED
+#ifndef ROAM_PORT_SIM_ODRIVE_SIM_HPP_INCLUDED
+#define ROAM_PORT_SIM_ODRIVE_SIM_HPP_INCLUDED
 
 #include <cmath>
 #include <cstdint>
 
 #include "roam/port/can_frame.hpp"
 #include "roam/port/odrive_codec.hpp"
+#include "roam/port/schedule.hpp"
+#include "roam/port/sim/drain.hpp"
+#include "roam/port/sim/plant.hpp"
 #include "roam/port/transport.hpp"
 
 namespace roam::port {
@@ -68,9 +73,10 @@ class OdriveSimAxis {
  public:
   void configure(const OdriveSimConfig& c) {
     config_ = c;
-    pos_turns_ = std::isfinite(c.initial_pos_turns) ? c.initial_pos_turns : 0.0;
+    // Only the position is set: the motor keeps its velocity.
+    plant_.set_pos(std::isfinite(c.initial_pos_turns) ? c.initial_pos_turns : 0.0);
     vel_limit_ = c.vel_limit_turns_per_s;
-    have_time_ = false;
+    plant_.restart_clock();
   }
   const OdriveSimConfig& config() const { return config_; }
 
@@ -155,8 +161,8 @@ class OdriveSimAxis {
     if (now_us >= next_enc_us_) {
       if (!silent_ && estimates_) {
         CanFrame f;
-        if (odrive::encode_encoder_estimates(config_.node_id, float(pos_turns_),
-                                             float(vel_turns_per_s_), &f)) {
+        if (odrive::encode_encoder_estimates(config_.node_id, float(plant_.pos()),
+                                             float(plant_.vel()), &f)) {
           send(tx, f, &counters_.estimates_sent);
         }
       }
@@ -187,8 +193,8 @@ class OdriveSimAxis {
   // ---- observation ----
   std::uint32_t state() const { return state_; }
   std::uint32_t axis_error() const { return axis_error_; }
-  double pos_turns() const { return pos_turns_; }
-  double vel_turns_per_s() const { return vel_turns_per_s_; }
+  double pos_turns() const { return plant_.pos(); }
+  double vel_turns_per_s() const { return plant_.vel(); }
   double input_vel() const { return input_vel_; }
   double vel_limit() const { return vel_limit_; }
   std::int32_t control_mode() const { return control_mode_; }
@@ -201,13 +207,9 @@ class OdriveSimAxis {
   }
 
  private:
-  static constexpr double kCoastTimeConstantS = 0.1;
-  static constexpr std::int64_t kMaxSubstepUs = 500;
-
+  // A period ≤ 0 sends once a second.
   static std::int64_t reschedule(std::int64_t due, std::int64_t period, std::int64_t now) {
-    if (period <= 0) return now + 1'000'000;
-    due += period;
-    return due <= now ? now + period : due;  // far behind: restart, no burst
+    return period > 0 ? next_due(due, period, now) : saturating_add(now, 1'000'000);
   }
 
   void request_state(std::uint32_t s) {
@@ -236,28 +238,18 @@ class OdriveSimAxis {
   }
 
   void advance(std::int64_t now_us) {
-    if (!have_time_) {
-      t_us_ = now_us;
-      last_feed_us_ = now_us;
-      have_time_ = true;
-      return;
+    if (!plant_.advance(now_us, [this](double h) { substep(h); })) last_feed_us_ = now_us;
+  }
+  void substep(double h) {
+    sim::PlantInput in;
+    in.tau_s = sim::VelocityPlant::kCoastTimeConstantS;
+    if (state_ == odrive::kStateClosedLoop && control_mode_ == odrive::kControlVelocity) {
+      in.target = input_vel_ > vel_limit_ ? vel_limit_ : (input_vel_ < -vel_limit_ ? -vel_limit_ : input_vel_);
+      in.tau_s = config_.vel_time_constant_s;
     }
-    while (t_us_ < now_us) {
-      const std::int64_t h_us = now_us - t_us_ < kMaxSubstepUs ? now_us - t_us_ : kMaxSubstepUs;
-      const double h = double(h_us) * 1e-6;
-      double target = 0.0;
-      double tau = kCoastTimeConstantS;
-      if (state_ == odrive::kStateClosedLoop && control_mode_ == odrive::kControlVelocity) {
-        target = input_vel_ > vel_limit_ ? vel_limit_ : (input_vel_ < -vel_limit_ ? -vel_limit_ : input_vel_);
-        tau = config_.vel_time_constant_s;
-      }
-      double dv = tau > h ? (target - vel_turns_per_s_) * h / tau : target - vel_turns_per_s_;
-      const double max_dv = config_.accel_limit_turns_per_s2 * h;
-      if (state_ == odrive::kStateClosedLoop) dv = dv > max_dv ? max_dv : (dv < -max_dv ? -max_dv : dv);
-      vel_turns_per_s_ += dv;
-      pos_turns_ += vel_turns_per_s_ * h;
-      t_us_ += h_us;
-    }
+    in.accel = config_.accel_limit_turns_per_s2;
+    in.limited = state_ == odrive::kStateClosedLoop;
+    plant_.integrate(h, in);
   }
 
   void send(Transport& tx, const CanFrame& f, std::uint64_t* sent) {
@@ -275,10 +267,7 @@ class OdriveSimAxis {
   std::int32_t input_mode_ = odrive::kInputPassthrough;
   double input_vel_ = 0.0;
   double vel_limit_ = 10.0;
-  double pos_turns_ = 0.0;
-  double vel_turns_per_s_ = 0.0;
-  std::int64_t t_us_ = 0;
-  bool have_time_ = false;
+  sim::VelocityPlant plant_;
   std::int64_t last_feed_us_ = 0;
   std::int64_t next_hb_us_ = 0;
   std::int64_t next_enc_us_ = 0;
@@ -294,7 +283,7 @@ class OdriveSimAxis {
 template <int kMaxAxes>
 class OdriveSim {
  public:
-  static constexpr int kMaxFramesPerPoll = 4096;
+  static constexpr int kMaxFramesPerPoll = sim::kMaxFramesPerPoll;
 
   void set_axis_count(int n) { count_ = n < 0 ? 0 : (n > kMaxAxes ? kMaxAxes : n); }
   int axis_count() const { return count_; }
@@ -304,13 +293,11 @@ class OdriveSim {
 
   /// Drains the transport (frames to no axis are counted), then steps every axis.
   void poll(Transport& transport, std::int64_t now_us) {
-    CanFrame f;
-    for (int n = 0; n < kMaxFramesPerPoll; ++n) {
-      if (transport.receive(&f, 0) != RxStatus::frame) break;
+    sim::drain(transport, [&](const CanFrame& f) {
       bool claimed = false;
       for (int i = 0; i < count_; ++i) claimed = axes_[i].on_frame(f, now_us) || claimed;
       if (!claimed) ++unknown_frames_;
-    }
+    });
     for (int i = 0; i < count_; ++i) axes_[i].step(now_us, transport);
   }
   std::uint64_t unknown_frames() const { return unknown_frames_; }
@@ -323,4 +310,4 @@ class OdriveSim {
 
 }  // namespace roam::port
 
-#endif  // ROAM_PORT_ODRIVE_SIM_HPP_INCLUDED
+#endif  // ROAM_PORT_SIM_ODRIVE_SIM_HPP_INCLUDED
