@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "rig.hpp"
 #include "roam/port/canopen_codec.hpp"
 #include "roam/port/cia402.hpp"
 #include "roam/port/cia402_drive.hpp"
@@ -22,109 +23,8 @@ using namespace roam::port;
 
 namespace {
 
-constexpr double kUnitsPerTurn = 4096.0;
-
-Cia402DriveConfig drive_config(std::uint8_t node) {
-  Cia402DriveConfig c;
-  c.node_id = node;
-  c.counts_per_turn = kUnitsPerTurn;
-  c.vel_units_per_turn_per_s = kUnitsPerTurn;
-  c.heartbeat_timeout_us = 250'000;
-  return c;
-}
-
-Cia402SimConfig sim_config(std::uint8_t node, double pos_turns) {
-  Cia402SimConfig c;
-  c.node_id = node;
-  c.counts_per_turn = kUnitsPerTurn;
-  c.vel_units_per_turn_per_s = kUnitsPerTurn;
-  c.initial_pos_turns = pos_turns;
-  return c;
-}
-
-// Host (endpoint 0), two simulated drives (1), a sniffer (2).
-struct Rig {
-  LoopbackBus<3, 4096> bus;
-  CanopenMaster master{bus.endpoint(0), CanopenMasterConfig{}};
-  Cia402Sim sim[2];
-  Cia402Drive x{bus.endpoint(0), master, drive_config(2)};
-  Cia402Drive y{bus.endpoint(0), master, drive_config(3)};
-  ManualClock clock{1'000'000};
-  std::vector<CanFrame> log;
-
-  Rig(double x0 = 0.0, double y0 = 0.0) {
-    sim[0].configure(sim_config(2, x0));
-    sim[1].configure(sim_config(3, y0));
-    tick_sim(1000);  // the boot-up messages
-    drain_host();
-  }
-  std::int64_t now() const { return clock.now_us(); }
-  void sim_poll(std::int64_t t) {
-    CanFrame f;
-    Transport& ep = bus.endpoint(1);
-    while (ep.receive(&f, 0) == RxStatus::frame) {
-      sim[0].on_frame(f, t, ep);
-      sim[1].on_frame(f, t, ep);
-    }
-    sim[0].step(t, ep);
-    sim[1].step(t, ep);
-  }
-  void tick_sim(std::int64_t dt_us) {
-    clock.advance_us(dt_us);
-    sim_poll(now());
-    sniff();
-  }
-  void sniff() {
-    CanFrame f;
-    while (bus.endpoint(2).receive(&f, 0) == RxStatus::frame) log.push_back(f);
-  }
-  void drain_host() {
-    CanFrame f;
-    while (bus.endpoint(0).receive(&f, 0) == RxStatus::frame) {
-      x.on_frame(f, now());
-      y.on_frame(f, now());
-    }
-  }
-  /// Drive x only: 2 ms ticks for `ms`; `poll` = the master's cycle (SYNC, heartbeat,
-  /// timeouts), `command` = RPDO2 while arming/armed.
-  void run(int ms, double vel, bool command = true, bool poll = true) {
-    for (int t = 0; t < ms; t += 2) {
-      tick_sim(2000);
-      drain_host();
-      if (poll) x.poll(now());
-      const DriveState s = x.feedback(now()).state;
-      if (command && (s == DriveState::armed || s == DriveState::arming)) x.command(vel, now());
-      sniff();
-    }
-  }
-  bool arm_x(int max_ms = 1000) {
-    if (!x.arm(now())) return false;
-    for (int t = 0; t < max_ms && x.feedback(now()).state == DriveState::arming; t += 2) run(2, 0.0);
-    return x.feedback(now()).state == DriveState::armed;
-  }
-  std::vector<CanFrame> frames(std::uint32_t id, std::size_t from = 0) const {
-    std::vector<CanFrame> out;
-    for (std::size_t i = from; i < log.size(); ++i) {
-      if (log[i].id == id) out.push_back(log[i]);
-    }
-    return out;
-  }
-  /// Controlwords sent to `node` from log index `from` on.
-  std::vector<std::uint16_t> controlwords(std::uint8_t node, std::size_t from = 0) const {
-    std::vector<std::uint16_t> out;
-    for (const CanFrame& f : frames(canopen::kCobRpdo1 + node, from)) {
-      canopen::Rpdo1 p;
-      if (canopen::decode_rpdo1(f, &p) == canopen::Decode::ok) out.push_back(p.controlword);
-    }
-    return out;
-  }
-  std::int64_t index_of(std::uint32_t id, std::size_t from = 0) const {
-    for (std::size_t i = from; i < log.size(); ++i) {
-      if (log[i].id == id) return std::int64_t(i);
-    }
-    return -1;
-  }
-};
+using Rig = rig::Cia402Rig;
+constexpr double kUnitsPerTurn = rig::kCia402UnitsPerTurn;
 
 std::int32_t target_of(const CanFrame& f) {
   canopen::Rpdo2 p;
@@ -363,7 +263,7 @@ TEST_CASE("an SDO abort during configuration names the object and the code; no N
 
 TEST_CASE("master silent: the drive's consumer heartbeat fires EMCY 0x8130 and quick-stops") {
   Rig r;
-  Cia402SimConfig slow = sim_config(2, 0.0);
+  Cia402SimConfig slow = rig::cia402_sim_config(2, 0.0);
   slow.quick_stop_decel_units = std::uint32_t(2 * kUnitsPerTurn);  // 2 turn/s²: the ramp is visible
   r.sim[0].configure(slow);
   r.tick_sim(1000);
@@ -501,7 +401,7 @@ TEST_CASE("master: a fixed SYNC period is kept without bursts after a stall") {
 
 TEST_CASE("CSV mode (9): configured, armed, and the velocity follows") {
   Rig r;
-  Cia402DriveConfig c = drive_config(2);
+  Cia402DriveConfig c = rig::cia402_drive_config(2);
   c.mode = cia402::kModeCyclicSyncVelocity;
   Cia402Drive csv(r.bus.endpoint(0), r.master, c);
   REQUIRE(csv.arm(r.now()));
@@ -527,7 +427,7 @@ TEST_CASE("CSV mode (9): configured, armed, and the velocity follows") {
 
 TEST_CASE("without the PDO configuration the simulated drive sends no TPDOs: arming times out") {
   Rig r;
-  Cia402DriveConfig c = drive_config(2);
+  Cia402DriveConfig c = rig::cia402_drive_config(2);
   c.map_pdos = false;
   c.arm_timeout_us = 500'000;
   Cia402Drive d(r.bus.endpoint(0), r.master, c);

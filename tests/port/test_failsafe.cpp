@@ -303,48 +303,21 @@ struct Cia402Bench {
   double vel_tol = 0.0;
   double slew_tol = 0.0;
 
-  static Cia402DriveConfig drive_config(std::uint8_t node, double vu) {
-    Cia402DriveConfig c;
-    c.node_id = node;
-    c.counts_per_turn = 4096.0;
-    c.vel_units_per_turn_per_s = vu;
-    c.heartbeat_timeout_us = 250'000;
-    return c;
-  }
-  static Cia402SimConfig sim_config(std::uint8_t node, double pos, double vu) {
-    Cia402SimConfig c;
-    c.node_id = node;
-    c.counts_per_turn = 4096.0;
-    c.vel_units_per_turn_per_s = vu;
-    c.profile_accel_units = std::uint32_t(vu * 100.0);
-    c.quick_stop_decel_units = std::uint32_t(vu * 200.0);
-    c.initial_pos_turns = pos;
-    return c;
-  }
   Cia402Bench(const Clock& host_clock, const Scenario& sc, double x0, double y0)
       : host(bus.endpoint(0), host_clock, true_now),
         master(host, CanopenMasterConfig{}),
-        x(host, master, drive_config(2, sc.vel_units)),
-        y(host, master, drive_config(3, sc.vel_units)),
+        x(host, master, rig::cia402_drive_config(2, sc.vel_units)),  // the port tests' CiA 402 settings
+        y(host, master, rig::cia402_drive_config(3, sc.vel_units)),
         vel_units(sc.vel_units) {
-    sim[0].configure(sim_config(2, x0, sc.vel_units));
-    sim[1].configure(sim_config(3, y0, sc.vel_units));
+    sim[0].configure(rig::cia402_sim_config(2, x0, sc.vel_units));
+    sim[1].configure(rig::cia402_sim_config(3, y0, sc.vel_units));
     vel_tol = 0.5 / vel_units + 1e-9;
     slew_tol = 1.0 / vel_units + 1e-9;
   }
   static bool is_feedback(const CanFrame& f) {
     return f.id == canopen::kCobTpdo2 + 2 || f.id == canopen::kCobTpdo2 + 3;
   }
-  void sim_poll(std::int64_t t) {
-    CanFrame f;
-    Transport& ep = bus.endpoint(1);
-    while (ep.receive(&f, 0) == RxStatus::frame) {
-      sim[0].on_frame(f, t, ep);
-      sim[1].on_frame(f, t, ep);
-    }
-    sim[0].step(t, ep);
-    sim[1].step(t, ep);
-  }
+  void sim_poll(std::int64_t t) { sim::poll_nodes(bus.endpoint(1), sim, 2, t); }
 
   Wire classify(const CanFrame& f) const {
     Wire w;
