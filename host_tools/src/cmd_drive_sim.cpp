@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "cia402_options.hpp"
 #include "commands.hpp"
 #include "roam/port/canopen_codec.hpp"
 #include "roam/port/cia402.hpp"
@@ -27,6 +28,7 @@
 #include "roam/port/linux/stop_signals.hpp"
 #include "roam/port/odrive_codec.hpp"
 #include "roam/port/sim/cia402_sim.hpp"
+#include "roam/port/sim/drain.hpp"
 #include "roam/port/sim/odrive_sim.hpp"
 #include "roam_host/errors.hpp"
 
@@ -50,7 +52,7 @@ void check_node_ids(const std::vector<int>& nodes, int lo, int hi, const char* r
   }
 }
 
-struct DriveSimOptions {
+struct DriveSimOptions : roam_cli::Cia402Units {  // cia402: --counts-per-turn, --vel-units-per-turn-per-s
   std::string iface = "vcan0";
   std::string protocol = "odrive";
   std::vector<int> nodes;
@@ -68,8 +70,6 @@ struct DriveSimOptions {
   double fault_after_s = 0.0;
   std::string fault_error;  // default: 0x200 (odrive axis error), 0x2310 (cia402 EMCY code)
   // cia402 only
-  double counts_per_turn = 4096.0;
-  double vel_units_per_turn_per_s = 4096.0;
   std::string fault_object = "0x6060:0";
   std::string fault_abort_code = "0x06090030";
   const CLI::App* cmd = nullptr;  // which options were given explicitly
@@ -243,15 +243,7 @@ void run_drive_sim(const DriveSimOptions& o) {
             << " frames for no axis\n";
 }
 
-const char* nmt_state_name(std::uint8_t s) {
-  switch (s) {
-    case roam::port::canopen::kNmtBootUp: return "boot-up";
-    case roam::port::canopen::kNmtStopped: return "stopped";
-    case roam::port::canopen::kNmtOperational: return "operational";
-    case roam::port::canopen::kNmtPreOp: return "pre-operational";
-    default: return "?";
-  }
-}
+using roam::port::canopen::nmt_state_name;
 
 // INDEX:SUB, e.g. 0x6060:0 or 0x1016:01
 void parse_object(const std::string& text, std::uint16_t* index, std::uint8_t* sub) {
@@ -284,8 +276,7 @@ void run_cia402_sim(const DriveSimOptions& o) {
     throw roam_host::InputError("--node: at most " + std::to_string(kMaxAxes) + " drives");
   }
   check_node_ids(o.nodes, 1, 127, "CANopen node IDs are 1..127");
-  require_positive(o.counts_per_turn, "--counts-per-turn");
-  require_positive(o.vel_units_per_turn_per_s, "--vel-units-per-turn-per-s");
+  roam_cli::check_cia402_units(o);
   require_positive(o.time_constant_ms, "--time-constant-ms", true);
   require_positive(o.duration_s, "--duration-s", true);
   require_positive(o.tick_ms, "--tick-ms");
@@ -413,9 +404,7 @@ void run_cia402_sim(const DriveSimOptions& o) {
                 << ": injected fault " << what << std::endl;
       fault_done = true;
     }
-    CanFrame f;
-    for (int n = 0; n < Cia402Sim::kMaxFramesPerPoll; ++n) {
-      if (can.receive(&f, 0) != RxStatus::frame) break;
+    roam::port::sim::drain(can, [&](const CanFrame& f) {
       bool mine = f.id == canopen::kCobNmt || f.id == canopen::kCobSync || (f.id & 0x780) == canopen::kCobHeartbeat;
       for (int i = 0; i < count; ++i) {
         const std::uint32_t id = std::uint32_t(o.nodes[std::size_t(i)]);
@@ -424,7 +413,7 @@ void run_cia402_sim(const DriveSimOptions& o) {
         sims[i].on_frame(f, now, can);
       }
       if (!mine) ++unknown;
-    }
+    });
     for (int i = 0; i < count; ++i) {
       Cia402Sim& d = sims[i];
       d.step(now, can);
@@ -505,11 +494,7 @@ void add_drive_sim_command(CLI::App& roam) {
   cmd->add_option("--fault-error", o->fault_error,
                   "Axis error code of --fault axis-error (default 0x200); cia402: EMCY code of --fault "
                   "drive-fault (default 0x2310)");
-  cmd->add_option("--counts-per-turn", o->counts_per_turn, "cia402: position units (0x6064) per turn")
-      ->capture_default_str();
-  cmd->add_option("--vel-units-per-turn-per-s", o->vel_units_per_turn_per_s,
-                  "cia402: velocity units (0x60FF, 0x606C) per turn/s")
-      ->capture_default_str();
+  roam_cli::add_cia402_unit_options(cmd, o.get());
   cmd->add_option("--fault-object", o->fault_object, "cia402: object INDEX:SUB of --fault sdo-abort")
       ->capture_default_str();
   cmd->add_option("--fault-abort-code", o->fault_abort_code, "cia402: SDO abort code of --fault sdo-abort")

@@ -23,6 +23,7 @@
 #include <variant>
 #include <vector>
 
+#include "cia402_options.hpp"
 #include "cli_options.hpp"
 #include "commands.hpp"
 #include "model_field.hpp"
@@ -49,7 +50,7 @@ constexpr int kExitFault = 3;
 constexpr double kMaxLogSeconds = 600.0;  // without --duration-s the log keeps the first 10 min
 constexpr std::int64_t kSettleUs = 300'000;  // after the stop: wait for heartbeats saying IDLE
 
-struct StreamOptions {
+struct StreamOptions : roam_cli::Cia402Units {  // cia402: --counts-per-turn, --vel-units-per-turn-per-s
   std::string iface = "vcan0";
   std::string protocol = "odrive";
   std::vector<std::string> axes;
@@ -69,8 +70,6 @@ struct StreamOptions {
   int rt_priority = 0;
   bool mlock = false;
   // cia402
-  double counts_per_turn = 4096.0;
-  double vel_units_per_turn_per_s = 4096.0;
   std::string mode = "pv";
   int master_node = 1;
   int drive_heartbeat_ms = 100;
@@ -158,32 +157,8 @@ std::string stats_line(const roam::port::CycleStats& s) {
   return o.str();
 }
 
-const char* nmt_state_name(std::uint8_t s) {
-  switch (s) {
-    case roam::port::canopen::kNmtBootUp: return "boot-up";
-    case roam::port::canopen::kNmtStopped: return "stopped";
-    case roam::port::canopen::kNmtOperational: return "operational";
-    case roam::port::canopen::kNmtPreOp: return "pre-operational";
-    default: return "?";
-  }
-}
+using roam::port::canopen::nmt_state_name;
 
-const char* sdo_abort_meaning(std::uint32_t code) {
-  namespace co = roam::port::canopen;
-  switch (code) {
-    case co::kSdoAbortTimeout: return "SDO protocol timed out";
-    case co::kSdoAbortBadCommand: return "command specifier not valid";
-    case co::kSdoAbortUnsupported: return "unsupported access to the object";
-    case co::kSdoAbortReadOnly: return "attempt to write a read-only object";
-    case co::kSdoAbortNoObject: return "object does not exist";
-    case co::kSdoAbortPdoLength: return "PDO length exceeded";
-    case co::kSdoAbortLength: return "data type length does not match";
-    case co::kSdoAbortNoSub: return "sub-index does not exist";
-    case co::kSdoAbortValueRange: return "value range of parameter exceeded";
-    case co::kSdoAbortGeneral: return "general error";
-    default: return "see CiA 301 abort codes";
-  }
-}
 
 // Why a CiA 402 drive's start-up configuration failed, or "" if it did not.
 std::string config_failure(const roam::port::Cia402Drive& d, char axis) {
@@ -206,7 +181,7 @@ std::string config_failure(const roam::port::Cia402Drive& d, char axis) {
   if (r.status == SdoStatus::aborted) {
     char c[16];
     std::snprintf(c, sizeof c, "0x%08X", unsigned(r.code));
-    m << "SDO abort on " << obj << value << "), abort code " << c << " (" << sdo_abort_meaning(r.code) << ")";
+    m << "SDO abort on " << obj << value << "), abort code " << c << " (" << roam::port::canopen::sdo_abort_name(r.code) << ")";
   } else if (r.status == SdoStatus::timed_out) {
     m << "no SDO reply for " << obj << value << ") within --sdo-timeout-ms";
   } else {
@@ -437,8 +412,7 @@ void run_stream(const StreamOptions& o) {
     if (o.cmd != nullptr && o.cmd->count("--current-limit-a") > 0) {
       throw roam_host::InputError("--current-limit-a: only with --protocol odrive");
     }
-    require_positive(o.counts_per_turn, "--counts-per-turn");
-    require_positive(o.vel_units_per_turn_per_s, "--vel-units-per-turn-per-s");
+    roam_cli::check_cia402_units(o);
     require_positive(o.sdo_timeout_ms, "--sdo-timeout-ms");
     if (o.mode != "pv" && o.mode != "csv") throw roam_host::InputError("--mode: pv or csv (got \"" + o.mode + "\")");
     if (o.master_node < 1 || o.master_node > 127) throw roam_host::InputError("--master-node: 1..127");
@@ -563,11 +537,7 @@ void add_stream_command(CLI::App& roam) {
   cmd->add_option("--current-limit-a", o->current_limit_a, "Send Set_Limits with this current limit (0: don't)");
   cmd->add_option("--realtime-priority", o->rt_priority, "SCHED_FIFO priority 1..99 (0: off)")->capture_default_str();
   cmd->add_flag("--mlock", o->mlock, "mlockall before the loop");
-  cmd->add_option("--counts-per-turn", o->counts_per_turn, "cia402: position units (0x6064) per motor turn")
-      ->capture_default_str();
-  cmd->add_option("--vel-units-per-turn-per-s", o->vel_units_per_turn_per_s,
-                  "cia402: velocity units (0x60FF, 0x606C) per turn/s")
-      ->capture_default_str();
+  roam_cli::add_cia402_unit_options(cmd, o.get());
   cmd->add_option("--mode", o->mode, "cia402: pv (profile velocity, 3) or csv (cyclic sync velocity, 9)")
       ->check(CLI::IsMember({"pv", "csv"}))
       ->capture_default_str();

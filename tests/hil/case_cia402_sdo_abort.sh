@@ -18,7 +18,7 @@ cat "$OUT.stream.out" >&2
 [ $rc -eq 3 ] || fail "roam stream exited $rc, expected 3 (latched fault)"
 grep -q "axis y (node 3): configuration failed: SDO abort on object 0x6060:00" "$OUT.stream.out" \
   || fail "no error naming the object 0x6060:00"
-grep -q "abort code 0x06090030 (value range of parameter exceeded)" "$OUT.stream.out" || fail "no error naming the abort code"
+grep -q "abort code 0x06090030 (invalid value for parameter)" "$OUT.stream.out" || fail "no error naming the abort code"
 grep -q "faults: drive-error" "$OUT.stream.out" || fail "no drive-error fault"
 # on the bus: the abort from node 3 (583#80 6060 00 30000906), and never a non-zero target
 frames | awk '$2=="583" && $3=="8060600030000906" {f=1} END {exit !f}' || fail "no SDO abort frame on the bus"

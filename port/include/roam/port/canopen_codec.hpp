@@ -425,6 +425,18 @@ inline Decode decode_tpdo2(const CanFrame& f, Tpdo2* p) {
   return Decode::ok;
 }
 
+/// The NMT state of a heartbeat, as words ("pre-operational").
+inline const char* nmt_state_name(std::uint8_t state) {
+  switch (state) {
+    case kNmtBootUp: return "boot-up";
+    case kNmtStopped: return "stopped";
+    case kNmtOperational: return "operational";
+    case kNmtPreOp: return "pre-operational";
+    default: return "?";
+  }
+}
+
+/// The CiA 301 meaning of an SDO abort code ("?" for a code not listed here).
 inline const char* sdo_abort_name(std::uint32_t code) {
   switch (code) {
     case kSdoAbortTimeout: return "SDO protocol timed out";
