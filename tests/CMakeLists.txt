@@ -18,7 +18,9 @@ if(ROAM_FUZZ)
   add_subdirectory(fuzz)     # libFuzzer targets on their committed corpora (label fuzz)
 endif()
 
-# roam installs and exports: a downstream project finds roam::core with find_package(roam).
+# roam installs and exports: a downstream project finds roam::core (and, with the port,
+# roam::port, roam::port_linux, roam::port_sim) with find_package(roam).
 add_test(NAME install_find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWITH_PORT=$<TARGET_EXISTS:roam_port_linux>
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
