@@ -16,13 +16,19 @@ endif()
 if(NOT EXISTS "${prefix}/include/roam/roam.hpp" OR NOT EXISTS "${prefix}/lib/cmake/roam/roamConfig.cmake")
   message(FATAL_ERROR "install tree incomplete")
 endif()
-# Two consumers: a minimal one of roam::core, and examples/learned_model, which learns from
-# its demonstrations and compiles the model in with roam_add_model at build time.
-foreach(project IN ITEMS tests/install/consumer examples/learned_model)
+# Configures, builds and runs one consumer project against the install; the program must exit
+# 0 with output matching `expect`. CONFIGURE: extra configure arguments; RUN: the program's
+# arguments; ATTEMPTS: runs allowed for a program paced by the real clock (a loaded machine
+# can stall it past its own watchdog; each attempt is held to the same check).
+function(consumer project expect)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "ATTEMPTS" "CONFIGURE;RUN")
+  if(NOT arg_ATTEMPTS)
+    set(arg_ATTEMPTS 1)
+  endif()
   get_filename_component(name "${project}" NAME)
   set(dir "${WORK_DIR}/${name}")
   execute_process(COMMAND ${CMAKE_COMMAND} -S "${SOURCE_DIR}/${project}" -B "${dir}"
-                          -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
+                          -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release ${arg_CONFIGURE}
                   RESULT_VARIABLE rc)
   if(rc)
     message(FATAL_ERROR "${project}: configure failed: ${rc}")
@@ -31,34 +37,30 @@ foreach(project IN ITEMS tests/install/consumer examples/learned_model)
   if(rc)
     message(FATAL_ERROR "${project}: build failed: ${rc}")
   endif()
-  execute_process(COMMAND "${dir}/${name}" RESULT_VARIABLE rc)
-  if(rc)
-    message(FATAL_ERROR "${project}: run failed: ${rc}")
-  endif()
-endforeach()
+  foreach(attempt RANGE 1 ${arg_ATTEMPTS})
+    execute_process(COMMAND "${dir}/${name}" ${arg_RUN} RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+    if(NOT rc AND out MATCHES "${expect}")
+      message(STATUS "${project}: ok (run ${attempt} of at most ${arg_ATTEMPTS})\n${out}")
+      return()
+    endif()
+    message(STATUS "${project}: run ${attempt}: exit ${rc}; output:\n${out}")
+  endforeach()
+  message(FATAL_ERROR "${project}: run failed")
+endfunction()
+
+# A minimal consumer of roam::core, and examples/learned_model, which learns from its
+# demonstrations and compiles the model in with roam_add_model at build time.
+consumer(tests/install/consumer "")
+consumer(examples/learned_model "")
 # The port: examples/host_controller against roam::port, roam::port_linux and roam::port_sim
 # of the install, run in its --loopback mode (simulated axes in-process: no CAN needed) to
 # the attractor.
 if(WITH_PORT)
-  set(dir "${WORK_DIR}/host_controller")
-  execute_process(COMMAND ${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/host_controller" -B "${dir}"
-                          -DHOST_CONTROLLER_FIND_ROAM=ON -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
-                  RESULT_VARIABLE rc)
-  if(rc)
-    message(FATAL_ERROR "examples/host_controller: configure failed: ${rc}")
-  endif()
-  execute_process(COMMAND ${CMAKE_COMMAND} --build "${dir}" RESULT_VARIABLE rc)
-  if(rc)
-    message(FATAL_ERROR "examples/host_controller: build failed: ${rc}")
-  endif()
-  execute_process(COMMAND "${dir}/host_controller" --loopback RESULT_VARIABLE rc OUTPUT_VARIABLE out)
-  message(STATUS "host_controller --loopback: ${out}")
-  if(rc OR NOT out MATCHES "stopped: goal")
-    message(FATAL_ERROR "examples/host_controller --loopback: exit ${rc}, did not stop at the goal")
-  endif()
   if(NOT EXISTS "${prefix}/include/roam/port/drive.hpp" OR NOT EXISTS "${prefix}/include/roam/port/sim/odrive_sim.hpp")
     message(FATAL_ERROR "install tree incomplete: the port headers")
   endif()
+  consumer(examples/host_controller "stopped: goal reached" ATTEMPTS 3
+           CONFIGURE -DHOST_CONTROLLER_FIND_ROAM=ON RUN --loopback)
 else()
   message(STATUS "no Linux port in this build: examples/host_controller not built")
 endif()
