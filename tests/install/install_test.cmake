@@ -1,5 +1,6 @@
 # ctest -P script: install roam from the build tree into a fresh prefix, then configure, build
-# and run consumer projects that use find_package(roam) from that prefix only.
+# and run consumer projects that use find_package(roam) from that prefix only. WITH_PORT
+# (true when the build has the Linux port): also examples/host_controller.
 foreach(var BUILD_DIR SOURCE_DIR WORK_DIR)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "${var} not set")
@@ -15,13 +16,19 @@ endif()
 if(NOT EXISTS "${prefix}/include/roam/roam.hpp" OR NOT EXISTS "${prefix}/lib/cmake/roam/roamConfig.cmake")
   message(FATAL_ERROR "install tree incomplete")
 endif()
-# Two consumers: a minimal one of roam::core, and examples/learned_model, which learns from
-# its demonstrations and compiles the model in with roam_add_model at build time.
-foreach(project IN ITEMS tests/install/consumer examples/learned_model)
+# Configures, builds and runs one consumer project against the install; the program must exit
+# 0 with output matching `expect`. CONFIGURE: extra configure arguments; RUN: the program's
+# arguments; ATTEMPTS: runs allowed for a program paced by the real clock (a loaded machine
+# can stall it past its own watchdog; each attempt is held to the same check).
+function(consumer project expect)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "ATTEMPTS" "CONFIGURE;RUN")
+  if(NOT arg_ATTEMPTS)
+    set(arg_ATTEMPTS 1)
+  endif()
   get_filename_component(name "${project}" NAME)
   set(dir "${WORK_DIR}/${name}")
   execute_process(COMMAND ${CMAKE_COMMAND} -S "${SOURCE_DIR}/${project}" -B "${dir}"
-                          -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release
+                          -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release ${arg_CONFIGURE}
                   RESULT_VARIABLE rc)
   if(rc)
     message(FATAL_ERROR "${project}: configure failed: ${rc}")
@@ -30,9 +37,31 @@ foreach(project IN ITEMS tests/install/consumer examples/learned_model)
   if(rc)
     message(FATAL_ERROR "${project}: build failed: ${rc}")
   endif()
-  execute_process(COMMAND "${dir}/${name}" RESULT_VARIABLE rc)
-  if(rc)
-    message(FATAL_ERROR "${project}: run failed: ${rc}")
+  foreach(attempt RANGE 1 ${arg_ATTEMPTS})
+    execute_process(COMMAND "${dir}/${name}" ${arg_RUN} RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+    if(NOT rc AND out MATCHES "${expect}")
+      message(STATUS "${project}: ok (run ${attempt} of at most ${arg_ATTEMPTS})\n${out}")
+      return()
+    endif()
+    message(STATUS "${project}: run ${attempt}: exit ${rc}; output:\n${out}")
+  endforeach()
+  message(FATAL_ERROR "${project}: run failed")
+endfunction()
+
+# A minimal consumer of roam::core, and examples/learned_model, which learns from its
+# demonstrations and compiles the model in with roam_add_model at build time.
+consumer(tests/install/consumer "")
+consumer(examples/learned_model "")
+# The port: examples/host_controller against roam::port, roam::port_linux and roam::port_sim
+# of the install, run in its --loopback mode (simulated axes in-process: no CAN needed) to
+# the attractor.
+if(WITH_PORT)
+  if(NOT EXISTS "${prefix}/include/roam/port/drive.hpp" OR NOT EXISTS "${prefix}/include/roam/port/sim/odrive_sim.hpp")
+    message(FATAL_ERROR "install tree incomplete: the port headers")
   endif()
-endforeach()
+  consumer(examples/host_controller "stopped: goal reached" ATTEMPTS 3
+           CONFIGURE -DHOST_CONTROLLER_FIND_ROAM=ON RUN --loopback)
+else()
+  message(STATUS "no Linux port in this build: examples/host_controller not built")
+endif()
 message(STATUS "find_package(roam) from ${prefix}: ok")

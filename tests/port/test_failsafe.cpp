@@ -46,15 +46,16 @@
 #include <vector>
 
 #include "rig.hpp"
+#include "roam/port/byte_order.hpp"
 #include "roam/port/canopen_codec.hpp"
 #include "roam/port/cia402.hpp"
 #include "roam/port/cia402_drive.hpp"
-#include "roam/port/cia402_sim.hpp"
 #include "roam/port/clock.hpp"
 #include "roam/port/loopback_transport.hpp"
 #include "roam/port/odrive_codec.hpp"
 #include "roam/port/odrive_drive.hpp"
-#include "roam/port/odrive_sim.hpp"
+#include "roam/port/sim/cia402_sim.hpp"
+#include "roam/port/sim/odrive_sim.hpp"
 #include "roam/port/streamer.hpp"
 
 using namespace roam::port;
@@ -69,14 +70,8 @@ std::int64_t irange(Rng& r, std::int64_t a, std::int64_t b) {
 }
 bool chance(Rng& r, double p) { return p > 0.0 && std::uniform_real_distribution<double>(0.0, 1.0)(r) < p; }
 
-void put_u32(std::uint8_t* p, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) p[i] = std::uint8_t(v >> (8 * i));
-}
-void put_f32(std::uint8_t* p, float v) {
-  std::uint32_t u = 0;
-  std::memcpy(&u, &v, 4);
-  put_u32(p, u);
-}
+using bytes::put_f32;
+using bytes::put_u32;
 
 // ---- time ----------------------------------------------------------------------------------
 
@@ -308,48 +303,21 @@ struct Cia402Bench {
   double vel_tol = 0.0;
   double slew_tol = 0.0;
 
-  static Cia402DriveConfig drive_config(std::uint8_t node, double vu) {
-    Cia402DriveConfig c;
-    c.node_id = node;
-    c.counts_per_turn = 4096.0;
-    c.vel_units_per_turn_per_s = vu;
-    c.heartbeat_timeout_us = 250'000;
-    return c;
-  }
-  static Cia402SimConfig sim_config(std::uint8_t node, double pos, double vu) {
-    Cia402SimConfig c;
-    c.node_id = node;
-    c.counts_per_turn = 4096.0;
-    c.vel_units_per_turn_per_s = vu;
-    c.profile_accel_units = std::uint32_t(vu * 100.0);
-    c.quick_stop_decel_units = std::uint32_t(vu * 200.0);
-    c.initial_pos_turns = pos;
-    return c;
-  }
   Cia402Bench(const Clock& host_clock, const Scenario& sc, double x0, double y0)
       : host(bus.endpoint(0), host_clock, true_now),
         master(host, CanopenMasterConfig{}),
-        x(host, master, drive_config(2, sc.vel_units)),
-        y(host, master, drive_config(3, sc.vel_units)),
+        x(host, master, rig::cia402_drive_config(2, sc.vel_units)),  // the port tests' CiA 402 settings
+        y(host, master, rig::cia402_drive_config(3, sc.vel_units)),
         vel_units(sc.vel_units) {
-    sim[0].configure(sim_config(2, x0, sc.vel_units));
-    sim[1].configure(sim_config(3, y0, sc.vel_units));
+    sim[0].configure(rig::cia402_sim_config(2, x0, sc.vel_units));
+    sim[1].configure(rig::cia402_sim_config(3, y0, sc.vel_units));
     vel_tol = 0.5 / vel_units + 1e-9;
     slew_tol = 1.0 / vel_units + 1e-9;
   }
   static bool is_feedback(const CanFrame& f) {
     return f.id == canopen::kCobTpdo2 + 2 || f.id == canopen::kCobTpdo2 + 3;
   }
-  void sim_poll(std::int64_t t) {
-    CanFrame f;
-    Transport& ep = bus.endpoint(1);
-    while (ep.receive(&f, 0) == RxStatus::frame) {
-      sim[0].on_frame(f, t, ep);
-      sim[1].on_frame(f, t, ep);
-    }
-    sim[0].step(t, ep);
-    sim[1].step(t, ep);
-  }
+  void sim_poll(std::int64_t t) { sim::poll_nodes(bus.endpoint(1), sim, 2, t); }
 
   Wire classify(const CanFrame& f) const {
     Wire w;
