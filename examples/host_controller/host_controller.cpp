@@ -4,6 +4,8 @@
 //
 //   host_controller --iface vcan0        # real SocketCAN (run `roam drive-sim --node 0 --node 1` too)
 //   host_controller --loopback           # no CAN at all: simulated axes in-process, real clock
+//   host_controller --loopback --virtual-time   # ... and simulated time: deterministic, as fast
+//                                                 # as the machine allows (what the install test runs)
 //   options: --rate-hz 500  --rt 50 (SCHED_FIFO priority)  --mlock
 //
 // What it shows: the transport and clock are interfaces (SocketCanTransport or a LoopbackBus
@@ -58,6 +60,18 @@ struct SimulatingClock final : Clock {
   }
 };
 
+// --loopback --virtual-time: time moves only when the streamer sleeps, so a loaded machine cannot
+// stall the loop past its own watchdogs; the simulated drives run in each sleep.
+struct VirtualTime {
+  ManualClock clock;
+  OdriveSim<2>* sim = nullptr;
+  Transport* drive_side = nullptr;
+  static void run_sim(void* self, std::int64_t /*from_us*/, std::int64_t to_us) {
+    auto* v = static_cast<VirtualTime*>(self);
+    v->sim->poll(*v->drive_side, to_us);
+  }
+};
+
 void print_stats(const char* name, const CycleStats& s) {
   std::printf("  %-16s mean %7.1f us   p99 %6lld us   max %6lld us\n", name, s.mean_us(),
               static_cast<long long>(s.percentile_us(0.99)), static_cast<long long>(s.max_us()));
@@ -67,18 +81,23 @@ void print_stats(const char* name, const CycleStats& s) {
 
 int main(int argc, char** argv) {
   const char* iface = "vcan0";
-  bool loopback = false, lock = false;
+  bool loopback = false, virtual_time = false, lock = false;
   double rate_hz = 500.0;
   int rt = 0;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--iface") && i + 1 < argc) iface = argv[++i];
     else if (!std::strcmp(argv[i], "--loopback")) loopback = true;
+    else if (!std::strcmp(argv[i], "--virtual-time")) virtual_time = true;
     else if (!std::strcmp(argv[i], "--rate-hz") && i + 1 < argc) rate_hz = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--rt") && i + 1 < argc) rt = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--mlock")) lock = true;
-    else { std::fprintf(stderr, "usage: host_controller [--iface IF | --loopback] [--rate-hz R] [--rt PRIO] [--mlock]\n"); return 2; }
+    else { std::fprintf(stderr, "usage: host_controller [--iface IF | --loopback [--virtual-time]] [--rate-hz R] [--rt PRIO] [--mlock]\n"); return 2; }
   }
   if (!(rate_hz > 0.0 && rate_hz <= 10000.0)) return 2;
+  if (virtual_time && !loopback) {
+    std::fprintf(stderr, "host_controller: --virtual-time needs --loopback (real drives run on real time)\n");
+    return 2;
+  }
 
   static LoopbackBus<2, 1024> bus;   // static: fixed capacity, not on the stack
   static OdriveSim<2> sim;
@@ -127,7 +146,13 @@ int main(int argc, char** argv) {
   sclock.sim = &sim;
   sclock.drive_side = &bus.endpoint(1);
   MonotonicClock mclock;
-  Clock& clock = loopback ? static_cast<Clock&>(sclock) : static_cast<Clock&>(mclock);
+  static VirtualTime vtime;
+  vtime.sim = &sim;
+  vtime.drive_side = &bus.endpoint(1);
+  vtime.clock.set_sleep_hook(&VirtualTime::run_sim, &vtime);
+  Clock& clock = virtual_time ? static_cast<Clock&>(vtime.clock)
+                 : loopback   ? static_cast<Clock&>(sclock)
+                              : static_cast<Clock&>(mclock);
 
   const StopReason why = streamer.run(clock, &stop_flag(), 30'000'000);
   char faults[128];

@@ -18,13 +18,9 @@ if(NOT EXISTS "${prefix}/include/roam/roam.hpp" OR NOT EXISTS "${prefix}/lib/cma
 endif()
 # Configures, builds and runs one consumer project against the install; the program must exit
 # 0 with output matching `expect`. CONFIGURE: extra configure arguments; RUN: the program's
-# arguments; ATTEMPTS: runs allowed for a program paced by the real clock (a loaded machine
-# can stall it past its own watchdog; each attempt is held to the same check).
+# arguments.
 function(consumer project expect)
-  cmake_parse_arguments(PARSE_ARGV 2 arg "" "ATTEMPTS" "CONFIGURE;RUN")
-  if(NOT arg_ATTEMPTS)
-    set(arg_ATTEMPTS 1)
-  endif()
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "CONFIGURE;RUN")
   get_filename_component(name "${project}" NAME)
   set(dir "${WORK_DIR}/${name}")
   execute_process(COMMAND ${CMAKE_COMMAND} -S "${SOURCE_DIR}/${project}" -B "${dir}"
@@ -37,15 +33,11 @@ function(consumer project expect)
   if(rc)
     message(FATAL_ERROR "${project}: build failed: ${rc}")
   endif()
-  foreach(attempt RANGE 1 ${arg_ATTEMPTS})
-    execute_process(COMMAND "${dir}/${name}" ${arg_RUN} RESULT_VARIABLE rc OUTPUT_VARIABLE out)
-    if(NOT rc AND out MATCHES "${expect}")
-      message(STATUS "${project}: ok (run ${attempt} of at most ${arg_ATTEMPTS})\n${out}")
-      return()
-    endif()
-    message(STATUS "${project}: run ${attempt}: exit ${rc}; output:\n${out}")
-  endforeach()
-  message(FATAL_ERROR "${project}: run failed")
+  execute_process(COMMAND "${dir}/${name}" ${arg_RUN} RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+  if(rc OR NOT out MATCHES "${expect}")
+    message(FATAL_ERROR "${project}: run failed: exit ${rc}; output:\n${out}")
+  endif()
+  message(STATUS "${project}: ok\n${out}")
 endfunction()
 
 # A minimal consumer of roam::core, and examples/learned_model, which learns from its
@@ -53,14 +45,15 @@ endfunction()
 consumer(tests/install/consumer "")
 consumer(examples/learned_model "")
 # The port: examples/host_controller against roam::port, roam::port_linux and roam::port_sim
-# of the install, run in its --loopback mode (simulated axes in-process: no CAN needed) to
-# the attractor.
+# of the install, run in its --loopback mode (simulated axes in-process: no CAN needed) on
+# virtual time (deterministic: a loaded machine cannot stall it past its watchdogs) to the
+# attractor.
 if(WITH_PORT)
   if(NOT EXISTS "${prefix}/include/roam/port/drive.hpp" OR NOT EXISTS "${prefix}/include/roam/port/sim/odrive_sim.hpp")
     message(FATAL_ERROR "install tree incomplete: the port headers")
   endif()
-  consumer(examples/host_controller "stopped: goal reached" ATTEMPTS 3
-           CONFIGURE -DHOST_CONTROLLER_FIND_ROAM=ON RUN --loopback)
+  consumer(examples/host_controller "stopped: goal reached"
+           CONFIGURE -DHOST_CONTROLLER_FIND_ROAM=ON RUN --loopback --virtual-time)
 else()
   message(STATUS "no Linux port in this build: examples/host_controller not built")
 endif()
