@@ -59,7 +59,7 @@ endif()
 include(CMakePackageConfigHelpers)
 if(ROAM_BUILD_TOOLS)
   # The exporter comes along so that roam_add_model works from an installed roam.
-  install(TARGETS roam_core roam EXPORT roamTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(TARGETS roam_core roam roam-export EXPORT roamTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 else()
   install(TARGETS roam_core EXPORT roamTargets)
 endif()

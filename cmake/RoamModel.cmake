@@ -4,7 +4,8 @@
 # Generates <name>.hpp (constexpr tables, namespace <name>) from the model or scene file at
 # build time, again whenever the file changes, and makes it includable by <target>
 # (`#include "<name>.hpp"`). Works in roam's own build and from an installed roam
-# (find_package(roam) provides the roam::roam exporter and this function).
+# (find_package(roam) provides this function and roam::export, the small exporter it runs:
+# roam-export, which links only the core and the schema library).
 function(_roam_add_generated target kind)
   cmake_parse_arguments(ARG "" "MODEL;SCENE;SCALAR;NAME" "" ${ARGN})
   if(NOT ARG_NAME OR NOT ARG_SCALAR)
@@ -21,12 +22,10 @@ function(_roam_add_generated target kind)
     message(FATAL_ERROR "roam_add_${kind}(${target}): the ${kind} file is required")
   endif()
   get_filename_component(input "${input}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
-  if(TARGET roam)
-    set(exporter $<TARGET_FILE:roam>)
-    set(exporter_target roam)
-  elseif(TARGET roam::roam)
-    set(exporter $<TARGET_FILE:roam::roam>)
-    set(exporter_target roam::roam)
+  if(TARGET roam-export)
+    set(exporter_target roam-export)
+  elseif(TARGET roam::export)
+    set(exporter_target roam::export)
   else()
     message(FATAL_ERROR "roam_add_${kind}: no roam exporter (build roam with ROAM_BUILD_TOOLS, or find_package(roam))")
   endif()
@@ -35,7 +34,7 @@ function(_roam_add_generated target kind)
   add_custom_command(
     OUTPUT ${header}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${dir}
-    COMMAND ${exporter} export ${flag} ${input} --scalar ${ARG_SCALAR} --name ${ARG_NAME} --out ${header}
+    COMMAND ${exporter_target} ${flag} ${input} --scalar ${ARG_SCALAR} --name ${ARG_NAME} --out ${header}
     DEPENDS ${input} ${exporter_target}
     COMMENT "roam export ${ARG_NAME} (${ARG_SCALAR})"
     VERBATIM)

@@ -4,7 +4,7 @@
 // comment, so that no compiler rounding stands between the export and the firmware.
 #include "roam_codegen/export.hpp"
 
-#include "roam_host/errors.hpp"
+#include "roam_schema/errors.hpp"
 
 #include <algorithm>
 #include <cinttypes>

@@ -1,6 +1,6 @@
 # roam firmware for QEMU's mps2 boards: cross-compile with a toolchain file from roam's
-# cmake/toolchains/, against an installed (or build-tree) roam whose `roam` command exports the
-# model and scenes at build time.
+# cmake/toolchains/, against an installed (or build-tree) roam whose exporter (roam-export)
+# writes the tables of the model and scenes at build time.
 #
 #   cmake -S examples/firmware -B build-m4f --toolchain cmake/toolchains/cortex-m4f.cmake \
 #         -DCMAKE_PREFIX_PATH=<roam prefix> -DROAM_FIRMWARE_MODEL=angle.json \

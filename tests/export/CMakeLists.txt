@@ -8,7 +8,7 @@ foreach(scalar IN ITEMS float double q16.16)
   string(REPLACE "." "_" tag ${scalar})
   set(target roam-export-equivalence-${tag})
   add_executable(${target} export_equivalence.cpp)
-  target_link_libraries(${target} PRIVATE roam_host roam_codegen doctest::doctest roam_warnings)
+  target_link_libraries(${target} PRIVATE roam_codegen doctest::doctest roam_warnings)
   roam_add_lasa_models(${target} SCALAR ${scalar} SHAPES ${shapes})
   # The scenes, for the test program: X(namespace, scene file).
   set(list_header ${CMAKE_CURRENT_BINARY_DIR}/${tag}/exported_scenes.hpp)

@@ -10,8 +10,8 @@
 #include "exported_scenes.hpp"
 #include "lasa_models.hpp"
 #include "roam_codegen/export.hpp"
-#include "roam_host/model.hpp"
-#include "roam_host/scene_io.hpp"
+#include "roam_schema/model.hpp"
+#include "roam_schema/scene_io.hpp"
 
 #include <cstdio>
 #include <string>

@@ -7,7 +7,7 @@
 # committed corpus is only read. scripts/fuzz.sh does the long runs.
 #
 # Instrumentation: the fuzz preset puts -fsanitize=address,undefined,fuzzer-no-link into
-# CMAKE_CXX_FLAGS, so roam_host and roam_codegen are instrumented too (coverage feedback and
+# CMAKE_CXX_FLAGS, so the host libraries and roam_codegen are instrumented too (coverage feedback and
 # sanitizer checks inside the readers); only the fuzz executables link libFuzzer's main.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "ROAM_FUZZ needs clang with libFuzzer (configure with: cmake --preset fuzz)")
@@ -49,11 +49,11 @@ function(roam_fuzz_target name)
     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endfunction()
 
-roam_fuzz_target(scene_json RUNS 6000 DICT json.dict LIBS roam_host)
-roam_fuzz_target(model_json RUNS 4000 DICT json.dict LIBS roam_host)
-roam_fuzz_target(export_roundtrip RUNS 3000 DICT json.dict LIBS roam_codegen roam_host)
-roam_fuzz_target(lasa_mat RUNS 2000 DICT mat.dict LIBS roam_host)
-roam_fuzz_target(csv RUNS 20000 DICT csv.dict LIBS roam_host)
+roam_fuzz_target(scene_json RUNS 6000 DICT json.dict LIBS roam::schema)
+roam_fuzz_target(model_json RUNS 4000 DICT json.dict LIBS roam::schema)
+roam_fuzz_target(export_roundtrip RUNS 3000 DICT json.dict LIBS roam_codegen)
+roam_fuzz_target(lasa_mat RUNS 2000 DICT mat.dict LIBS roam::demonstrations)
+roam_fuzz_target(csv RUNS 20000 DICT csv.dict LIBS roam::demonstrations)
 roam_fuzz_target(core_eval RUNS 15000 LIBS roam::core)
 roam_fuzz_target(fixed_point RUNS 50000 LIBS roam::core)
 # The port's CAN input boundary: codecs, drive adapters and the SDO client (header-only).

@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "fuzz_support.hpp"
-#include "roam_host/csv_io.hpp"
-#include "roam_host/demonstrations.hpp"
-#include "roam_host/errors.hpp"
+#include "roam_demonstrations/demonstrations.hpp"
+#include "roam_schema/csv_io.hpp"
+#include "roam_schema/errors.hpp"
 
 namespace {
 

@@ -25,9 +25,9 @@
 
 #include "fuzz_support.hpp"
 #include "roam_codegen/export.hpp"
-#include "roam_host/errors.hpp"
-#include "roam_host/model.hpp"
-#include "roam_host/scene_io.hpp"
+#include "roam_schema/errors.hpp"
+#include "roam_schema/model.hpp"
+#include "roam_schema/scene_io.hpp"
 
 namespace {
 

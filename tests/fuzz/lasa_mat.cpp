@@ -13,8 +13,8 @@
 #include <string_view>
 
 #include "fuzz_support.hpp"
-#include "roam_host/demonstrations.hpp"
-#include "roam_host/errors.hpp"
+#include "roam_demonstrations/demonstrations.hpp"
+#include "roam_schema/errors.hpp"
 
 namespace {
 

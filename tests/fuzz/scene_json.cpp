@@ -15,8 +15,8 @@
 
 #include "core_checks.hpp"
 #include "fuzz_support.hpp"
-#include "roam_host/errors.hpp"
-#include "roam_host/scene_io.hpp"
+#include "roam_schema/errors.hpp"
+#include "roam_schema/scene_io.hpp"
 
 namespace {
 

@@ -19,8 +19,8 @@
 #include <variant>
 #include <vector>
 
-#include "roam_host/errors.hpp"
-#include "roam_host/scene_io.hpp"
+#include "roam_schema/errors.hpp"
+#include "roam_schema/scene_io.hpp"
 
 int main(int argc, char** argv) {
   if (argc < 3) {

@@ -3,7 +3,7 @@
 # the VM. Each case keeps a `candump -L` log and its outputs in build/hil-artifacts/<case>.*.
 # Included at the end of tests/hil/CMakeLists.txt.
 add_executable(roam-hil-min-gamma ${CMAKE_CURRENT_LIST_DIR}/case_min_gamma.cpp)
-target_link_libraries(roam-hil-min-gamma PRIVATE roam_host roam_warnings)
+target_link_libraries(roam-hil-min-gamma PRIVATE roam::schema roam_warnings)
 
 set(roam_hil_artifacts ${PROJECT_BINARY_DIR}/hil-artifacts)
 foreach(hil_case closed_loop obstacle heartbeat_loss sigkill_watchdog bus_noise)

@@ -1,19 +1,22 @@
-# Host-tool tests: the scene and CSV loaders, streamlines and the PNG writer (doctest), and the
+# Host-tool tests: one doctest program per library of host_tools/, named for it (the scene,
+# model and CSV files; the demonstration loaders; the learner and metrics; the plots), and the
 # `roam` command itself run as ctest entries through run_cli.cmake.
-add_executable(roam-host-tests
-  test_main.cpp
-  test_csv_io.cpp
-  test_demonstrations.cpp
-  test_learner.cpp
-  test_model_file.cpp
-  test_metrics.cpp
-  test_plot.cpp
-  test_scene_io.cpp)
+add_library(roam-host-test-main OBJECT test_main.cpp)
+target_link_libraries(roam-host-test-main PRIVATE doctest::doctest)
+function(roam_host_test component)
+  add_executable(roam-${component}-tests ${ARGN})
+  target_link_libraries(roam-${component}-tests PRIVATE roam-host-test-main roam::${component}
+                        roam_example_scenes doctest::doctest roam_warnings)
+  target_include_directories(roam-${component}-tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  target_compile_definitions(roam-${component}-tests PRIVATE ROAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME host_tools_${component} COMMAND roam-${component}-tests)
+endfunction()
+roam_host_test(schema test_csv_io.cpp test_model_file.cpp test_scene_io.cpp)
+roam_host_test(demonstrations test_demonstrations.cpp)
 # matio directly too: the demonstration tests write damaged MAT files of their own.
-target_link_libraries(roam-host-tests PRIVATE roam_host roam_example_scenes doctest::doctest
-                                              PkgConfig::MATIO roam_warnings)
-target_compile_definitions(roam-host-tests PRIVATE ROAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_test(NAME host_tools COMMAND roam-host-tests)
+target_link_libraries(roam-demonstrations-tests PRIVATE PkgConfig::MATIO)
+roam_host_test(learning test_learner.cpp test_metrics.cpp)
+roam_host_test(plot test_plot.cpp)
 
 # ---- the command line: exit codes, messages, and what lands on disk ------------------------
 # run_cli.cmake runs `roam` with ARGS (separated by "|", as ";" would split the argument) and

@@ -7,9 +7,9 @@
 #include <sstream>
 #include <string>
 
-#include "roam_host/atomic_file.hpp"
-#include "roam_host/csv_io.hpp"
-#include "roam_host/errors.hpp"
+#include "roam_schema/atomic_file.hpp"
+#include "roam_schema/csv_io.hpp"
+#include "roam_schema/errors.hpp"
 
 namespace fs = std::filesystem;
 using roam_host::InputError;

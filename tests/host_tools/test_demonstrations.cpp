@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "roam_host/demonstrations.hpp"
-#include "roam_host/errors.hpp"
+#include "roam_demonstrations/demonstrations.hpp"
+#include "roam_schema/errors.hpp"
 
 namespace fs = std::filesystem;
 using roam_host::Demonstration;

@@ -1,4 +1,4 @@
-// The motion learner (roam_host/learner.hpp) on synthetic demonstrations built here (a
+// The motion learner (roam_learning/learner.hpp) on synthetic demonstrations built here (a
 // branching set like LASA's Multi_Models, 3D helices, degenerate sets) and on the real LASA
 // handwriting shapes. Each LASA shape is learned once (demos 1–4, subsample 2, seed 1: the
 // lasa-bench protocol) and shared by the test cases below.
@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "roam_host/demonstrations.hpp"
-#include "roam_host/errors.hpp"
-#include "roam_host/learner.hpp"
-#include "roam_host/model.hpp"
+#include "roam_demonstrations/demonstrations.hpp"
+#include "roam_learning/learner.hpp"
+#include "roam_schema/errors.hpp"
+#include "roam_schema/model.hpp"
 
 namespace fs = std::filesystem;
 using roam_host::Demonstration;

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "roam_host/metrics.hpp"
+#include "roam_learning/metrics.hpp"
 
 namespace m = roam_host::metrics;
 using m::RolloutEnd;

@@ -1,4 +1,4 @@
-// Model files (roam_host/model.hpp): a valid model, written by write_model_file, read back
+// Model files (roam_schema/model.hpp): a valid model, written by write_model_file, read back
 // exactly; then the same file damaged in one place at a time (through nlohmann, or as text),
 // each read an InputError `<file>: <JSON path>: …`.
 #include <doctest/doctest.h>
@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "roam_host/errors.hpp"
-#include "roam_host/model.hpp"
+#include "roam_schema/errors.hpp"
+#include "roam_schema/model.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

@@ -8,11 +8,11 @@
 #include <stdexcept>
 #include <string>
 
-#include "roam_host/atomic_file.hpp"
-#include "roam_host/errors.hpp"
-#include "roam_host/model.hpp"
-#include "roam_host/plot.hpp"
-#include "roam_host/scene_io.hpp"
+#include "roam_plot/plot.hpp"
+#include "roam_schema/atomic_file.hpp"
+#include "roam_schema/errors.hpp"
+#include "roam_schema/model.hpp"
+#include "roam_schema/scene_io.hpp"
 
 namespace fs = std::filesystem;
 

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "example_scenes.hpp"
-#include "roam_host/errors.hpp"
-#include "roam_host/scene_io.hpp"
+#include "roam_schema/errors.hpp"
+#include "roam_schema/scene_io.hpp"
 
 namespace fs = std::filesystem;
 using roam_host::AnyScene;

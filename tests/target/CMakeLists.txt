@@ -20,7 +20,7 @@ roam_lasa_model(${shape} model)
 
 # The host side of the comparison: the same model and scenes, exported for the host.
 add_executable(roam-target-check target_check.cpp)
-target_link_libraries(roam-target-check PRIVATE roam_host roam_warnings)
+target_link_libraries(roam-target-check PRIVATE roam::schema roam_warnings)
 add_dependencies(roam-target-check roam_lasa_model_${shape})
 foreach(scalar IN ITEMS float q16.16)
   string(REPLACE "." "_" tag ${scalar})

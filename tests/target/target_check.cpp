@@ -23,7 +23,7 @@
 #include <roam/fixed_point.hpp>
 #include <roam/roam.hpp>
 
-#include "roam_host/model.hpp"
+#include "roam_schema/model.hpp"
 #include "target_ellipse_float.hpp"
 #include "target_ellipse_q16_16.hpp"
 #include "target_model_float.hpp"

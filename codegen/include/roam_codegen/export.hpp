@@ -7,8 +7,8 @@
 #ifndef ROAM_CODEGEN_EXPORT_HPP_INCLUDED
 #define ROAM_CODEGEN_EXPORT_HPP_INCLUDED
 
-#include "roam_host/model.hpp"
-#include "roam_host/scene_io.hpp"
+#include "roam_schema/model.hpp"
+#include "roam_schema/scene_io.hpp"
 
 #include <cstddef>
 #include <string>

@@ -1,0 +1,73 @@
+#include "cli_options.hpp"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "roam_schema/errors.hpp"
+
+namespace roam_cli {
+
+CLI::Option* add_method_option(CLI::App* command, std::string* method) {
+  return command->add_option("--method", *method, "Avoidance method, overrides the scene file's")
+      ->check(CLI::IsMember({"rotation", "modulation", "none"}));
+}
+
+void apply_method_option(roam_host::AnyScene& scene, const std::string& method) {
+  if (method.empty()) return;
+  const std::optional<roam::Method> m = roam_host::method_from_name(method);
+  if (!m) throw roam_host::InputError("--method: unknown method \"" + method + "\"");
+  roam_host::set_method(scene, *m);
+}
+
+std::optional<roam_host::AnyScene> load_scene_option(const std::string& scene,
+                                                     const std::string& method) {
+  if (scene.empty()) {
+    if (!method.empty()) {
+      throw roam_host::InputError("--method: needs --scene (the obstacles it applies to)");
+    }
+    return std::nullopt;
+  }
+  roam_host::AnyScene loaded = roam_host::load_scene(scene);
+  apply_method_option(loaded, method);
+  return loaded;
+}
+
+std::vector<double> parse_number_list(const std::string& text, const std::string& option,
+                                      const std::vector<std::string>& names) {
+  std::string format;
+  for (const std::string& n : names) format += (format.empty() ? "" : ",") + n;
+  const auto fail = [&](const std::string& what) {
+    throw roam_host::InputError(option + ": " + what + " (expected " + format + ", got \"" + text +
+                                "\")");
+  };
+  std::vector<double> values;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (values.size() >= names.size()) fail("too many values");
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || end != item.c_str() + item.size()) {
+      fail(names[values.size()] + " is not a number");
+    }
+    if (!std::isfinite(v)) fail(names[values.size()] + " must be finite");
+    values.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (values.size() != names.size()) fail("too few values");
+  return values;
+}
+
+roam_host::PlotRange parse_range_option(const std::string& text, const std::string& option) {
+  const std::vector<double> v = parse_number_list(text, option, {"XMIN", "XMAX", "YMIN", "YMAX"});
+  if (!(v[0] < v[1] && v[2] < v[3])) {
+    throw roam_host::InputError(option + ": needs XMIN < XMAX and YMIN < YMAX (got \"" + text +
+                                "\")");
+  }
+  return roam_host::PlotRange{v[0], v[1], v[2], v[3]};
+}
+
+}  // namespace roam_cli

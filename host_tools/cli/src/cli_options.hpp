@@ -1,0 +1,36 @@
+// cli_options.hpp — option values several subcommands share, parsed with messages that name
+// the option.
+#ifndef ROAM_CLI_OPTIONS_HPP_INCLUDED
+#define ROAM_CLI_OPTIONS_HPP_INCLUDED
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "roam_plot/plot.hpp"
+#include "roam_schema/scene_io.hpp"
+
+namespace roam_cli {
+
+/// Adds `--method rotation|modulation|none` (overrides the scene file's) storing into `method`.
+CLI::Option* add_method_option(CLI::App* command, std::string* method);
+/// Applies a `--method` value (empty: keep the scene's).
+void apply_method_option(roam_host::AnyScene& scene, const std::string& method);
+
+/// The optional `--scene` of a command that also takes `--model`, with `--method` applied;
+/// empty without `--scene` (then a `--method` has nothing to apply to: an error).
+std::optional<roam_host::AnyScene> load_scene_option(const std::string& scene,
+                                                     const std::string& method);
+
+/// "a,b,c,…" with exactly one finite number per name; the option and the names (joined:
+/// "XMIN,XMAX,YMIN,YMAX") appear in the error messages.
+std::vector<double> parse_number_list(const std::string& text, const std::string& option,
+                                      const std::vector<std::string>& names);
+
+/// `--range XMIN,XMAX,YMIN,YMAX`.
+roam_host::PlotRange parse_range_option(const std::string& text, const std::string& option);
+
+}  // namespace roam_cli
+
+#endif  // ROAM_CLI_OPTIONS_HPP_INCLUDED

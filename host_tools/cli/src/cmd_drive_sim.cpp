@@ -1,0 +1,520 @@
+// roam drive-sim — simulated ODrive axes (CAN Simple) on a CAN interface, for people without
+// hardware and for the HIL tests: the axis state machine, velocity following with a
+// first-order lag and an acceleration limit, position integration, cyclic heartbeat and
+// encoder estimates, the watchdog, and fault injection. The model is roam/port/odrive_sim.hpp.
+// --protocol cia402: simulated CiA 402 drives (CANopen slaves) instead, one per --node
+// (roam/port/cia402_sim.hpp): object dictionary + SDO server, NMT, PDOs on SYNC, the 402 state
+// machine, producer/consumer heartbeat, RPDO timer, and their fault injection.
+//
+// Runs until --duration-s or SIGINT/SIGTERM; state changes go to stderr as they happen, a
+// summary per axis at the end.
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "roam/port/canopen_codec.hpp"
+#include "roam/port/cia402.hpp"
+#include "roam/port/cia402_sim.hpp"
+#include "roam/port/linux/monotonic_clock.hpp"
+#include "roam/port/linux/socketcan_transport.hpp"
+#include "roam/port/linux/stop_signals.hpp"
+#include "roam/port/odrive_codec.hpp"
+#include "roam/port/odrive_sim.hpp"
+#include "roam_schema/errors.hpp"
+
+namespace roam_cli {
+
+namespace {
+
+constexpr int kMaxAxes = 16;
+
+/// --node values: each within [lo, hi] (`range` says so in the message), none twice.
+void check_node_ids(const std::vector<int>& nodes, int lo, int hi, const char* range) {
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (nodes[i] < lo || nodes[i] > hi) {
+      throw roam_host::InputError(std::string("--node: ") + range + " (got " + std::to_string(nodes[i]) + ")");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (nodes[j] == nodes[i]) {
+        throw roam_host::InputError("--node: node " + std::to_string(nodes[i]) + " given twice");
+      }
+    }
+  }
+}
+
+struct DriveSimOptions {
+  std::string iface = "vcan0";
+  std::string protocol = "odrive";
+  std::vector<int> nodes;
+  std::vector<std::string> start_turns;  // NODE=TURNS
+  double vel_limit = 10.0;
+  double accel_limit = 50.0;
+  double time_constant_ms = 20.0;
+  double heartbeat_ms = 100.0;
+  double encoder_ms = 10.0;
+  double watchdog_ms = 200.0;
+  double duration_s = 0.0;
+  double tick_ms = 1.0;
+  std::string fault;
+  int fault_node = -1;
+  double fault_after_s = 0.0;
+  std::string fault_error;  // default: 0x200 (odrive axis error), 0x2310 (cia402 EMCY code)
+  // cia402 only
+  double counts_per_turn = 4096.0;
+  double vel_units_per_turn_per_s = 4096.0;
+  std::string fault_object = "0x6060:0";
+  std::string fault_abort_code = "0x06090030";
+  const CLI::App* cmd = nullptr;  // which options were given explicitly
+};
+
+std::string hex(std::uint32_t v) {
+  char b[16];
+  std::snprintf(b, sizeof b, "0x%X", v);
+  return b;
+}
+
+void require_positive(double v, const std::string& option, bool allow_zero = false) {
+  if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0)) {
+    std::ostringstream s;
+    s << option << ": must be a finite number " << (allow_zero ? ">= 0" : "> 0") << " (got " << v << ")";
+    throw roam_host::InputError(s.str());
+  }
+}
+
+std::uint32_t parse_error_code(const std::string& text, const std::string& option = "--fault-error",
+                               std::uint32_t max = 0xFFFFFFFFu, const char* example = "0x200") {
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long v = std::strtoul(text.c_str(), &end, 0);
+  if (text.empty() || *end != '\0' || errno != 0 || v == 0 || v > max) {
+    throw roam_host::InputError(option + ": expected a non-zero " + (max == 0xFFFFu ? "16" : "32") +
+                                "-bit code such as " + example + " (got \"" + text + "\")");
+  }
+  return std::uint32_t(v);
+}
+
+void run_cia402_sim(const DriveSimOptions& o);
+
+void run_drive_sim(const DriveSimOptions& o) {
+  if (o.protocol == "cia402") {
+    run_cia402_sim(o);
+    return;
+  }
+  for (const char* opt : {"--counts-per-turn", "--vel-units-per-turn-per-s", "--fault-object", "--fault-abort-code"}) {
+    if (o.cmd != nullptr && o.cmd->count(opt) > 0) {
+      throw roam_host::InputError(std::string(opt) + ": only with --protocol cia402");
+    }
+  }
+  if (o.fault == "reboot" || o.fault == "sdo-abort" || o.fault == "drive-fault") {
+    throw roam_host::InputError("--fault " + o.fault + ": only with --protocol cia402 (odrive: heartbeat-stop, "
+                                "estimates-stop, silent, axis-error)");
+  }
+  if (o.nodes.empty()) throw roam_host::InputError("--node: give at least one node ID (0..63)");
+  if (o.nodes.size() > std::size_t(kMaxAxes)) {
+    throw roam_host::InputError("--node: at most " + std::to_string(kMaxAxes) + " axes");
+  }
+  check_node_ids(o.nodes, 0, roam::port::odrive::kMaxNodeId, "node IDs are 0..63");
+  require_positive(o.vel_limit, "--vel-limit-turns-per-s");
+  require_positive(o.accel_limit, "--accel-limit-turns-per-s2");
+  require_positive(o.time_constant_ms, "--time-constant-ms", true);
+  require_positive(o.heartbeat_ms, "--heartbeat-ms");
+  require_positive(o.encoder_ms, "--encoder-ms");
+  require_positive(o.watchdog_ms, "--watchdog-timeout-ms", true);
+  require_positive(o.duration_s, "--duration-s", true);
+  require_positive(o.tick_ms, "--tick-ms");
+  require_positive(o.fault_after_s, "--fault-after-s", true);
+
+  static roam::port::OdriveSim<kMaxAxes> sim;  // static: 16 axes are not stack material
+  sim.set_axis_count(int(o.nodes.size()));
+  for (std::size_t i = 0; i < o.nodes.size(); ++i) {
+    roam::port::OdriveSimConfig c;
+    c.node_id = std::uint8_t(o.nodes[i]);
+    c.vel_limit_turns_per_s = o.vel_limit;
+    c.accel_limit_turns_per_s2 = o.accel_limit;
+    c.vel_time_constant_s = o.time_constant_ms * 1e-3;
+    c.heartbeat_period_us = std::int64_t(o.heartbeat_ms * 1000.0);
+    c.encoder_period_us = std::int64_t(o.encoder_ms * 1000.0);
+    c.watchdog_timeout_us = std::int64_t(o.watchdog_ms * 1000.0);
+    sim.axis(int(i)).configure(c);
+  }
+  for (const std::string& s : o.start_turns) {
+    const std::size_t eq = s.find('=');
+    char* end = nullptr;
+    const long node = eq == std::string::npos ? -1 : std::strtol(s.c_str(), &end, 10);
+    const double turns = eq == std::string::npos ? 0.0 : std::strtod(s.c_str() + eq + 1, nullptr);
+    int index = -1;
+    for (std::size_t i = 0; i < o.nodes.size(); ++i) {
+      if (o.nodes[i] == node) index = int(i);
+    }
+    if (eq == std::string::npos || end != s.c_str() + eq || index < 0 || !std::isfinite(turns)) {
+      throw roam_host::InputError("--start-turns: expected NODE=TURNS for one of the --node IDs (got \"" +
+                                  s + "\")");
+    }
+    roam::port::OdriveSimConfig c = sim.axis(index).config();
+    c.initial_pos_turns = turns;
+    sim.axis(index).configure(c);
+  }
+  int fault_index = -1;
+  std::uint32_t fault_code = 0;
+  if (!o.fault.empty()) {
+    for (std::size_t i = 0; i < o.nodes.size(); ++i) {
+      if (o.nodes[i] == (o.fault_node < 0 ? o.nodes[0] : o.fault_node)) fault_index = int(i);
+    }
+    if (fault_index < 0) {
+      throw roam_host::InputError("--fault-node: " + std::to_string(o.fault_node) + " is not one of the --node IDs");
+    }
+    if (o.fault == "axis-error") fault_code = parse_error_code(o.fault_error.empty() ? "0x200" : o.fault_error);
+  }
+
+  roam::port::CanFilter filters[kMaxAxes];
+  for (std::size_t i = 0; i < o.nodes.size(); ++i) {
+    filters[i].id = std::uint32_t(o.nodes[i]) << 5;
+    filters[i].mask = 0x7E0;  // every command of the node
+  }
+  roam::port::SocketCanOptions so;
+  so.filters = filters;
+  so.filter_count = int(o.nodes.size());
+  roam::port::SocketCanTransport can;
+  if (const int err = can.open(o.iface.c_str(), so)) {
+    throw roam_host::InputError("--iface " + o.iface + ": cannot open the CAN interface: " + std::strerror(err));
+  }
+  roam::port::install_stop_signals();
+  roam::port::MonotonicClock clock;
+
+  std::cerr << "roam drive-sim: " << o.nodes.size() << " ODrive axes on " << o.iface << " (nodes";
+  for (int n : o.nodes) std::cerr << ' ' << n;
+  std::cerr << "), heartbeat " << o.heartbeat_ms << " ms, estimates " << o.encoder_ms << " ms, watchdog "
+            << (o.watchdog_ms > 0 ? std::to_string(std::llround(o.watchdog_ms)) + " ms" : std::string("off")) << std::endl;
+
+  const std::int64_t tick_us = std::int64_t(o.tick_ms * 1000.0) > 0 ? std::int64_t(o.tick_ms * 1000.0) : 1;
+  const std::int64_t t0 = clock.now_us();
+  const std::int64_t fault_at = t0 + std::int64_t(o.fault_after_s * 1e6);
+  bool fault_done = o.fault.empty();
+  std::int64_t next = t0;
+  while (!roam::port::stop_flag().load()) {
+    const std::int64_t now = clock.now_us();
+    if (o.duration_s > 0 && now - t0 >= std::int64_t(o.duration_s * 1e6)) break;
+    if (!fault_done && now >= fault_at) {
+      roam::port::OdriveSimAxis& a = sim.axis(fault_index);
+      if (o.fault == "heartbeat-stop") a.set_heartbeats(false);
+      if (o.fault == "estimates-stop") a.set_estimates(false);
+      if (o.fault == "silent") a.set_silent(true);
+      if (o.fault == "axis-error") a.inject_error(fault_code);
+      std::cerr << "roam drive-sim: t=" << double(now - t0) * 1e-6 << " s: node " << o.nodes[std::size_t(fault_index)]
+                << ": injected fault " << o.fault << (fault_code ? " " + hex(fault_code) : std::string()) << std::endl;
+      fault_done = true;
+    }
+    sim.poll(can, now);
+    for (std::size_t i = 0; i < o.nodes.size(); ++i) {
+      roam::port::OdriveSimAxis& a = sim.axis(int(i));
+      const std::uint32_t ev = a.take_events();
+      if (ev == 0) continue;
+      std::cerr << "roam drive-sim: t=" << double(now - t0) * 1e-6 << " s: node " << o.nodes[i] << ": ";
+      if (ev & roam::port::kSimEventWatchdog) std::cerr << "WATCHDOG_TIMER_EXPIRED, ";
+      if (ev & roam::port::kSimEventEstop) std::cerr << "ESTOP_REQUESTED, ";
+      if (ev & roam::port::kSimEventCleared) std::cerr << "errors cleared, ";
+      std::cerr << roam::port::odrive::axis_state_name(a.state()) << " (error " << hex(a.axis_error())
+                << ", pos " << a.pos_turns() << " turns)" << std::endl;
+    }
+    next += tick_us;
+    if (next < now) next = now + tick_us;
+    clock.sleep_until_us(next);
+  }
+  for (std::size_t i = 0; i < o.nodes.size(); ++i) {
+    const roam::port::OdriveSimAxis& a = sim.axis(int(i));
+    std::cout << "node " << o.nodes[i] << ": " << roam::port::odrive::axis_state_name(a.state())
+              << " error " << hex(a.axis_error()) << " pos " << a.pos_turns() << " turns, vel "
+              << a.vel_turns_per_s() << " turns/s; " << a.counters().commands << " commands, "
+              << a.counters().malformed << " malformed, " << a.counters().watchdog_expiries
+              << " watchdog expiries, " << a.counters().heartbeats_sent << " heartbeats, "
+              << a.counters().estimates_sent << " estimates sent\n";
+  }
+  const roam::port::TransportCounters& c = can.counters();
+  std::cout << "bus: " << c.rx_frames << " frames received, " << c.tx_frames << " sent, " << c.tx_dropped
+            << " dropped, " << c.rx_overflow_drops << " kernel RX drops; " << sim.unknown_frames()
+            << " frames for no axis\n";
+}
+
+const char* nmt_state_name(std::uint8_t s) {
+  switch (s) {
+    case roam::port::canopen::kNmtBootUp: return "boot-up";
+    case roam::port::canopen::kNmtStopped: return "stopped";
+    case roam::port::canopen::kNmtOperational: return "operational";
+    case roam::port::canopen::kNmtPreOp: return "pre-operational";
+    default: return "?";
+  }
+}
+
+// INDEX:SUB, e.g. 0x6060:0 or 0x1016:01
+void parse_object(const std::string& text, std::uint16_t* index, std::uint8_t* sub) {
+  const std::size_t colon = text.find(':');
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long i = colon == std::string::npos ? 0 : std::strtoul(text.c_str(), &end, 16);
+  const bool index_ok = colon != std::string::npos && colon > 0 && end == text.c_str() + colon && i <= 0xFFFF && errno == 0;
+  char* end2 = nullptr;
+  const unsigned long sb = index_ok ? std::strtoul(text.c_str() + colon + 1, &end2, 16) : 0;
+  if (!index_ok || colon + 1 >= text.size() || *end2 != '\0' || sb > 0xFF || errno != 0) {
+    throw roam_host::InputError("--fault-object: expected INDEX:SUB in hex, e.g. 0x6060:0 (got \"" + text + "\")");
+  }
+  *index = std::uint16_t(i);
+  *sub = std::uint8_t(sb);
+}
+
+void run_cia402_sim(const DriveSimOptions& o) {
+  using namespace roam::port;
+  for (const char* opt : {"--vel-limit-turns-per-s", "--accel-limit-turns-per-s2", "--heartbeat-ms", "--encoder-ms",
+                          "--watchdog-timeout-ms"}) {
+    if (o.cmd != nullptr && o.cmd->count(opt) > 0) {
+      throw roam_host::InputError(std::string(opt) +
+                                  ": only with --protocol odrive (a CiA 402 drive gets its heartbeat "
+                                  "period and watchdogs from the master's SDO writes)");
+    }
+  }
+  if (o.nodes.empty()) throw roam_host::InputError("--node: give at least one node ID (1..127)");
+  if (o.nodes.size() > std::size_t(kMaxAxes)) {
+    throw roam_host::InputError("--node: at most " + std::to_string(kMaxAxes) + " drives");
+  }
+  check_node_ids(o.nodes, 1, 127, "CANopen node IDs are 1..127");
+  require_positive(o.counts_per_turn, "--counts-per-turn");
+  require_positive(o.vel_units_per_turn_per_s, "--vel-units-per-turn-per-s");
+  require_positive(o.time_constant_ms, "--time-constant-ms", true);
+  require_positive(o.duration_s, "--duration-s", true);
+  require_positive(o.tick_ms, "--tick-ms");
+  require_positive(o.fault_after_s, "--fault-after-s", true);
+  if (o.fault == "estimates-stop" || o.fault == "axis-error") {
+    throw roam_host::InputError("--fault " + o.fault + ": only with --protocol odrive (cia402: heartbeat-stop, "
+                                "silent, reboot, sdo-abort, drive-fault)");
+  }
+
+  static Cia402Sim sims[kMaxAxes];  // static: not stack material
+  const int count = int(o.nodes.size());
+  for (int i = 0; i < count; ++i) {
+    Cia402SimConfig c;
+    c.node_id = std::uint8_t(o.nodes[std::size_t(i)]);
+    c.counts_per_turn = o.counts_per_turn;
+    c.vel_units_per_turn_per_s = o.vel_units_per_turn_per_s;
+    c.vel_time_constant_s = o.time_constant_ms * 1e-3;
+    // the defaults' dynamics (100 turns/s² profile, 200 turns/s² quick stop) in these units
+    c.profile_accel_units = std::uint32_t(std::fmin(100.0 * o.vel_units_per_turn_per_s, 4e9));
+    c.quick_stop_decel_units = std::uint32_t(std::fmin(200.0 * o.vel_units_per_turn_per_s, 4e9));
+    sims[i].configure(c);  // boots: the boot-up message goes out at the first step
+  }
+  for (const std::string& s : o.start_turns) {
+    const std::size_t eq = s.find('=');
+    char* end = nullptr;
+    const long node = eq == std::string::npos ? -1 : std::strtol(s.c_str(), &end, 10);
+    const double turns = eq == std::string::npos ? 0.0 : std::strtod(s.c_str() + eq + 1, nullptr);
+    int index = -1;
+    for (int i = 0; i < count; ++i) {
+      if (o.nodes[std::size_t(i)] == node) index = i;
+    }
+    if (eq == std::string::npos || end != s.c_str() + eq || index < 0 || !std::isfinite(turns)) {
+      throw roam_host::InputError("--start-turns: expected NODE=TURNS for one of the --node IDs (got \"" +
+                                  s + "\")");
+    }
+    Cia402SimConfig c = sims[index].config();
+    c.initial_pos_turns = turns;
+    sims[index].configure(c);
+  }
+  int fault_index = -1;
+  std::uint32_t fault_code = 0;
+  std::uint16_t fault_index_od = 0;
+  std::uint8_t fault_sub = 0;
+  if (!o.fault.empty()) {
+    for (int i = 0; i < count; ++i) {
+      if (o.nodes[std::size_t(i)] == (o.fault_node < 0 ? o.nodes[0] : o.fault_node)) fault_index = i;
+    }
+    if (fault_index < 0) {
+      throw roam_host::InputError("--fault-node: " + std::to_string(o.fault_node) + " is not one of the --node IDs");
+    }
+    if (o.fault == "drive-fault") {
+      fault_code = parse_error_code(o.fault_error.empty() ? "0x2310" : o.fault_error, "--fault-error", 0xFFFFu,
+                                    "0x2310");
+    }
+    if (o.fault == "sdo-abort") {
+      parse_object(o.fault_object, &fault_index_od, &fault_sub);
+      fault_code = parse_error_code(o.fault_abort_code, "--fault-abort-code", 0xFFFFFFFFu, "0x06090030");
+    }
+  }
+
+  // NMT, SYNC, every heartbeat (the consumer picks the master's), per node RPDO1/2 and SDO requests
+  CanFilter filters[3 + 3 * kMaxAxes];
+  int nf = 0;
+  filters[nf++] = CanFilter{canopen::kCobNmt, 0x7FF, false};
+  filters[nf++] = CanFilter{canopen::kCobSync, 0x7FF, false};
+  filters[nf++] = CanFilter{canopen::kCobHeartbeat, 0x780, false};
+  for (int i = 0; i < count; ++i) {
+    const std::uint32_t n = std::uint32_t(o.nodes[std::size_t(i)]);
+    filters[nf++] = CanFilter{canopen::kCobRpdo1 + n, 0x7FF, false};
+    filters[nf++] = CanFilter{canopen::kCobRpdo2 + n, 0x7FF, false};
+    filters[nf++] = CanFilter{canopen::kCobSdoRx + n, 0x7FF, false};
+  }
+  SocketCanOptions so;
+  so.filters = filters;
+  so.filter_count = nf;
+  SocketCanTransport can;
+  if (const int err = can.open(o.iface.c_str(), so)) {
+    throw roam_host::InputError("--iface " + o.iface + ": cannot open the CAN interface: " + std::strerror(err));
+  }
+  install_stop_signals();
+  MonotonicClock clock;
+
+  std::cerr << "roam drive-sim: " << count << " CiA 402 drives on " << o.iface << " (nodes";
+  for (int n : o.nodes) std::cerr << ' ' << n;
+  std::cerr << "), " << o.counts_per_turn << " counts/turn, " << o.vel_units_per_turn_per_s
+            << " velocity units per turn/s" << std::endl;
+
+  struct Seen {
+    cia402::State state;
+    std::uint8_t nmt;
+    std::uint64_t emcys;
+    std::uint64_t boots;
+  };
+  Seen seen[kMaxAxes];
+  for (int i = 0; i < count; ++i) {
+    seen[i] = Seen{sims[i].state(), 0xFF, 0, sims[i].counters().boots};
+  }
+  const std::int64_t tick_us = std::int64_t(o.tick_ms * 1000.0) > 0 ? std::int64_t(o.tick_ms * 1000.0) : 1;
+  const std::int64_t t0 = clock.now_us();
+  const std::int64_t fault_at = t0 + std::int64_t(o.fault_after_s * 1e6);
+  bool fault_done = o.fault.empty();
+  std::uint64_t unknown = 0;
+  std::int64_t next = t0;
+  while (!stop_flag().load()) {
+    const std::int64_t now = clock.now_us();
+    if (o.duration_s > 0 && now - t0 >= std::int64_t(o.duration_s * 1e6)) break;
+    if (!fault_done && now >= fault_at) {
+      Cia402Sim& d = sims[fault_index];
+      std::string what = o.fault;
+      if (o.fault == "heartbeat-stop") d.set_heartbeats(false);
+      if (o.fault == "silent") d.set_silent(true);
+      if (o.fault == "reboot") d.reboot();
+      if (o.fault == "drive-fault") {
+        d.inject_fault(std::uint16_t(fault_code), can);
+        what += " EMCY " + hex(fault_code);
+      }
+      if (o.fault == "sdo-abort") {
+        d.inject_sdo_abort(fault_index_od, fault_sub, fault_code);
+        char b[64];
+        std::snprintf(b, sizeof b, " on the next access to 0x%04X:%02X with 0x%08X", fault_index_od, fault_sub,
+                      fault_code);
+        what += b;
+      }
+      std::cerr << "roam drive-sim: t=" << double(now - t0) * 1e-6 << " s: node " << o.nodes[std::size_t(fault_index)]
+                << ": injected fault " << what << std::endl;
+      fault_done = true;
+    }
+    CanFrame f;
+    for (int n = 0; n < Cia402Sim::kMaxFramesPerPoll; ++n) {
+      if (can.receive(&f, 0) != RxStatus::frame) break;
+      bool mine = f.id == canopen::kCobNmt || f.id == canopen::kCobSync || (f.id & 0x780) == canopen::kCobHeartbeat;
+      for (int i = 0; i < count; ++i) {
+        const std::uint32_t id = std::uint32_t(o.nodes[std::size_t(i)]);
+        mine = mine || f.id == canopen::kCobRpdo1 + id || f.id == canopen::kCobRpdo2 + id ||
+               f.id == canopen::kCobSdoRx + id;
+        sims[i].on_frame(f, now, can);
+      }
+      if (!mine) ++unknown;
+    }
+    for (int i = 0; i < count; ++i) {
+      Cia402Sim& d = sims[i];
+      d.step(now, can);
+      Seen& s = seen[i];
+      const Cia402SimCounters& c = d.counters();
+      if (d.state() == s.state && d.nmt_state() == s.nmt && c.emcys_sent == s.emcys && c.boots == s.boots) continue;
+      std::cerr << "roam drive-sim: t=" << double(now - t0) * 1e-6 << " s: node " << o.nodes[std::size_t(i)] << ": ";
+      if (c.boots != s.boots) std::cerr << "rebooted, ";
+      if (c.emcys_sent != s.emcys) std::cerr << "EMCY " << hex(d.last_emcy()) << ", ";
+      std::cerr << cia402::state_name(d.state()) << ", NMT " << nmt_state_name(d.nmt_state()) << " (statusword "
+                << hex(d.statusword()) << ", pos " << d.pos_turns() << " turns)" << std::endl;
+      s = Seen{d.state(), d.nmt_state(), c.emcys_sent, c.boots};
+    }
+    next += tick_us;
+    if (next < now) next = now + tick_us;
+    clock.sleep_until_us(next);
+  }
+  for (int i = 0; i < count; ++i) {
+    const Cia402Sim& d = sims[i];
+    const Cia402SimCounters& c = d.counters();
+    std::cout << "node " << o.nodes[std::size_t(i)] << ": " << cia402::state_name(d.state()) << " NMT "
+              << nmt_state_name(d.nmt_state()) << " error " << hex(d.object(0x603F, 0)) << " pos " << d.pos_turns()
+              << " turns, vel " << d.vel_turns_per_s() << " turns/s; " << c.rpdos << " RPDOs ("
+              << c.rpdos_ignored << " ignored), " << c.syncs << " SYNCs, " << c.tpdos_sent << " TPDOs, "
+              << c.sdo_requests << " SDO requests (" << c.sdo_aborts << " aborted), " << c.heartbeats_sent
+              << " heartbeats, " << c.emcys_sent << " EMCYs, " << c.consumer_timeouts << " heartbeat-consumer timeouts, "
+              << c.rpdo_timeouts << " RPDO timeouts, " << c.malformed << " malformed, " << c.boots << " boots\n";
+  }
+  const TransportCounters& c = can.counters();
+  std::cout << "bus: " << c.rx_frames << " frames received, " << c.tx_frames << " sent, " << c.tx_dropped
+            << " dropped, " << c.rx_overflow_drops << " kernel RX drops; " << unknown << " frames for no drive\n";
+}
+
+}  // namespace
+
+void add_drive_sim_command(CLI::App& roam) {
+  auto o = std::make_shared<DriveSimOptions>();
+  CLI::App* cmd = roam.add_subcommand(
+      "drive-sim", "Simulated ODrive axes (CAN Simple) or CiA 402 drives on a CAN interface, e.g. vcan0");
+  o->cmd = cmd;
+  cmd->footer(
+      "Each --node is one axis: IDLE / CLOSED_LOOP_CONTROL, velocity control following "
+      "Set_Input_Vel with a first-order lag and an acceleration limit, heartbeat and encoder "
+      "estimates at the ODrive default rates, and the watchdog (fed by every message to the "
+      "axis; on expiry WATCHDOG_TIMER_EXPIRED and IDLE). Fault injection: --fault "
+      "heartbeat-stop | estimates-stop | silent | axis-error (--fault-error CODE) on "
+      "--fault-node after --fault-after-s. Runs until --duration-s or SIGINT/SIGTERM.\n"
+      "--protocol cia402: each --node (1..127) is a CiA 402 drive (CANopen): SDO server, NMT, "
+      "TPDO1/2 on SYNC, RPDO1/2, the 402 state machine, PV/CSV velocity following; the master "
+      "configures its heartbeat (0x1017), master-heartbeat consumer (0x1016) and RPDO timer, "
+      "whose expiry sends EMCY 0x8130 / 0x8250 and applies 0x6007 (quick stop). Units: "
+      "--counts-per-turn, --vel-units-per-turn-per-s. Fault injection: --fault heartbeat-stop | "
+      "silent | reboot (boot-up message, configuration lost) | sdo-abort (--fault-object "
+      "INDEX:SUB, --fault-abort-code) | drive-fault (Fault state + EMCY --fault-error, default "
+      "0x2310).\n");
+  cmd->add_option("--iface", o->iface, "CAN interface")->capture_default_str();
+  cmd->add_option("--protocol", o->protocol, "Drive protocol")
+      ->check(CLI::IsMember({"odrive", "cia402"}))
+      ->capture_default_str();
+  cmd->add_option("--node", o->nodes, "Node ID of an axis, 0..63 (cia402: 1..127; repeat for more axes)")->required();
+  cmd->add_option("--start-turns", o->start_turns, "Initial position NODE=TURNS (repeatable)");
+  cmd->add_option("--vel-limit-turns-per-s", o->vel_limit, "Velocity limit (Set_Limits overrides)")
+      ->capture_default_str();
+  cmd->add_option("--accel-limit-turns-per-s2", o->accel_limit, "Acceleration limit")->capture_default_str();
+  cmd->add_option("--time-constant-ms", o->time_constant_ms, "Velocity lag time constant, >= 0")
+      ->capture_default_str();
+  cmd->add_option("--heartbeat-ms", o->heartbeat_ms, "Heartbeat period")->capture_default_str();
+  cmd->add_option("--encoder-ms", o->encoder_ms, "Encoder estimates period")->capture_default_str();
+  cmd->add_option("--watchdog-timeout-ms", o->watchdog_ms, "Watchdog timeout, 0 = off")->capture_default_str();
+  cmd->add_option("--duration-s", o->duration_s, "Stop after this time, 0 = until a signal")
+      ->capture_default_str();
+  cmd->add_option("--tick-ms", o->tick_ms, "Simulation step")->capture_default_str();
+  cmd->add_option("--fault", o->fault, "Fault to inject")
+      ->check(CLI::IsMember({"heartbeat-stop", "estimates-stop", "silent", "axis-error", "reboot", "sdo-abort",
+                             "drive-fault"}));
+  cmd->add_option("--fault-node", o->fault_node, "Axis of the fault (default: the first --node)");
+  cmd->add_option("--fault-after-s", o->fault_after_s, "When to inject the fault")->capture_default_str();
+  cmd->add_option("--fault-error", o->fault_error,
+                  "Axis error code of --fault axis-error (default 0x200); cia402: EMCY code of --fault "
+                  "drive-fault (default 0x2310)");
+  cmd->add_option("--counts-per-turn", o->counts_per_turn, "cia402: position units (0x6064) per turn")
+      ->capture_default_str();
+  cmd->add_option("--vel-units-per-turn-per-s", o->vel_units_per_turn_per_s,
+                  "cia402: velocity units (0x60FF, 0x606C) per turn/s")
+      ->capture_default_str();
+  cmd->add_option("--fault-object", o->fault_object, "cia402: object INDEX:SUB of --fault sdo-abort")
+      ->capture_default_str();
+  cmd->add_option("--fault-abort-code", o->fault_abort_code, "cia402: SDO abort code of --fault sdo-abort")
+      ->capture_default_str();
+  cmd->callback([o] { run_drive_sim(*o); });
+}
+
+}  // namespace roam_cli

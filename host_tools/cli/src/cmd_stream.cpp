@@ -1,0 +1,589 @@
+// roam stream — closes the loop over CAN: streams velocity commands from a learned model (with
+// optional obstacles) or a scene to ODrive axes (or, --protocol cia402, CiA 402 drives through
+// Cia402Drive and the CanopenMaster's SYNC + heartbeat) until the attractor is reached (or
+// --duration-s), then stops the drives (zero, then idle) and prints a summary: why it stopped,
+// final error, cycles, overruns, cycle-time statistics, faults and bus counters.
+//
+// The loop is roam::port::Streamer (roam/port/streamer.hpp) on SocketCAN; the field is the one
+// `roam field` / `roam rollout` evaluate (model_field.hpp). Exit codes: 0 stopped normally
+// (goal, duration, SIGINT/SIGTERM), 3 stopped on a latched fault, 2 bad input.
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include "cli_options.hpp"
+#include "commands.hpp"
+#include "roam_schema/model_field.hpp"
+#include "roam/port/canopen_codec.hpp"
+#include "roam/port/cia402.hpp"
+#include "roam/port/cia402_drive.hpp"
+#include "roam/port/linux/monotonic_clock.hpp"
+#include "roam/port/linux/realtime.hpp"
+#include "roam/port/linux/socketcan_transport.hpp"
+#include "roam/port/linux/stop_signals.hpp"
+#include "roam/port/odrive_codec.hpp"
+#include "roam/port/odrive_drive.hpp"
+#include "roam/port/streamer.hpp"
+#include "roam_schema/csv_io.hpp"
+#include "roam_schema/errors.hpp"
+#include "roam_schema/model.hpp"
+#include "roam_schema/scene_io.hpp"
+
+namespace roam_cli {
+
+namespace {
+
+constexpr int kExitFault = 3;
+constexpr double kMaxLogSeconds = 600.0;  // without --duration-s the log keeps the first 10 min
+constexpr std::int64_t kSettleUs = 300'000;  // after the stop: wait for heartbeats saying IDLE
+
+struct StreamOptions {
+  std::string iface = "vcan0";
+  std::string protocol = "odrive";
+  std::vector<std::string> axes;
+  std::string model, obstacles, scene, method, log;
+  double rate_hz = 500.0;
+  double turns_per_unit = 0.0;
+  double duration_s = 0.0;
+  double max_vel = 2.0;
+  double max_accel = 20.0;
+  double tolerance = 1.0;
+  double heartbeat_timeout_ms = 250.0;
+  double stale_ms = 50.0;
+  double feedback_timeout_ms = 250.0;
+  double setpoint_timeout_ms = 100.0;
+  double arm_timeout_ms = 1000.0;
+  double current_limit_a = 0.0;
+  int rt_priority = 0;
+  bool mlock = false;
+  // cia402
+  double counts_per_turn = 4096.0;
+  double vel_units_per_turn_per_s = 4096.0;
+  std::string mode = "pv";
+  int master_node = 1;
+  int drive_heartbeat_ms = 100;
+  int master_heartbeat_ms = 100;
+  int master_heartbeat_timeout_ms = 300;
+  int rpdo_timeout_ms = 100;
+  double sdo_timeout_ms = 100.0;
+  const CLI::App* cmd = nullptr;  // which options were given explicitly
+  bool cia402() const { return protocol == "cia402"; }
+};
+
+struct Axis {
+  char name;
+  int node;
+};
+
+void require_positive(double v, const std::string& option) {
+  if (!(std::isfinite(v) && v > 0.0)) {
+    std::ostringstream s;
+    s << option << ": must be a finite number > 0 (got " << v << ")";
+    throw roam_host::InputError(s.str());
+  }
+}
+
+std::vector<Axis> parse_axes(const std::vector<std::string>& specs, int dimension, const StreamOptions& o) {
+  const long min_node = o.cia402() ? 1 : 0;
+  const long max_node = o.cia402() ? 127 : roam::port::odrive::kMaxNodeId;
+  static const char kNames[] = {'x', 'y', 'z'};
+  if (int(specs.size()) != dimension) {
+    throw roam_host::InputError("--axis: the field is " + std::to_string(dimension) + "D, so give " +
+                                std::to_string(dimension) + " axes (x=NODE, y=NODE" +
+                                (dimension == 3 ? ", z=NODE" : "") + "), got " + std::to_string(specs.size()));
+  }
+  std::vector<Axis> axes;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const std::string& s = specs[i];
+    char* end = nullptr;
+    const long node = s.size() > 2 ? std::strtol(s.c_str() + 2, &end, 10) : -1;
+    if (s.size() < 3 || s[0] != kNames[i] || s[1] != '=' || *end != '\0' || node < min_node ||
+        node > max_node) {
+      throw roam_host::InputError(std::string("--axis: expected ") + kNames[i] + "=NODE with NODE " +
+                                  std::to_string(min_node) + ".." + std::to_string(max_node) +
+                                  ", in the order x, y[, z] (got \"" + s + "\")");
+    }
+    if (o.cia402() && node == o.master_node) {
+      throw roam_host::InputError("--axis: node " + std::to_string(node) + " is the master's own node ID (--master-node)");
+    }
+    for (const Axis& a : axes) {
+      if (a.node == node) throw roam_host::InputError("--axis: node " + std::to_string(node) + " used twice");
+    }
+    axes.push_back({kNames[i], int(node)});
+  }
+  return axes;
+}
+
+template <int D>
+struct ModelFieldFn {
+  const roam_host::ModelField<D>* field;
+  bool operator()(const double* x, double* v) const {
+    const roam::Result<double, D> r = (*field)(Eigen::Map<const roam::Vector<double, D>>(x));
+    for (int k = 0; k < D; ++k) v[k] = r.velocity[k];
+    return r.ok();
+  }
+};
+
+template <int D>
+struct SceneFieldFn {
+  const roam_host::Scene<D>* scene;
+  bool operator()(const double* x, double* v) const {
+    const roam::Result<double, D> r = roam::evaluate(*scene, roam::Vector<double, D>(Eigen::Map<const roam::Vector<double, D>>(x)));
+    for (int k = 0; k < D; ++k) v[k] = r.velocity[k];
+    return r.ok();
+  }
+};
+
+std::string fault_names(std::uint32_t faults) {
+  char buf[160];
+  return roam::port::drive_fault_names(faults, buf, int(sizeof buf));
+}
+
+std::string stats_line(const roam::port::CycleStats& s) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(1) << "mean " << s.mean_us() << " us, p99 " << s.percentile_us(0.99)
+    << " us, max " << s.max_us() << " us";
+  return o.str();
+}
+
+const char* nmt_state_name(std::uint8_t s) {
+  switch (s) {
+    case roam::port::canopen::kNmtBootUp: return "boot-up";
+    case roam::port::canopen::kNmtStopped: return "stopped";
+    case roam::port::canopen::kNmtOperational: return "operational";
+    case roam::port::canopen::kNmtPreOp: return "pre-operational";
+    default: return "?";
+  }
+}
+
+const char* sdo_abort_meaning(std::uint32_t code) {
+  namespace co = roam::port::canopen;
+  switch (code) {
+    case co::kSdoAbortTimeout: return "SDO protocol timed out";
+    case co::kSdoAbortBadCommand: return "command specifier not valid";
+    case co::kSdoAbortUnsupported: return "unsupported access to the object";
+    case co::kSdoAbortReadOnly: return "attempt to write a read-only object";
+    case co::kSdoAbortNoObject: return "object does not exist";
+    case co::kSdoAbortPdoLength: return "PDO length exceeded";
+    case co::kSdoAbortLength: return "data type length does not match";
+    case co::kSdoAbortNoSub: return "sub-index does not exist";
+    case co::kSdoAbortValueRange: return "value range of parameter exceeded";
+    case co::kSdoAbortGeneral: return "general error";
+    default: return "see CiA 301 abort codes";
+  }
+}
+
+// Why a CiA 402 drive's start-up configuration failed, or "" if it did not.
+std::string config_failure(const roam::port::Cia402Drive& d, char axis) {
+  using roam::port::SdoStatus;
+  const roam::port::SdoResult& r = d.config_result();
+  if (r.status != SdoStatus::aborted && r.status != SdoStatus::timed_out && r.status != SdoStatus::tx_failed) {
+    return "";
+  }
+  char obj[96];
+  std::snprintf(obj, sizeof obj, "object 0x%04X:%02X (start-up write %d of %d", unsigned(r.index), unsigned(r.sub),
+                r.step + 1, d.startup_writes().size());
+  std::string value;
+  if (r.step >= 0 && r.step < d.startup_writes().size()) {
+    char b[48];
+    std::snprintf(b, sizeof b, ", value 0x%X", unsigned(d.startup_writes()[r.step].value));
+    value = b;
+  }
+  std::ostringstream m;
+  m << "roam stream: error: axis " << axis << " (node " << int(d.node_id()) << "): configuration failed: ";
+  if (r.status == SdoStatus::aborted) {
+    char c[16];
+    std::snprintf(c, sizeof c, "0x%08X", unsigned(r.code));
+    m << "SDO abort on " << obj << value << "), abort code " << c << " (" << sdo_abort_meaning(r.code) << ")";
+  } else if (r.status == SdoStatus::timed_out) {
+    m << "no SDO reply for " << obj << value << ") within --sdo-timeout-ms";
+  } else {
+    m << "could not send the SDO write of " << obj << value << ")";
+  }
+  return m.str();
+}
+
+template <int D, typename Field>
+void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
+            const std::vector<double>& attractor) {
+  using namespace roam::port;
+  // ---- set-up: everything allocated here, nothing in the loop ----
+  CanFilter filters[5 * D];
+  int nf = 0;
+  for (int k = 0; k < D; ++k) {
+    const std::uint8_t n = std::uint8_t(axes[std::size_t(k)].node);
+    if (o.cia402()) {  // what Cia402Drive consumes: EMCY, TPDO1, TPDO2, SDO replies, heartbeat
+      for (std::uint32_t cob : {canopen::kCobEmcy, canopen::kCobTpdo1, canopen::kCobTpdo2, canopen::kCobSdoTx,
+                                canopen::kCobHeartbeat}) {
+        filters[nf++].id = cob + n;
+      }
+    } else {
+      filters[nf++].id = odrive::make_id(n, odrive::kHeartbeat);
+      filters[nf++].id = odrive::make_id(n, odrive::kEncoderEstimates);
+    }
+  }
+  SocketCanOptions so;
+  so.filters = filters;
+  so.filter_count = nf;
+  SocketCanTransport can;
+  if (const int err = can.open(o.iface.c_str(), so)) {
+    throw roam_host::InputError("--iface " + o.iface + ": cannot open the CAN interface: " + std::strerror(err));
+  }
+  std::vector<std::unique_ptr<OdriveDrive>> owned;
+  std::vector<std::unique_ptr<Cia402Drive>> owned402;
+  std::unique_ptr<CanopenMaster> master;
+  VelocityDrive* drives[D];
+  if (o.cia402()) {
+    CanopenMasterConfig mc;
+    mc.node_id = std::uint8_t(o.master_node);
+    mc.sync_period_us = 0;  // one SYNC per cycle: the TPDOs answer it
+    mc.heartbeat_period_us = std::int64_t(o.master_heartbeat_ms) * 1000;
+    master = std::make_unique<CanopenMaster>(can, mc);
+  }
+  for (int k = 0; k < D && o.cia402(); ++k) {
+    Cia402DriveConfig c;
+    c.node_id = std::uint8_t(axes[std::size_t(k)].node);
+    c.mode = o.mode == "csv" ? cia402::kModeCyclicSyncVelocity : cia402::kModeProfileVelocity;
+    c.counts_per_turn = o.counts_per_turn;
+    c.vel_units_per_turn_per_s = o.vel_units_per_turn_per_s;
+    c.producer_heartbeat_ms = std::uint16_t(o.drive_heartbeat_ms);
+    c.heartbeat_timeout_us = std::int64_t(o.heartbeat_timeout_ms * 1000.0);
+    c.master_heartbeat_timeout_ms = std::uint16_t(o.master_heartbeat_timeout_ms);
+    c.rpdo_timeout_ms = std::uint16_t(o.rpdo_timeout_ms);
+    c.sdo_timeout_us = std::int64_t(o.sdo_timeout_ms * 1000.0);
+    c.arm_timeout_us = std::int64_t(o.arm_timeout_ms * 1000.0);
+    owned402.push_back(std::make_unique<Cia402Drive>(can, *master, c));
+    if (!owned402.back()->configured()) {
+      throw roam_host::InputError("--axis/--master-node/--counts-per-turn/--vel-units-per-turn-per-s: invalid CiA 402 "
+                                  "drive configuration for node " + std::to_string(axes[std::size_t(k)].node));
+    }
+    drives[k] = owned402.back().get();
+  }
+  for (int k = 0; k < D && !o.cia402(); ++k) {
+    OdriveDriveConfig c;
+    c.node_id = std::uint8_t(axes[std::size_t(k)].node);
+    c.heartbeat_timeout_us = std::int64_t(o.heartbeat_timeout_ms * 1000.0);
+    c.arm_timeout_us = std::int64_t(o.arm_timeout_ms * 1000.0);
+    if (o.current_limit_a > 0.0) {
+      c.current_limit_a = float(o.current_limit_a);
+      c.vel_limit_turns_per_s = float(o.max_vel * 1.2);  // the drive's own limit, above ours
+    }
+    owned.push_back(std::make_unique<OdriveDrive>(can, c));
+    drives[k] = owned.back().get();
+  }
+  StreamerConfig<D> cfg;
+  cfg.period_us = std::int64_t(std::llround(1e6 / o.rate_hz));
+  for (int k = 0; k < D; ++k) {
+    cfg.turns_per_unit[k] = o.turns_per_unit;
+    cfg.attractor[k] = attractor[std::size_t(k)];
+  }
+  cfg.max_vel_turns_per_s = o.max_vel;
+  cfg.max_accel_turns_per_s2 = o.max_accel;
+  cfg.goal_tolerance_units = o.tolerance;
+  cfg.stale_feedback_us = std::int64_t(o.stale_ms * 1000.0);
+  cfg.feedback_timeout_us = std::int64_t(o.feedback_timeout_ms * 1000.0);
+  cfg.setpoint_timeout_us = std::int64_t(o.setpoint_timeout_ms * 1000.0);
+  Streamer<D, Field> streamer(can, drives, field, cfg);
+  if (!streamer.configured()) {
+    throw roam_host::InputError("--max-vel-turns-per-s/--max-accel-turns-per-s2/--turns-per-unit: out of range");
+  }
+
+  struct Log {
+    std::vector<CycleRecord<D>> rows;
+    std::size_t dropped = 0;
+    std::int64_t fault_t_us = -1;
+  } log;
+  const double log_s = o.duration_s > 0 ? o.duration_s + 2.0 : kMaxLogSeconds;
+  log.rows.reserve(o.log.empty() ? 0 : std::size_t(log_s * o.rate_hz) + 64);
+  const bool keep = !o.log.empty();
+  if (keep) {
+    streamer.set_cycle_hook([](void* ctx, const CycleRecord<D>& r) {
+      Log& l = *static_cast<Log*>(ctx);
+      if (r.phase == StreamPhase::faulted && l.fault_t_us < 0) l.fault_t_us = r.t_us;
+      if (l.rows.size() < l.rows.capacity()) l.rows.push_back(r);  // never reallocates
+      else ++l.dropped;
+    }, &log);
+  } else {
+    streamer.set_cycle_hook([](void* ctx, const CycleRecord<D>& r) {
+      Log& l = *static_cast<Log*>(ctx);
+      if (r.phase == StreamPhase::faulted && l.fault_t_us < 0) l.fault_t_us = r.t_us;
+    }, &log);
+  }
+
+  install_stop_signals();
+  const RealtimeResult rt = setup_realtime({o.rt_priority, o.mlock});
+  MonotonicClock clock;
+  const std::int64_t t0 = clock.now_us();
+
+  // ---- the loop ----
+  const StopReason why = streamer.run(clock, &stop_flag(), std::int64_t(o.duration_s * 1e6));
+  const std::int64_t t_stop = clock.now_us();
+
+  // ---- after: confirm the drives went idle (their heartbeats), then report ----
+  bool idle_confirmed = false;
+  for (std::int64_t t = clock.now_us(); t - t_stop < kSettleUs; t = clock.now_us()) {
+    streamer.step(t);
+    idle_confirmed = true;
+    for (int k = 0; k < D; ++k) {
+      const DriveFeedback fb = drives[k]->feedback(t);
+      // odrive: the heartbeat says IDLE; cia402: the heartbeat says pre-operational (the stop's
+      // NMT command: no PDOs, so no motion command is acted on)
+      const bool idle = o.cia402() ? owned402[std::size_t(k)]->nmt_state() == canopen::kNmtPreOp
+                                   : fb.drive_state == odrive::kStateIdle;
+      idle_confirmed = idle_confirmed && idle && fb.heartbeat_age_us < t - t_stop;
+    }
+    if (idle_confirmed) break;
+    clock.sleep_until_us(t + 2000);
+  }
+
+  double x[D];
+  streamer.position(clock.now_us(), x);
+  double dist = 0.0;
+  for (int k = 0; k < D; ++k) dist += (x[k] - attractor[std::size_t(k)]) * (x[k] - attractor[std::size_t(k)]);
+  dist = std::sqrt(dist);
+  const StreamerCounters& sc = streamer.counters();
+  std::cout << std::setprecision(6);
+  std::cout << "roam stream: stopped: " << stop_reason_name(why) << " after " << double(t_stop - t0) * 1e-6
+            << " s; faults: " << (streamer.faults() ? fault_names(streamer.faults()) : std::string("none"));
+  if (log.fault_t_us >= 0) std::cout << " (latched at t = " << double(log.fault_t_us - t0) * 1e-6 << " s)";
+  std::cout << "\nfinal position (";
+  for (int k = 0; k < D; ++k) std::cout << (k ? ", " : "") << x[k];
+  std::cout << "), distance to the attractor " << dist << " (tolerance " << o.tolerance << ")\n";
+  std::cout << "cycles " << sc.cycles << " at " << o.rate_hz << " Hz, overruns " << sc.overruns
+            << ", stale feedback " << sc.stale_feedback << ", field faults " << sc.field_faults
+            << ", unknown frames " << sc.unknown_frames << ", refused commands " << sc.commands_refused << "\n";
+  std::cout << "cycle period:    " << stats_line(streamer.period()) << "\n";
+  std::cout << "wake-up latency: " << stats_line(streamer.latency()) << "\n";
+  std::cout << "compute (step):  " << stats_line(streamer.compute()) << "\n";
+  std::cout << "realtime: SCHED_FIFO " << (o.rt_priority > 0 ? (rt.sched_fifo ? "on" : std::string("failed: ") + std::strerror(rt.sched_errno)) : std::string("off"))
+            << ", mlockall " << (o.mlock ? (rt.memory_locked ? "on" : std::string("failed: ") + std::strerror(rt.mlock_errno)) : std::string("off")) << "\n";
+  for (int k = 0; k < D; ++k) {
+    const DriveFeedback fb = drives[k]->feedback(clock.now_us());
+    const DriveCounters& dc = drives[k]->counters();
+    std::cout << "axis " << axes[std::size_t(k)].name << " (node " << axes[std::size_t(k)].node << "): "
+              << drive_state_name(fb.state) << ", drive ";
+    if (o.cia402()) {
+      const Cia402Drive& d = *owned402[std::size_t(k)];
+      std::cout << "last TPDO1 " << cia402::state_name(d.drive_402_state()) << " (statusword 0x" << std::hex
+                << fb.drive_state << std::dec << "), NMT " << nmt_state_name(d.nmt_state()) << ", EMCYs " << d.emcy_count()
+                << ", boot-ups " << d.boot_ups();
+    } else {
+      std::cout << odrive::axis_state_name(fb.drive_state);
+    }
+    std::cout << " error 0x" << std::hex << fb.drive_error << std::dec << "; heartbeats " << dc.heartbeats
+              << ", misses " << dc.heartbeat_misses << ", estimates " << dc.feedback_frames << ", malformed "
+              << dc.malformed_frames << ", commands " << dc.commands_sent << ", tx failures " << dc.tx_failures << "\n";
+  }
+  const TransportCounters& tc = can.counters();
+  std::cout << "bus " << o.iface << ": " << bus_state_name(can.state()) << "; tx " << tc.tx_frames << ", tx dropped "
+            << tc.tx_dropped << " (ENOBUFS/EAGAIN " << tc.tx_enobufs << "), rx " << tc.rx_frames
+            << ", kernel rx drops " << tc.rx_overflow_drops << ", error frames " << tc.error_frames
+            << ", bus-off events " << tc.bus_off_events << "\n";
+  if (master) {
+    std::cout << "master node " << o.master_node << ": SYNCs " << master->counters().syncs << ", heartbeats "
+              << master->counters().heartbeats << ", tx failures " << master->counters().tx_failures << "\n";
+  }
+  std::cout << "drives idle after stop: " << (idle_confirmed ? "confirmed by heartbeat" : "NOT confirmed") << "\n";
+  std::string config_errors;
+  for (const std::unique_ptr<Cia402Drive>& d : owned402) {
+    const char name = axes[std::size_t(&d - owned402.data())].name;
+    const std::string e = config_failure(*d, name);
+    if (!e.empty()) config_errors += e + "\n";
+  }
+
+  if (keep) {
+    std::vector<std::string> header = {"t", "phase"};
+    for (int k = 0; k < D; ++k) header.push_back(std::string(1, axes[std::size_t(k)].name));
+    for (int k = 0; k < D; ++k) header.push_back(std::string("v") + axes[std::size_t(k)].name);
+    for (int k = 0; k < D; ++k) header.push_back(std::string("cmd_") + axes[std::size_t(k)].name);
+    header.push_back("feedback_age_ms");
+    header.push_back("faults");
+    roam_host::NumberTable table;
+    table.columns = int(header.size());
+    for (const CycleRecord<D>& r : log.rows) {
+      table.values.push_back(double(r.t_us - t0) * 1e-6);
+      table.values.push_back(double(int(r.phase)));
+      for (int k = 0; k < D; ++k) table.values.push_back(r.x[k]);
+      for (int k = 0; k < D; ++k) table.values.push_back(r.field[k]);
+      for (int k = 0; k < D; ++k) table.values.push_back(r.cmd_turns_per_s[k]);
+      table.values.push_back(r.max_position_age_us == kAgeNever ? -1.0 : double(r.max_position_age_us) * 1e-3);
+      table.values.push_back(double(r.faults));
+    }
+    roam_host::write_csv(o.log, header, table);
+    if (log.dropped) std::cout << "log: the last " << log.dropped << " cycles were not kept\n";
+  }
+  std::cout.flush();
+  if (!config_errors.empty()) std::cerr << config_errors << std::flush;
+  if (why == StopReason::fault) std::exit(kExitFault);
+}
+
+void run_stream(const StreamOptions& o) {
+  if (o.protocol != "odrive" && o.protocol != "cia402") {
+    throw roam_host::InputError("--protocol: \"odrive\" or \"cia402\" (got \"" + o.protocol + "\")");
+  }
+  if (o.cia402()) {
+    if (o.cmd != nullptr && o.cmd->count("--current-limit-a") > 0) {
+      throw roam_host::InputError("--current-limit-a: only with --protocol odrive");
+    }
+    require_positive(o.counts_per_turn, "--counts-per-turn");
+    require_positive(o.vel_units_per_turn_per_s, "--vel-units-per-turn-per-s");
+    require_positive(o.sdo_timeout_ms, "--sdo-timeout-ms");
+    if (o.mode != "pv" && o.mode != "csv") throw roam_host::InputError("--mode: pv or csv (got \"" + o.mode + "\")");
+    if (o.master_node < 1 || o.master_node > 127) throw roam_host::InputError("--master-node: 1..127");
+    const auto ms = [](int v, const char* option, int lo) {
+      if (v < lo || v > 65535) {
+        throw roam_host::InputError(std::string(option) + ": " + std::to_string(lo) + "..65535 ms (got " +
+                                    std::to_string(v) + ")");
+      }
+    };
+    ms(o.drive_heartbeat_ms, "--drive-heartbeat-ms", 1);
+    ms(o.master_heartbeat_ms, "--master-heartbeat-ms", 1);
+    ms(o.master_heartbeat_timeout_ms, "--master-heartbeat-timeout-ms", 0);
+    ms(o.rpdo_timeout_ms, "--rpdo-timeout-ms", 0);
+    if (o.master_heartbeat_timeout_ms > 0 && o.master_heartbeat_timeout_ms <= o.master_heartbeat_ms) {
+      throw roam_host::InputError("--master-heartbeat-timeout-ms: must exceed --master-heartbeat-ms (or be 0: off)");
+    }
+    if (o.heartbeat_timeout_ms <= double(o.drive_heartbeat_ms)) {
+      throw roam_host::InputError("--heartbeat-timeout-ms: must exceed --drive-heartbeat-ms");
+    }
+  } else {
+    for (const char* opt : {"--counts-per-turn", "--vel-units-per-turn-per-s", "--mode", "--master-node",
+                            "--drive-heartbeat-ms", "--master-heartbeat-ms", "--master-heartbeat-timeout-ms",
+                            "--rpdo-timeout-ms", "--sdo-timeout-ms"}) {
+      if (o.cmd != nullptr && o.cmd->count(opt) > 0) {
+        throw roam_host::InputError(std::string(opt) + ": only with --protocol cia402");
+      }
+    }
+  }
+  if (o.model.empty() == o.scene.empty()) {
+    throw roam_host::InputError("roam stream: give --model (with optional --obstacles) or --scene");
+  }
+  if (!o.obstacles.empty() && o.model.empty()) {
+    throw roam_host::InputError("--obstacles: needs --model (a --scene brings its own obstacles)");
+  }
+  require_positive(o.rate_hz, "--rate-hz");
+  if (o.rate_hz > 10000.0) throw roam_host::InputError("--rate-hz: at most 10000");
+  if (!(std::isfinite(o.turns_per_unit) && o.turns_per_unit != 0.0)) {
+    throw roam_host::InputError("--turns-per-unit: required, a finite non-zero number (motor turns per task unit)");
+  }
+  if (!(std::isfinite(o.duration_s) && o.duration_s >= 0.0)) throw roam_host::InputError("--duration-s: must be >= 0");
+  require_positive(o.max_vel, "--max-vel-turns-per-s");
+  require_positive(o.max_accel, "--max-accel-turns-per-s2");
+  if (!(std::isfinite(o.tolerance) && o.tolerance >= 0.0)) throw roam_host::InputError("--tolerance: must be >= 0");
+  require_positive(o.heartbeat_timeout_ms, "--heartbeat-timeout-ms");
+  require_positive(o.stale_ms, "--stale-ms");
+  require_positive(o.feedback_timeout_ms, "--feedback-timeout-ms");
+  require_positive(o.setpoint_timeout_ms, "--setpoint-timeout-ms");
+  require_positive(o.arm_timeout_ms, "--arm-timeout-ms");
+  if (o.rt_priority < 0 || o.rt_priority > 99) throw roam_host::InputError("--realtime-priority: 0..99");
+
+  if (!o.model.empty()) {
+    const std::optional<roam_host::AnyScene> obstacles = load_scene_option(o.obstacles, o.method);
+    const roam_host::ModelData model = roam_host::read_model_file(o.model);
+    if (obstacles) roam_host::check_scene_for_model(*obstacles, model.dimension, o.obstacles);
+    const std::vector<Axis> axes = parse_axes(o.axes, model.dimension, o);
+    const std::vector<double> attractor = model.physical_attractor();
+    const auto run = [&](auto dim) {
+      constexpr int D = decltype(dim)::value;
+      const roam_host::Scene<D>* obs = obstacles ? &std::get<roam_host::Scene<D>>(*obstacles) : nullptr;
+      const roam_host::ModelField<D> mf(model, obs);
+      ModelFieldFn<D> fn{&mf};
+      stream<D>(o, axes, fn, attractor);
+    };
+    if (model.dimension == 2) run(std::integral_constant<int, 2>{});
+    else run(std::integral_constant<int, 3>{});
+  } else {
+    const std::optional<roam_host::AnyScene> scene = load_scene_option(o.scene, o.method);
+    const int dimension = roam_host::dimension_of(*scene);
+    const std::vector<Axis> axes = parse_axes(o.axes, dimension, o);
+    std::visit([&](const auto& s) {
+      constexpr int D = std::decay_t<decltype(s.dynamics.attractor)>::RowsAtCompileTime;
+      const std::vector<double> attractor(s.dynamics.attractor.data(), s.dynamics.attractor.data() + D);
+      SceneFieldFn<D> fn{&s};
+      stream<D>(o, axes, fn, attractor);
+    }, *scene);
+  }
+}
+
+}  // namespace
+
+void add_stream_command(CLI::App& roam) {
+  auto o = std::make_shared<StreamOptions>();
+  CLI::App* cmd = roam.add_subcommand(
+      "stream", "Stream velocity commands over CAN (ODrive CAN Simple or CiA 402) from a model or scene to the attractor");
+  cmd->footer(
+      "Each cycle: the latest encoder estimates -> position (turns / --turns-per-unit) -> "
+      "field -> saturation (--max-vel-turns-per-s) and slew (--max-accel-turns-per-s2) -> "
+      "Set_Input_Vel. Arms the drives first (Clear_Errors, velocity mode, closed loop, "
+      "confirmed by heartbeat); stops (zero, then IDLE) within --tolerance of the attractor, "
+      "after --duration-s, on SIGINT/SIGTERM, or on a latched fault: heartbeat loss, drive "
+      "error, stale feedback, bus-off, a stalled loop, a non-finite value (exit code 3). "
+      "Enable the ODrive watchdog: it is what stops the motors if this program dies.\n"
+      "--protocol cia402: --axis x=NODE with CANopen node IDs 1..127; arming = NMT pre-op, "
+      "SDO start-up writes (PDO maps, 0x1016 consumer of the master heartbeat, 0x1017, 0x6060 "
+      "mode, 0x6007 = quick stop, RPDO2 timer), NMT start, 0x06/0x07/0x0F until TPDO1 says "
+      "Operation enabled; each cycle SYNC + RPDO2 target velocity; the master heartbeat comes "
+      "from the loop. Stop: target 0, 0x07, 0x06, NMT pre-op; on a fault: target 0, quick "
+      "stop 0x02, NMT pre-op. A refused configuration (SDO abort) names the object and the "
+      "abort code (exit 3).\n");
+  cmd->add_option("--iface", o->iface, "CAN interface")->capture_default_str();
+  o->cmd = cmd;
+  cmd->add_option("--protocol", o->protocol, "Drive protocol: odrive (CAN Simple) or cia402 (CANopen)")
+      ->check(CLI::IsMember({"odrive", "cia402"}))
+      ->capture_default_str();
+  cmd->add_option("--axis", o->axes, "Axis to node: x=NODE, y=NODE[, z=NODE], in this order")->required();
+  cmd->add_option("--model", o->model, "Learned model file (JSON, from roam learn)");
+  cmd->add_option("--obstacles", o->obstacles, "Scene file whose obstacles the model's motion avoids");
+  cmd->add_option("--scene", o->scene, "Scene file: its own dynamics and obstacles");
+  add_method_option(cmd, &o->method);
+  cmd->add_option("--rate-hz", o->rate_hz, "Cycle rate")->capture_default_str();
+  cmd->add_option("--turns-per-unit", o->turns_per_unit, "Motor turns per task-space unit (sign: direction)")->required();
+  cmd->add_option("--duration-s", o->duration_s, "Stop after this time, 0 = at the attractor only")->capture_default_str();
+  cmd->add_option("--log", o->log, "Per-cycle CSV: t,phase,x,y[,z],vx,..,cmd_x,..,feedback_age_ms,faults");
+  cmd->add_option("--max-vel-turns-per-s", o->max_vel, "Command saturation")->capture_default_str();
+  cmd->add_option("--max-accel-turns-per-s2", o->max_accel, "Command slew limit")->capture_default_str();
+  cmd->add_option("--tolerance", o->tolerance, "Stop within this distance of the attractor (task units)")->capture_default_str();
+  cmd->add_option("--heartbeat-timeout-ms", o->heartbeat_timeout_ms, "Heartbeat loss after")->capture_default_str();
+  cmd->add_option("--stale-ms", o->stale_ms, "Refuse encoder estimates older than this")->capture_default_str();
+  cmd->add_option("--feedback-timeout-ms", o->feedback_timeout_ms, "Fault after stale feedback for this long")->capture_default_str();
+  cmd->add_option("--setpoint-timeout-ms", o->setpoint_timeout_ms, "Fault when a cycle comes this late")->capture_default_str();
+  cmd->add_option("--arm-timeout-ms", o->arm_timeout_ms, "Drives must confirm closed loop within")->capture_default_str();
+  cmd->add_option("--current-limit-a", o->current_limit_a, "Send Set_Limits with this current limit (0: don't)");
+  cmd->add_option("--realtime-priority", o->rt_priority, "SCHED_FIFO priority 1..99 (0: off)")->capture_default_str();
+  cmd->add_flag("--mlock", o->mlock, "mlockall before the loop");
+  cmd->add_option("--counts-per-turn", o->counts_per_turn, "cia402: position units (0x6064) per motor turn")
+      ->capture_default_str();
+  cmd->add_option("--vel-units-per-turn-per-s", o->vel_units_per_turn_per_s,
+                  "cia402: velocity units (0x60FF, 0x606C) per turn/s")
+      ->capture_default_str();
+  cmd->add_option("--mode", o->mode, "cia402: pv (profile velocity, 3) or csv (cyclic sync velocity, 9)")
+      ->check(CLI::IsMember({"pv", "csv"}))
+      ->capture_default_str();
+  cmd->add_option("--master-node", o->master_node, "cia402: the master's node ID (its heartbeat)")->capture_default_str();
+  cmd->add_option("--drive-heartbeat-ms", o->drive_heartbeat_ms, "cia402: drive heartbeat period written to 0x1017")
+      ->capture_default_str();
+  cmd->add_option("--master-heartbeat-ms", o->master_heartbeat_ms, "cia402: the master's heartbeat period")
+      ->capture_default_str();
+  cmd->add_option("--master-heartbeat-timeout-ms", o->master_heartbeat_timeout_ms,
+                  "cia402: drive-side master heartbeat consumer 0x1016 (0: off)")
+      ->capture_default_str();
+  cmd->add_option("--rpdo-timeout-ms", o->rpdo_timeout_ms, "cia402: RPDO2 event timer 0x1401:05 (0: off)")
+      ->capture_default_str();
+  cmd->add_option("--sdo-timeout-ms", o->sdo_timeout_ms, "cia402: SDO reply timeout during configuration")
+      ->capture_default_str();
+  cmd->callback([o] { run_stream(*o); });
+}
+
+}  // namespace roam_cli

@@ -1,0 +1,17 @@
+# roam_demonstrations: recorded motions in. LASA .mat files (mat_integrity.cpp checks the file,
+# matio_reader.cpp wraps libmatio, lasa.cpp reads the demos) and CSV (demonstration_csv.cpp,
+# through roam_schema's CSV reader).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)  # GLOBAL: the tests link it too
+find_package(ZLIB REQUIRED)  # the LASA loader checks compressed elements itself before matio reads them
+add_library(roam_demonstrations STATIC
+  src/demonstration_csv.cpp
+  src/demonstration_set.cpp
+  src/lasa.cpp
+  src/mat_integrity.cpp
+  src/matio_reader.cpp)
+add_library(roam::demonstrations ALIAS roam_demonstrations)
+target_include_directories(roam_demonstrations PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                               PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(roam_demonstrations PUBLIC roam::schema
+                                          PRIVATE PkgConfig::MATIO ZLIB::ZLIB roam_warnings)

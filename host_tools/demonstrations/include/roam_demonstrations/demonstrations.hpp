@@ -1,0 +1,75 @@
+// roam_demonstrations/demonstrations.hpp — recorded motions (demonstrations) in, for learning a model.
+//
+// Two sources:
+//  * LASA handwriting .mat files (MATLAB v5, zlib-compressed), read through libmatio by variable
+//    NAME (the variable order differs between files): `demos` is a 1×N cell array of 1×1 structs
+//    with fields `pos` (2×n double), `t` (1×n) and `vel` (2×n); other variables and fields
+//    (`dt`, `acc`) are ignored. The dataset's own `vel` is used, not recomputed.
+//  * CSV: header `demo,t,x,y[,z]` or `demo,t,x,y[,z],vx,vy[,vz]`, one sample per row, a demo's
+//    rows contiguous and t strictly increasing within it. Without velocity columns the
+//    velocities are forward differences and the last sample's velocity is zero, as in LASA.
+//    Trailing blank lines, CR line ends and a UTF-8 BOM are tolerated, as in csv_io.hpp.
+//
+// Subsampling keeps samples 0, s, 2s, … of every demo (positions, velocities and times alike,
+// velocities computed before subsampling). It starts at the first sample, so the last one — in
+// LASA the target (0, 0) — is kept only when (n − 1) is a multiple of s.
+//
+// Every error is an InputError naming the file and the place, e.g.
+//   Angle.mat: demos{3}.pos: expected a 2×N double matrix, got 3×1000
+//   Angle.mat: demos{2}.vel(1,17): not finite (nan)
+//   walk.csv:12: t must increase within demo 2 (0.5 after 0.5 on line 11)
+// MATLAB-side indices (demos{i}, (row,column)) are 1-based like MATLAB's own.
+#ifndef ROAM_DEMONSTRATIONS_DEMONSTRATIONS_HPP_INCLUDED
+#define ROAM_DEMONSTRATIONS_DEMONSTRATIONS_HPP_INCLUDED
+
+#include <cstddef>
+#include <cstdint>
+#include <istream>
+#include <string>
+#include <vector>
+
+namespace roam_host {
+
+/// One demonstration: samples in time order, positions and velocities row-major [n][dim].
+struct Demonstration {
+  std::vector<double> t;
+  std::vector<double> position;
+  std::vector<double> velocity;
+  /// Where the demonstration ends, before any subsampling (its target): subsampling may drop
+  /// the last sample, the learner's attractor must not move with it.
+  std::vector<double> end_position;
+  std::size_t size() const { return t.size(); }
+};
+
+struct DemonstrationSet {
+  int dimension = 2;
+  std::vector<Demonstration> demos;
+  std::string source;  // the file read, for messages and the model file
+
+  /// FNV-1a 64 of the data, the "data hash" of a model. Bytes hashed, every integer as a
+  /// little-endian uint64 and every double as the little-endian bytes of its IEEE-754 bits:
+  /// dimension, number of demos, then per demo: its sample count n, t[0..n),
+  /// position[0..n·dim), velocity[0..n·dim). `source` is not hashed (a moved file keeps its
+  /// hash); the result is the same on every host.
+  std::uint64_t hash() const;
+};
+
+/// LASA handwriting .mat (MATLAB v5, zlib-compressed; read through libmatio, variables by NAME).
+/// `demos` are 1-based indices (empty = all 7 in order; no duplicates), loaded in the order
+/// given; every `subsample`-th sample is kept (positions AND the dataset's own `vel`, both
+/// subsampled, starting at the first sample). `dimension` is 2.
+DemonstrationSet load_lasa(const std::string& path, const std::vector<int>& demos, int subsample);
+
+/// CSV demonstrations (see the top of this file), in the order of their first rows.
+/// `subsample` as above (applied after the velocities are computed).
+DemonstrationSet load_demonstration_csv(const std::string& path, int subsample);
+/// Same, from a stream; `source` names it in messages and in the result.
+DemonstrationSet parse_demonstration_csv(std::istream& in, const std::string& source,
+                                         int subsample);
+
+/// Parses "1,2,3,4" (1-based, no duplicates) for --demos; errors name the option.
+std::vector<int> parse_demo_list(const std::string& text);
+
+}  // namespace roam_host
+
+#endif  // ROAM_DEMONSTRATIONS_DEMONSTRATIONS_HPP_INCLUDED

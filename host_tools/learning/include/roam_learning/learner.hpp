@@ -1,0 +1,37 @@
+// roam_learning/learner.hpp — learning a K-Means cluster model from demonstrations (the paper's
+// "K-Means Clustering for Avoidance Regions", with the fixes of docs/algorithm notes: a tree
+// hierarchy from the demonstrations' transitions, standard-deviation normalization, seeded and
+// reproducible clustering).
+#ifndef ROAM_LEARNING_LEARNER_HPP_INCLUDED
+#define ROAM_LEARNING_LEARNER_HPP_INCLUDED
+
+#include "roam_demonstrations/demonstrations.hpp"
+#include "roam_schema/model.hpp"
+
+namespace roam_host {
+
+// Defaults chosen on the LASA benchmark (docs: README, "Motion learning").
+struct LearnOptions {
+  int clusters = 0;            // 0: automatic choice
+  int min_clusters = 3;        // range searched by the automatic choice
+  int max_clusters = 12;
+  std::uint64_t seed = 1;
+  int kmeans_attempts = 5;     // k-means++ restarts
+  double weight_position = 1.0, weight_direction = 2.0, weight_sequence = 3.0;
+  double max_deviation = 0.4 * 3.14159265358979323846;  // φ_max
+  double auto_clip_tolerance = 0.05;  // automatic K: fraction of samples beyond φ_max allowed
+  double gamma_power = 25.0;   // exponent of the cells' Γ (sharper: learned deviation kept longer)
+  int max_training_points = 80;       // per cluster and regressor (keeps the SVR small)
+  double svr_epsilon_rad = 0.12;      // deviation tube, rad
+  double svr_epsilon_speed = 0.12;    // speed tube, relative to the median speed
+  double svr_c = 3.0;
+  double svr_length_scale = 1.0;      // RBF length scale, relative to the cluster's spread
+  double min_speed_fraction = 0.15;   // speed floor away from the attractor, × median speed
+};
+
+/// Learns a model; InputError when the demonstrations cannot make one (e.g. all at rest).
+ModelData learn_model(const DemonstrationSet& demos, const LearnOptions& options);
+
+}  // namespace roam_host
+
+#endif  // ROAM_LEARNING_LEARNER_HPP_INCLUDED

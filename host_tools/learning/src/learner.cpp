@@ -1,0 +1,526 @@
+// Learning a K-Means cluster model from demonstrations. See roam/learned_model.hpp for what the
+// tables mean at evaluation time; this file decides their values.
+//
+// Steps: normalize (mean, standard deviation); cluster the features [ξ̂, v̂, s] with k-means++
+// (OpenCV, seeded); refine the centers in position space (at run time only the position is
+// known); build the tree from the transitions the demonstrations make (parent = the most used
+// successor with a higher mean sequence value); place each cluster's local attractor just
+// across the face it shares with its parent, where the demonstrations cross; regress the
+// deviation from the local reference direction and the speed with RBF SVRs (libsvm).
+#include "roam_learning/learner.hpp"
+
+#include "roam_schema/errors.hpp"
+
+#include <opencv2/core.hpp>
+#include <svm.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <vector>
+
+namespace roam_host {
+namespace {
+
+template <int D>
+using Vec = Eigen::Matrix<double, D, 1>;
+
+template <int D>
+struct Sample {
+  Vec<D> x;       // normalized position
+  Vec<D> dir;     // unit direction of the velocity in normalized coordinates
+  double speed;   // physical speed
+  double seq;     // i / N within its demonstration
+  int demo;
+};
+
+template <int D>
+struct Prepared {
+  Vec<D> mean, scale, attractor;  // attractor normalized
+  std::vector<Sample<D>> samples;
+  std::vector<std::vector<int>> by_demo;  // sample indices of each demonstration, in order
+  double median_speed = 0, max_speed = 0;
+};
+
+template <int D>
+Prepared<D> prepare(const DemonstrationSet& set) {
+  Prepared<D> p;
+  std::size_t total = 0;
+  for (const auto& d : set.demos) total += d.size();
+  if (set.demos.empty() || total < 4) throw InputError(set.source + ": too few samples to learn from");
+  Vec<D> sum = Vec<D>::Zero(), sq = Vec<D>::Zero(), end = Vec<D>::Zero();
+  for (const auto& d : set.demos) {
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const Vec<D> x = Eigen::Map<const Vec<D>>(&d.position[i * D]);
+      sum += x;
+      sq += x.cwiseProduct(x);
+    }
+    end += d.end_position.size() == std::size_t(D) ? Vec<D>(Eigen::Map<const Vec<D>>(d.end_position.data()))
+                                                   : Vec<D>(Eigen::Map<const Vec<D>>(&d.position[(d.size() - 1) * D]));
+  }
+  p.mean = sum / double(total);
+  const Vec<D> var = (sq / double(total) - p.mean.cwiseProduct(p.mean)).cwiseMax(0.0);
+  p.scale = var.cwiseSqrt();
+  const double largest = p.scale.maxCoeff();
+  if (!(largest > 0)) throw InputError(set.source + ": the demonstrations do not move");
+  // A flat demonstration set (one axis constant) keeps a small, positive scale on that axis.
+  p.scale = p.scale.cwiseMax(1e-3 * largest);
+  p.attractor = (end / double(set.demos.size()) - p.mean).cwiseQuotient(p.scale);
+
+  std::vector<double> speeds;
+  for (std::size_t di = 0; di < set.demos.size(); ++di) {
+    const auto& d = set.demos[di];
+    std::vector<int> idx;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const Vec<D> v = Eigen::Map<const Vec<D>>(&d.velocity[i * D]);
+      const double speed = v.norm();
+      if (!(speed > 0)) continue;  // at rest: no direction to learn
+      Sample<D> s;
+      s.x = (Eigen::Map<const Vec<D>>(&d.position[i * D]) - p.mean).cwiseQuotient(p.scale);
+      s.dir = v.cwiseQuotient(p.scale).normalized();
+      s.speed = speed;
+      s.seq = double(i) / double(d.size());
+      s.demo = int(di);
+      idx.push_back(int(p.samples.size()));
+      p.samples.push_back(s);
+      speeds.push_back(speed);
+    }
+    p.by_demo.push_back(idx);
+  }
+  if (p.samples.size() < 4) throw InputError(set.source + ": too few moving samples to learn from");
+  std::sort(speeds.begin(), speeds.end());
+  p.median_speed = speeds[speeds.size() / 2];
+  p.max_speed = speeds.back();
+  return p;
+}
+
+template <int D>
+struct Clusters {
+  std::vector<Vec<D>> centers;
+  std::vector<int> label;  // nearest center of every sample
+};
+
+template <int D>
+int nearest(const std::vector<Vec<D>>& centers, const Vec<D>& x) {
+  int best = 0;
+  double bd = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < centers.size(); ++k) {
+    const double d = (x - centers[k]).squaredNorm();
+    if (d < bd) {
+      bd = d;
+      best = int(k);
+    }
+  }
+  return best;
+}
+
+// Assigns samples to the nearest center and moves centers to their means (Lloyd steps in
+// position space), dropping clusters that end up with too few samples.
+template <int D>
+void refine_in_position_space(const Prepared<D>& p, Clusters<D>* c, int max_iterations) {
+  const std::size_t n = p.samples.size();
+  for (int it = 0; it <= max_iterations; ++it) {
+    std::vector<int> label(n);
+    for (std::size_t i = 0; i < n; ++i) label[i] = nearest(c->centers, p.samples[i].x);
+    const std::size_t k = c->centers.size();
+    std::vector<Vec<D>> sum(k, Vec<D>::Zero());
+    std::vector<int> count(k, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      sum[label[i]] += p.samples[i].x;
+      ++count[label[i]];
+    }
+    const int min_count = std::max(3, int(0.2 * double(n) / double(k)));
+    std::vector<Vec<D>> next;
+    for (std::size_t j = 0; j < k; ++j) {
+      if (count[j] >= min_count) next.push_back(sum[j] / count[j]);
+    }
+    const bool stable = next.size() == k && label == c->label;
+    c->label = label;
+    if (next.empty()) break;
+    c->centers = next;
+    if (stable) break;
+  }
+  for (std::size_t i = 0; i < n; ++i) c->label[i] = nearest(c->centers, p.samples[i].x);
+}
+
+template <int D>
+Clusters<D> kmeans(const Prepared<D>& p, int k, const LearnOptions& o) {
+  const int n = int(p.samples.size());
+  const int f = 2 * D + 1;
+  cv::Mat features(n, f, CV_32F);
+  for (int i = 0; i < n; ++i) {
+    const auto& s = p.samples[i];
+    for (int j = 0; j < D; ++j) {
+      features.at<float>(i, j) = float(o.weight_position * s.x[j]);
+      features.at<float>(i, D + j) = float(o.weight_direction * s.dir[j]);
+    }
+    features.at<float>(i, 2 * D) = float(o.weight_sequence * s.seq);
+  }
+  cv::Mat labels, centers;
+  cv::theRNG().state = o.seed ? o.seed : 0x9e3779b97f4a7c15ull;  // 0 would make OpenCV's RNG degenerate
+  cv::kmeans(features, std::min(k, n), labels,
+             cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 1e-6),
+             o.kmeans_attempts, cv::KMEANS_PP_CENTERS, centers);
+  // Position centers of the feature clusters.
+  Clusters<D> c;
+  std::vector<Vec<D>> sum(std::size_t(centers.rows), Vec<D>::Zero());
+  std::vector<int> count(std::size_t(centers.rows), 0);
+  for (int i = 0; i < n; ++i) {
+    const int l = labels.at<int>(i);
+    sum[l] += p.samples[i].x;
+    ++count[l];
+  }
+  for (std::size_t j = 0; j < sum.size(); ++j) {
+    if (count[j] > 0) c.centers.push_back(sum[j] / count[j]);
+  }
+  refine_in_position_space(p, &c, 10);
+  return c;
+}
+
+template <int D>
+struct Tree {
+  std::vector<int> parent;
+  std::vector<Vec<D>> local_attractor;
+  int root = 0;
+};
+
+// Signed distance of y to the mid-plane between centers a and b, positive on b's side.
+template <int D>
+double plane_distance(const Vec<D>& a, const Vec<D>& b, const Vec<D>& y) {
+  const Vec<D> n = (b - a).normalized();
+  return (y - 0.5 * (a + b)).dot(n);
+}
+
+// A local attractor for k with parent p: on p's side of their mid-plane, strictly inside every
+// other half-space of k's cell. Candidates: where the demonstrations cross, their mean, the
+// centers' midpoint. Returns false when no candidate fits (the cells are not neighbours).
+template <int D>
+bool local_attractor_for(const std::vector<Vec<D>>& centers, int k, int p,
+                         const std::vector<Vec<D>>& crossings, Vec<D>* out) {
+  const Vec<D>& ck = centers[k];
+  const Vec<D>& cp = centers[p];
+  const double half = 0.5 * (cp - ck).norm();
+  const Vec<D> n = (cp - ck).normalized();
+  const Vec<D> mid = 0.5 * (ck + cp);
+  std::vector<Vec<D>> candidates = crossings;
+  if (!crossings.empty()) {
+    Vec<D> mean = Vec<D>::Zero();
+    for (const auto& q : crossings) mean += q;
+    candidates.push_back(mean / double(crossings.size()));
+  }
+  candidates.push_back(mid);
+  bool found = false;
+  double best_slack = -std::numeric_limits<double>::infinity();
+  for (const Vec<D>& q : candidates) {
+    const Vec<D> a = q - (q - mid).dot(n) * n + 0.1 * half * n;  // just across the face
+    double slack = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < centers.size(); ++j) {
+      if (int(j) == k || int(j) == p) continue;
+      const double margin = 0.05 * (centers[j] - ck).norm();
+      slack = std::min(slack, -plane_distance<D>(ck, centers[j], a) - margin);
+    }
+    if (slack > 0 && slack > best_slack) {
+      best_slack = slack;
+      *out = a;
+      found = true;
+    }
+  }
+  return found;
+}
+
+// Builds the tree; returns the index of a cluster that has no valid parent (to be dropped), or
+// −1 on success.
+template <int D>
+int build_tree(const Prepared<D>& p, const Clusters<D>& c, Tree<D>* t) {
+  const int k = int(c.centers.size());
+  std::vector<double> seq(k, 0.0);
+  std::vector<int> count(k, 0);
+  for (std::size_t i = 0; i < p.samples.size(); ++i) {
+    seq[c.label[i]] += p.samples[i].seq;
+    ++count[c.label[i]];
+  }
+  for (int j = 0; j < k; ++j) seq[j] = count[j] ? seq[j] / count[j] : 0.0;
+  t->root = nearest(c.centers, p.attractor);
+  seq[t->root] = std::numeric_limits<double>::infinity();
+
+  // Transitions the demonstrations make, and where they cross.
+  std::vector<std::vector<int>> moves(k, std::vector<int>(k, 0));
+  std::map<std::pair<int, int>, std::vector<Vec<D>>> crossings;
+  for (const auto& idx : p.by_demo) {
+    for (std::size_t i = 1; i < idx.size(); ++i) {
+      const int a = c.label[idx[i - 1]], b = c.label[idx[i]];
+      if (a == b) continue;
+      ++moves[a][b];
+      auto& list = crossings[{a, b}];
+      if (list.size() < 16) list.push_back(0.5 * (p.samples[idx[i - 1]].x + p.samples[idx[i]].x));
+    }
+  }
+  t->parent.assign(k, -1);
+  t->local_attractor.assign(k, p.attractor);
+  for (int j = 0; j < k; ++j) {
+    if (j == t->root) continue;
+    std::vector<int> candidates;
+    for (int q = 0; q < k; ++q) {
+      if (q != j && seq[q] > seq[j]) candidates.push_back(q);
+    }
+    std::sort(candidates.begin(), candidates.end(), [&](int a, int b) {
+      if (moves[j][a] != moves[j][b]) return moves[j][a] > moves[j][b];
+      return (c.centers[a] - c.centers[j]).squaredNorm() < (c.centers[b] - c.centers[j]).squaredNorm();
+    });
+    bool placed = false;
+    for (int q : candidates) {
+      Vec<D> a;
+      const auto it = crossings.find({j, q});
+      const std::vector<Vec<D>> none;
+      if (local_attractor_for<D>(c.centers, j, q, it == crossings.end() ? none : it->second, &a)) {
+        t->parent[j] = q;
+        t->local_attractor[j] = a;
+        placed = true;
+        break;
+      }
+    }
+    if (!placed) return j;
+  }
+  return -1;
+}
+
+// Deviation of a unit direction from the reference direction ĉ: the signed angle (2D) or the
+// tangent coordinates in roam::orthogonal_basis(ĉ) (3D), as the core evaluates them.
+template <int D>
+Eigen::Matrix<double, D - 1, 1> deviation(const Vec<D>& c_hat, const Vec<D>& dir) {
+  Eigen::Matrix<double, D - 1, 1> out;
+  if constexpr (D == 2) {
+    out[0] = roam::signed_angle<double>(c_hat, dir);
+  } else {
+    const Vec<D> t = roam::log_map<double, D>(c_hat, dir);
+    const auto basis = roam::orthogonal_basis<double, D>(c_hat);
+    for (int o = 0; o < D - 1; ++o) out[o] = t.dot(basis.col(o + 1));
+  }
+  return out;
+}
+
+template <int D>
+struct Fit {
+  Clusters<D> clusters;
+  Tree<D> tree;
+  double clipped = 1.0;  // fraction of own-cluster samples beyond φ_max
+};
+
+template <int D>
+Fit<D> fit_structure(const Prepared<D>& p, int k, const LearnOptions& o) {
+  Fit<D> fit;
+  fit.clusters = kmeans(p, k, o);
+  for (;;) {
+    const int bad = build_tree(p, fit.clusters, &fit.tree);
+    if (bad < 0) break;
+    fit.clusters.centers.erase(fit.clusters.centers.begin() + bad);
+    refine_in_position_space(p, &fit.clusters, 0);
+  }
+  int clipped = 0;
+  for (std::size_t i = 0; i < p.samples.size(); ++i) {
+    const int l = fit.clusters.label[i];
+    const Vec<D> to = fit.tree.local_attractor[l] - p.samples[i].x;
+    if (to.norm() == 0) continue;
+    if (deviation<D>(to.normalized(), p.samples[i].dir).norm() > o.max_deviation) ++clipped;
+  }
+  fit.clipped = double(clipped) / double(p.samples.size());
+  return fit;
+}
+
+// ---- libsvm ---------------------------------------------------------------------------------
+
+void silent(const char*) {}
+
+struct Regressor {
+  double gamma = 1, bias = 0;
+  std::vector<double> sv;    // [n][D]
+  std::vector<double> coef;  // [n]
+};
+
+template <int D>
+Regressor train_svr(const std::vector<Vec<D>>& x, const std::vector<double>& y, double gamma,
+                    double epsilon, double c, double target_scale) {
+  Regressor r;
+  r.gamma = gamma;
+  if (x.empty()) return r;
+  std::vector<svm_node> nodes(x.size() * (D + 1));
+  std::vector<svm_node*> rows(x.size());
+  std::vector<double> targets(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    for (int j = 0; j < D; ++j) nodes[i * (D + 1) + j] = svm_node{j + 1, x[i][j]};
+    nodes[i * (D + 1) + D] = svm_node{-1, 0.0};
+    rows[i] = &nodes[i * (D + 1)];
+    targets[i] = y[i] / target_scale;
+  }
+  svm_problem prob;
+  prob.l = int(x.size());
+  prob.y = targets.data();
+  prob.x = rows.data();
+  svm_parameter param{};
+  param.svm_type = EPSILON_SVR;
+  param.kernel_type = RBF;
+  param.gamma = gamma;
+  param.C = c;
+  param.p = epsilon;
+  param.eps = 1e-3;
+  param.cache_size = 64;
+  param.shrinking = 1;
+  param.probability = 0;
+  if (const char* err = svm_check_parameter(&prob, &param)) {
+    throw std::logic_error(std::string("libsvm: ") + err);
+  }
+  svm_set_print_string_function(&silent);
+  std::unique_ptr<svm_model, void (*)(svm_model*)> model(svm_train(&prob, &param), [](svm_model* m) {
+    svm_free_and_destroy_model(&m);
+  });
+  r.bias = -model->rho[0] * target_scale;
+  for (int i = 0; i < model->l; ++i) {
+    Vec<D> s = Vec<D>::Zero();
+    for (const svm_node* node = model->SV[i]; node->index != -1; ++node) s[node->index - 1] = node->value;
+    for (int j = 0; j < D; ++j) r.sv.push_back(s[j]);
+    r.coef.push_back(model->sv_coef[0][i] * target_scale);
+  }
+  return r;
+}
+
+template <int D>
+ModelData learn_impl(const DemonstrationSet& set, const LearnOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const Prepared<D> p = prepare<D>(set);
+
+  Fit<D> fit;
+  if (o.clusters > 0) {
+    fit = fit_structure(p, o.clusters, o);
+  } else {
+    // Automatic: the fewest clusters whose local reference directions explain the motion
+    // within φ_max (so the clip rarely bites); else the best seen.
+    bool have = false;
+    for (int k = o.min_clusters; k <= o.max_clusters; ++k) {
+      Fit<D> f = fit_structure(p, k, o);
+      if (!have || f.clipped < fit.clipped - 1e-12) {
+        fit = f;
+        have = true;
+      }
+      if (f.clipped <= o.auto_clip_tolerance) {
+        fit = f;
+        break;
+      }
+    }
+  }
+  const auto& centers = fit.clusters.centers;
+  const auto& label = fit.clusters.label;
+  const int k = int(centers.size());
+
+  ModelData m;
+  m.dimension = D;
+  m.cluster_count = k;
+  for (int j = 0; j < D; ++j) {
+    m.position_mean.push_back(p.mean[j]);
+    m.position_scale.push_back(p.scale[j]);
+    m.attractor.push_back(p.attractor[j]);
+  }
+  double reach = (p.attractor - centers[fit.tree.root]).norm();
+  for (std::size_t i = 0; i < p.samples.size(); ++i) {
+    reach = std::max(reach, (p.samples[i].x - centers[label[i]]).norm());
+  }
+  for (int c = 0; c < k; ++c) {
+    for (int j = 0; j < D; ++j) m.centers.push_back(centers[c][j]);
+    for (int j = 0; j < D; ++j) m.local_attractor.push_back(fit.tree.local_attractor[c][j]);
+    m.parent.push_back(fit.tree.parent[c]);
+    reach = std::max(reach, (fit.tree.local_attractor[c] - centers[c]).norm());
+  }
+  m.region_radius = 1.15 * reach;
+  m.shell_width = 0.5 * m.region_radius;
+  m.gamma_power = o.gamma_power;
+  m.max_deviation = o.max_deviation;
+  m.min_speed = o.min_speed_fraction * p.median_speed;
+  m.max_speed = 1.5 * p.max_speed;
+  m.fade_radius = 0.04;
+
+  // Regressors: each cluster learns from its own samples and those of its tree neighbours
+  // close to the shared face, relative to its own reference direction.
+  m.sv_begin.push_back(0);
+  for (int c = 0; c < k; ++c) {
+    std::vector<int> members;
+    double spread = 0;
+    int own = 0;
+    for (std::size_t i = 0; i < p.samples.size(); ++i) {
+      const int l = label[i];
+      bool take = l == c;
+      if (!take && (fit.tree.parent[c] == l || fit.tree.parent[l] == c)) {
+        const double half = 0.5 * (centers[l] - centers[c]).norm();
+        take = plane_distance<D>(centers[c], centers[l], p.samples[i].x) < 0.3 * half;
+      }
+      if (!take) continue;
+      members.push_back(int(i));
+      if (l == c) {
+        spread += (p.samples[i].x - centers[c]).squaredNorm();
+        ++own;
+      }
+    }
+    spread = std::sqrt(spread / std::max(own, 1));
+    const double length = o.svr_length_scale * std::max(spread, 0.05);
+    const double gamma = 1.0 / (2.0 * length * length);
+    // A deterministic, evenly spread subset keeps the support vector count (and the
+    // microcontroller's cost per evaluation) bounded.
+    std::vector<int> chosen;
+    const std::size_t cap = std::size_t(std::max(o.max_training_points, 8));
+    for (std::size_t q = 0; q < std::min(cap, members.size()); ++q) {
+      chosen.push_back(members[q * members.size() / std::min(cap, members.size())]);
+    }
+    std::vector<Vec<D>> xs;
+    std::vector<std::vector<double>> dev(D - 1);
+    std::vector<double> speed;
+    for (int i : chosen) {
+      const auto& s = p.samples[i];
+      const Vec<D> to = fit.tree.local_attractor[c] - s.x;
+      if (to.norm() == 0) continue;
+      auto d = deviation<D>(to.normalized(), s.dir);
+      if (d.norm() > o.max_deviation) d *= o.max_deviation / d.norm();
+      xs.push_back(s.x);
+      for (int q = 0; q < D - 1; ++q) dev[q].push_back(d[q]);
+      speed.push_back(s.speed);
+    }
+    // The speed is regressed around the cluster's mean speed, so that away from the data the
+    // prediction falls back to that mean rather than to whatever offset the SVR found.
+    double mean_speed = p.median_speed;
+    if (!speed.empty()) mean_speed = std::accumulate(speed.begin(), speed.end(), 0.0) / double(speed.size());
+    for (double& v : speed) v -= mean_speed;
+    for (int out = 0; out < D; ++out) {
+      const Regressor r =
+          out < D - 1 ? train_svr<D>(xs, dev[out], gamma, o.svr_epsilon_rad, o.svr_c, 1.0)
+                      : train_svr<D>(xs, speed, gamma, o.svr_epsilon_speed, o.svr_c, p.median_speed);
+      m.svr_gamma.push_back(r.gamma);
+      m.svr_bias.push_back(out < D - 1 ? r.bias : r.bias + mean_speed);
+      m.support_vectors.insert(m.support_vectors.end(), r.sv.begin(), r.sv.end());
+      m.sv_coefficients.insert(m.sv_coefficients.end(), r.coef.begin(), r.coef.end());
+      m.sv_begin.push_back(std::uint32_t(m.sv_coefficients.size()));
+    }
+  }
+
+  m.training.source = set.source;
+  m.training.data_hash = set.hash();
+  m.training.samples = int(p.samples.size());
+  m.training.clipped_fraction = fit.clipped;
+  m.training.seed = o.seed;
+  m.training.clusters_option = o.clusters > 0 ? std::to_string(o.clusters) : "auto";
+  m.training.training_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!roam::model_is_valid(m.view<D>())) throw std::logic_error("learner produced an invalid model");
+  return m;
+}
+
+}  // namespace
+
+ModelData learn_model(const DemonstrationSet& demos, const LearnOptions& options) {
+  if (demos.dimension == 2) return learn_impl<2>(demos, options);
+  if (demos.dimension == 3) return learn_impl<3>(demos, options);
+  throw InputError(demos.source + ": only 2D and 3D demonstrations can be learned");
+}
+
+}  // namespace roam_host

@@ -1,0 +1,16 @@
+# roam_schema: the model and scene schema (model.hpp, scene_io.hpp), their JSON input, CSV
+# points and field samples (csv_io.hpp, also the one CSV line reader), atomic output and
+# InputError. Depends on the core and nlohmann-json only: codegen and roam-export stop here.
+find_package(nlohmann_json 3.2 REQUIRED)
+add_library(roam_schema STATIC
+  src/atomic_file.cpp
+  src/csv_io.cpp
+  src/json_input.cpp
+  src/model_io.cpp
+  src/scene_io.cpp)
+add_library(roam::schema ALIAS roam_schema)
+target_include_directories(roam_schema PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(roam_schema PUBLIC roam::core
+                                  PRIVATE nlohmann_json::nlohmann_json roam_warnings)
+target_compile_features(roam_schema PUBLIC cxx_std_17)

@@ -1,0 +1,31 @@
+// roam_schema/atomic_file.hpp — outputs appear whole or not at all.
+//
+// A writer fills a temporary file next to the destination (same directory, so the final
+// rename stays on one file system and is atomic); only when it finished without error is the
+// temporary renamed over the destination. On error the temporary is removed and nothing at
+// the destination changes.
+#ifndef ROAM_SCHEMA_ATOMIC_FILE_HPP_INCLUDED
+#define ROAM_SCHEMA_ATOMIC_FILE_HPP_INCLUDED
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <string_view>
+
+namespace roam_host {
+
+/// Calls `write(temporary_path)`, then renames the temporary to `destination`. Throws
+/// InputError when the destination's directory is missing or the rename fails; exceptions
+/// from `write` propagate after the temporary is removed.
+void write_file_atomically(const std::filesystem::path& destination,
+                           const std::function<void(const std::filesystem::path&)>& write);
+
+/// `content` to `destination`, atomically.
+void write_text_file_atomically(const std::filesystem::path& destination, std::string_view content);
+
+/// The whole file as bytes; InputError naming the file when it cannot be read.
+std::string read_text_file(const std::filesystem::path& file);
+
+}  // namespace roam_host
+
+#endif  // ROAM_SCHEMA_ATOMIC_FILE_HPP_INCLUDED

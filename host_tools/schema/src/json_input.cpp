@@ -1,0 +1,255 @@
+#include "json_input.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "roam_schema/errors.hpp"
+
+namespace roam_host {
+
+using nlohmann::json;
+
+std::string format_number(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+namespace {
+
+std::string member_path(const std::string& parent, std::string_view key) {
+  return parent.empty() ? std::string(key) : parent + "." + std::string(key);
+}
+
+std::string element_path(const std::string& parent, std::size_t index) {
+  return parent + "[" + std::to_string(index) + "]";
+}
+
+std::string describe_path(const std::string& path) {
+  return path.empty() ? std::string("top level") : path;
+}
+
+// Builds the DOM like nlohmann's own SAX DOM parser, and knows at every event the JSON path of
+// the value being read.
+class PathTrackingDomBuilder final : public nlohmann::json_sax<json> {
+ public:
+  PathTrackingDomBuilder(std::string_view text, const std::string& source)
+      : text_(text), source_(source) {}
+
+  json take_result() { return std::move(root_); }
+
+  bool null() override { return put(json(nullptr)); }
+  bool boolean(bool value) override { return put(json(value)); }
+  bool number_integer(number_integer_t value) override { return put(json(value)); }
+  bool number_unsigned(number_unsigned_t value) override { return put(json(value)); }
+  bool number_float(number_float_t value, const string_t& /*text*/) override {
+    return put(json(value));
+  }
+  bool string(string_t& value) override { return put(json(std::move(value))); }
+  bool binary(binary_t& value) override { return put(json::binary(std::move(value))); }
+
+  bool start_object(std::size_t /*elements*/) override {
+    const std::string path = next_value_path();
+    json* object = place(json::object());
+    open_.push_back(Container{object, path, {}, 0});
+    return true;
+  }
+  bool key(string_t& name) override {
+    Container& top = open_.back();
+    if (top.value->contains(name)) {
+      throw InputError(source_ + ": " + member_path(top.path, name) + ": duplicate key");
+    }
+    top.pending_key = std::move(name);
+    return true;
+  }
+  bool end_object() override {
+    open_.pop_back();
+    return true;
+  }
+  bool start_array(std::size_t /*elements*/) override {
+    const std::string path = next_value_path();
+    json* array = place(json::array());
+    open_.push_back(Container{array, path, {}, 0});
+    return true;
+  }
+  bool end_array() override {
+    open_.pop_back();
+    return true;
+  }
+
+  bool parse_error(std::size_t position, const std::string& last_token,
+                   const nlohmann::detail::exception& error) override {
+    // 406: a number literal that does not fit a double (1e999); the lexer read it fine, so
+    // the path is known.
+    if (error.id == 406) {
+      throw InputError(source_ + ": " + describe_path(next_value_path()) +
+                       ": must be a finite number (got " + last_token + ", " +
+                       line_and_column(position) + ")");
+    }
+    // Syntax errors: nlohmann's text already says "parse error at line L, column C: …";
+    // drop its "[json.exception.parse_error.101] " prefix.
+    std::string what = error.what();
+    const std::size_t bracket = what.find("] ");
+    if (what.rfind("[json.exception.", 0) == 0 && bracket != std::string::npos) {
+      what.erase(0, bracket + 2);
+    }
+    throw InputError(source_ + ": " + what);
+  }
+
+ private:
+  struct Container {
+    json* value;
+    std::string path;
+    std::string pending_key;  // objects: the key just read
+    std::size_t next_index;   // arrays: index of the next element
+  };
+
+  std::string next_value_path() const {
+    if (open_.empty()) return std::string();
+    const Container& top = open_.back();
+    return top.value->is_array() ? element_path(top.path, top.next_index)
+                                 : member_path(top.path, top.pending_key);
+  }
+
+  // Stores `value` where the next value goes; the address stays valid while it is open,
+  // because its parent gets no other member until it is closed.
+  json* place(json value) {
+    if (open_.empty()) {
+      root_ = std::move(value);
+      return &root_;
+    }
+    Container& top = open_.back();
+    if (top.value->is_array()) {
+      ++top.next_index;
+      top.value->push_back(std::move(value));
+      return &top.value->back();
+    }
+    json& slot = (*top.value)[top.pending_key];
+    slot = std::move(value);
+    return &slot;
+  }
+
+  bool put(json value) {
+    place(std::move(value));
+    return true;
+  }
+
+  std::string line_and_column(std::size_t position) const {
+    const std::size_t end = std::min(position, text_.size());
+    std::size_t line = 1;
+    std::size_t line_start = 0;
+    for (std::size_t i = 0; i < end; ++i) {
+      if (text_[i] == '\n') {
+        ++line;
+        line_start = i + 1;
+      }
+    }
+    return "line " + std::to_string(line) + ", column " + std::to_string(end - line_start);
+  }
+
+  std::string_view text_;
+  const std::string& source_;
+  json root_;
+  std::vector<Container> open_;
+};
+
+}  // namespace
+
+json parse_json_document(std::string_view text, const std::string& source) {
+  PathTrackingDomBuilder builder(text, source);
+  json::sax_parse(text, &builder, json::input_format_t::json, /*strict=*/true);
+  return builder.take_result();
+}
+
+// ---- JsonNode -------------------------------------------------------------------------------
+
+void JsonNode::fail(const std::string& message) const {
+  throw InputError(source_ + ": " + describe_path(path_) + ": " + message);
+}
+
+void JsonNode::fail_type(const char* expected) const {
+  fail(std::string("must be ") + expected + " (got " + value_->type_name() + ")");
+}
+
+JsonNode JsonNode::child(std::string child_path, const nlohmann::json& value) const {
+  return JsonNode(value, std::move(child_path), source_);
+}
+
+void JsonNode::expect_object_with_keys(std::initializer_list<std::string_view> allowed) const {
+  if (!value_->is_object()) fail_type("an object");
+  for (const auto& item : value_->items()) {
+    if (std::find(allowed.begin(), allowed.end(), item.key()) != allowed.end()) continue;
+    std::string known;
+    for (std::string_view k : allowed) known += (known.empty() ? "" : ", ") + std::string(k);
+    throw InputError(source_ + ": " + member_path(path_, item.key()) +
+                     ": unknown key (known here: " + known + ")");
+  }
+}
+
+bool JsonNode::has(std::string_view key) const {
+  return value_->is_object() && value_->contains(key);
+}
+
+JsonNode JsonNode::member(std::string_view key) const {
+  if (!value_->is_object()) fail_type("an object");
+  const auto it = value_->find(key);
+  if (it == value_->end()) {
+    throw InputError(source_ + ": " + member_path(path_, key) + ": missing (required)");
+  }
+  return child(member_path(path_, key), *it);
+}
+
+std::optional<JsonNode> JsonNode::optional_member(std::string_view key) const {
+  if (!has(key)) return std::nullopt;
+  return member(key);
+}
+
+std::size_t JsonNode::array_size() const {
+  if (!value_->is_array()) fail_type("an array");
+  return value_->size();
+}
+
+JsonNode JsonNode::element(std::size_t index) const {
+  if (index >= array_size()) fail("has no element " + std::to_string(index));
+  return child(element_path(path_, index), (*value_)[index]);
+}
+
+double JsonNode::number() const {
+  if (!value_->is_number()) fail_type("a number");
+  const double v = value_->get<double>();
+  if (!std::isfinite(v)) fail("must be a finite number (got " + format_number(v) + ")");
+  return v;
+}
+
+long long JsonNode::integer() const {
+  if (value_->is_number_unsigned()) {
+    const auto v = value_->get<unsigned long long>();
+    if (v > static_cast<unsigned long long>(std::numeric_limits<long long>::max())) {
+      fail("integer too large (got " + std::to_string(v) + ")");
+    }
+    return static_cast<long long>(v);
+  }
+  if (value_->is_number_integer()) return value_->get<long long>();
+  if (value_->is_number()) {
+    fail("must be an integer (got " + format_number(value_->get<double>()) + ")");
+  }
+  fail_type("an integer");
+}
+
+bool JsonNode::boolean() const {
+  if (!value_->is_boolean()) fail_type("true or false");
+  return value_->get<bool>();
+}
+
+std::string JsonNode::string() const {
+  if (!value_->is_string()) fail_type("a string");
+  return value_->get<std::string>();
+}
+
+}  // namespace roam_host
