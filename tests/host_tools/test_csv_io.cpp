@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include "host_checks.hpp"
 #include "roam_schema/atomic_file.hpp"
 #include "roam_schema/csv_io.hpp"
 #include "roam_schema/errors.hpp"
@@ -14,6 +15,8 @@
 namespace fs = std::filesystem;
 using roam_host::InputError;
 using roam_host::NumberTable;
+
+using roam_test::scratch_directory;
 
 namespace {
 
@@ -23,21 +26,7 @@ NumberTable parse(const std::string& text, int dimension) {
 }
 
 std::string error_of(const std::string& text, int dimension) {
-  try {
-    (void)parse(text, dimension);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-// A fresh, empty directory for one test case.
-fs::path scratch_directory(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("roam-host-tests-" + std::to_string(::getpid()) + "-" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return roam_test::error_of([&] { (void)parse(text, dimension); });
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "host_checks.hpp"
 #include "roam_demonstrations/demonstrations.hpp"
 #include "roam_schema/errors.hpp"
 
@@ -27,63 +28,24 @@ using roam_host::Demonstration;
 using roam_host::DemonstrationSet;
 using roam_host::InputError;
 
+using roam_test::contains;
+using roam_test::error_of;
+using roam_test::lasa_dir;
+using roam_test::read_bytes;
+using roam_test::scratch_directory;
+
 namespace {
 
 // ---- helpers -----------------------------------------------------------------------------------
-
-// The dataset is not part of the repository (its terms forbid redistribution): it is found at
-// $ROAM_LASA_DIR, else next to the checkout. Missing data is a failure, not a skip: these tests
-// are the only check of the loader against the real files.
-fs::path lasa_dir() {
-  const char* env = std::getenv("ROAM_LASA_DIR");
-  const fs::path dir = env != nullptr && *env != '\0'
-                           ? fs::path(env)
-                           : fs::path(ROAM_SOURCE_DIR) / ".." / "shared" / "datasets" / "lasa";
-  if (!fs::is_regular_file(dir / "Angle.mat")) {
-    FAIL("LASA dataset not found at " << dir.string()
-                                      << " (set ROAM_LASA_DIR to the directory of Angle.mat, …)");
-  }
-  return dir;
-}
 
 std::string lasa_file(const std::string& name) { return (lasa_dir() / name).string(); }
 
 const fs::path kDataDir = fs::path(ROAM_SOURCE_DIR) / "tests" / "host_tools" / "data" / "demos";
 
-// A fresh, empty directory for one test case.
-fs::path scratch_directory(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("roam-demonstrations-tests-" + std::to_string(::getpid()) + "-" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 void write_bytes(const fs::path& file, const std::string& bytes) {
   std::ofstream out(file, std::ios::binary);
   out << bytes;
   REQUIRE(out.good());
-}
-
-std::string read_bytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-// The message of the InputError that `load` throws; fails the test if it throws nothing.
-template <typename Load>
-std::string error_of(Load&& load) {
-  try {
-    load();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  FAIL_CHECK("no InputError thrown");
-  return "";
-}
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
 }
 
 // Sample k of a [n][dim] row-major array.

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "host_checks.hpp"
 #include "roam_demonstrations/demonstrations.hpp"
 #include "roam_learning/learner.hpp"
 #include "roam_schema/errors.hpp"
@@ -31,6 +32,12 @@ using roam_host::DemonstrationSet;
 using roam_host::InputError;
 using roam_host::LearnOptions;
 using roam_host::ModelData;
+
+using roam_test::contains;
+using roam_test::error_of;
+using roam_test::lasa_dir;
+using roam_test::read_bytes;
+using roam_test::scratch_directory;
 
 namespace {
 
@@ -47,20 +54,6 @@ const char* const kAllShapes[] = {
     "WShape",    "Zshape",     "Multi_Models_1", "Multi_Models_2", "Multi_Models_3", "Multi_Models_4"};
 
 // ---- data ------------------------------------------------------------------------------------
-
-// The dataset is not part of the repository: $ROAM_LASA_DIR, else next to the checkout.
-// Missing data is a failure, not a skip.
-fs::path lasa_dir() {
-  const char* env = std::getenv("ROAM_LASA_DIR");
-  const fs::path dir = env != nullptr && *env != '\0'
-                           ? fs::path(env)
-                           : fs::path(ROAM_SOURCE_DIR) / ".." / "shared" / "datasets" / "lasa";
-  if (!fs::is_regular_file(dir / "Angle.mat")) {
-    FAIL("LASA dataset not found at " << dir.string()
-                                      << " (set ROAM_LASA_DIR to the directory of Angle.mat, …)");
-  }
-  return dir;
-}
 
 struct LearnedShape {
   std::string path;
@@ -88,33 +81,6 @@ const LearnedShape& lasa(const std::string& name) {
     it = cache.emplace(name, std::move(s)).first;
   }
   return it->second;
-}
-
-fs::path scratch_directory(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("roam-learner-tests-" + std::to_string(::getpid()) + "-" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string file_bytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
 }
 
 // A demonstration along path(σ), σ ∈ [0, 1], n samples over `duration` seconds, decelerating to
@@ -521,7 +487,7 @@ TEST_CASE("learner: same input and seed give a byte-identical model file") {
     ModelData m = roam_host::learn_model(set, o);
     const fs::path file = dir / name;
     roam_host::write_model_file(m, file.string());
-    return file_bytes(file);
+    return read_bytes(file);
   };
   const LearnOptions defaults;
   const std::string first = learn_and_write(roam_host::load_demonstration_csv(csv_path, 1), defaults, "a.json");
@@ -532,7 +498,7 @@ TEST_CASE("learner: same input and seed give a byte-identical model file") {
   // A LASA shape, against the shared model learned earlier in the process.
   ModelData shared = lasa("Multi_Models_1").model;
   roam_host::write_model_file(shared, (dir / "mm1.json").string());
-  CHECK(learn_and_write(lasa("Multi_Models_1").train, defaults, "mm2.json") == file_bytes(dir / "mm1.json"));
+  CHECK(learn_and_write(lasa("Multi_Models_1").train, defaults, "mm2.json") == read_bytes(dir / "mm1.json"));
 
   // The seed reaches the clustering: some other seed gives other centers (all of them valid).
   bool differs = false;
@@ -680,7 +646,7 @@ TEST_CASE("learner: a model written and read back evaluates bit for bit like the
     // And the round trip is a fixed point of the writer.
     const std::string again = (dir / "again.json").string();
     roam_host::write_model_file(back, again);
-    CHECK(file_bytes(again) == file_bytes(file));
+    CHECK(read_bytes(again) == read_bytes(file));
   }
   fs::remove_all(dir);
 }
@@ -782,14 +748,17 @@ TEST_CASE("learner: 3D helices learn a model whose every rollout converges") {
   fs::remove_all(dir);
 }
 
-TEST_CASE("learner: training one LASA shape takes well under a second") {
+// The bound is what is asserted, and the name says it. Measured in the release build on a
+// loaded 2-core machine: 0.003–0.11 s a shape, 1.1 s for all 30; the sanitize tier runs this
+// too, several times slower, hence the margin.
+TEST_CASE("learner: training any one LASA shape takes under 5 seconds") {
   std::ostringstream report;
   double total = 0, slowest = 0;
   for (const char* name : kAllShapes) {
     const double t = lasa(name).model.training.training_time_s;
     CAPTURE(std::string(name));
     CHECK(t > 0);
-    CHECK(t < 5.0);  // soft: the target is < 1 s; generous against loaded CI machines
+    CHECK(t < 5.0);
     total += t;
     slowest = std::max(slowest, t);
     report << name << " " << t << "; ";

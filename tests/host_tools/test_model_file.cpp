@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "host_checks.hpp"
 #include "roam_schema/errors.hpp"
 #include "roam_schema/model.hpp"
 
@@ -23,26 +24,18 @@ using nlohmann::json;
 using roam_host::InputError;
 using roam_host::ModelData;
 
+using roam_test::contains;
+using roam_test::read_bytes;
+using roam_test::scratch_directory;
+
 namespace {
-
-fs::path scratch_directory(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("roam-model-file-tests-" + std::to_string(::getpid()) + "-" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string file_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
 
 void write_text(const fs::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   out << text;
 }
 
+// The message of the InputError reading `file` throws, "(no InputError)" when it reads fine.
 std::string read_error(const fs::path& file) {
   try {
     (void)roam_host::read_model_file(file.string());
@@ -50,10 +43,6 @@ std::string read_error(const fs::path& file) {
     return e.what();
   }
   return "(no InputError)";
-}
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
 }
 
 // Three clusters on a line (root 0, parents 1 → 0, 2 → 1) with a few support vectors.
@@ -96,7 +85,7 @@ ModelData hand_model() {
 json valid_json(const fs::path& dir) {
   const fs::path file = dir / "valid.json";
   roam_host::write_model_file(hand_model(), file.string());
-  return json::parse(file_text(file));
+  return json::parse(read_bytes(file));
 }
 
 void check_same(const ModelData& a, const ModelData& b) {
@@ -153,7 +142,7 @@ TEST_CASE("model file: a valid model reads back exactly and evaluates bit for bi
     }
   }
   // The document itself: format, version, what was trained.
-  const json doc = json::parse(file_text(file));
+  const json doc = json::parse(read_bytes(file));
   CHECK(doc.at("format") == "roam-model");
   CHECK(doc.at("schema_version") == roam::kModelSchemaVersion);
   CHECK(doc.at("training").at("data_hash") == "0x0123456789abcdef");
@@ -194,7 +183,7 @@ TEST_CASE("model file: a 3D model reads back exactly") {
   roam_host::write_model_file(m, (dir / "m3.json").string());
   const ModelData back = roam_host::read_model_file((dir / "m3.json").string());
   check_same(m, back);
-  const json doc = json::parse(file_text(dir / "m3.json"));
+  const json doc = json::parse(read_bytes(dir / "m3.json"));
   CHECK(doc.at("clusters").at(0).at("regressors").size() == 3);
   fs::remove_all(dir);
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "example_scenes.hpp"
+#include "host_checks.hpp"
 #include "roam_schema/errors.hpp"
 #include "roam_schema/scene_io.hpp"
 
@@ -20,12 +21,7 @@ const fs::path kScenes = fs::path(ROAM_SOURCE_DIR) / "examples" / "scenes";
 
 // The message of the InputError parsing `text` throws ("" if it throws none).
 std::string parse_error_of(const std::string& text) {
-  try {
-    (void)roam_host::parse_scene(text, "bad.json");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return roam_test::error_of([&] { (void)roam_host::parse_scene(text, "bad.json"); });
 }
 
 template <int D, int NA, int NB>
