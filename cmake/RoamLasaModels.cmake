@@ -7,12 +7,48 @@
 # <build>/lasa-models/<Shape>.json) whichever directories ask for it; the caller gets the
 # path in <out_var> and must add_dependencies(<its target> roam_lasa_model_<Shape>).
 # Not installed: users learn their own models.
+#
+# The build never needs the dataset. Whether it is there is decided at configure time: a
+# caller asks roam_lasa_missing() first and, when files are missing, builds nothing that
+# compiles LASA models and registers its tests with roam_lasa_missing_test() instead, which
+# fail at test time saying where the dataset was looked for (reconfigure once it is there).
 if(DEFINED ENV{ROAM_LASA_DIR})
   set(ROAM_LASA_DIR "$ENV{ROAM_LASA_DIR}" CACHE PATH "The LASA handwriting dataset (30 .mat files)")
 else()
   get_filename_component(_roam_lasa_default "${PROJECT_SOURCE_DIR}/../shared/datasets/lasa" ABSOLUTE)
   set(ROAM_LASA_DIR "${_roam_lasa_default}" CACHE PATH "The LASA handwriting dataset (30 .mat files)")
 endif()
+
+# roam_lasa_missing(<out_var> SHAPES <Shape>...): the .mat files of the shapes not found in
+# ROAM_LASA_DIR (empty when all are there).
+function(roam_lasa_missing out_var)
+  cmake_parse_arguments(ARG "" "" "SHAPES" ${ARGN})
+  set(missing "")
+  foreach(shape IN LISTS ARG_SHAPES)
+    if(NOT EXISTS "${ROAM_LASA_DIR}/${shape}.mat")
+      list(APPEND missing "${ROAM_LASA_DIR}/${shape}.mat")
+    endif()
+  endforeach()
+  set(${out_var} "${missing}" PARENT_SCOPE)
+endfunction()
+
+# roam_lasa_missing_test(<test> MISSING <files>... [LABELS <label>...] [FIXTURES_SETUP <f>]):
+# registers <test> as a test that fails, naming the missing files, $ROAM_LASA_DIR and
+# scripts/fetch-lasa.sh: a test that needs the dataset is never skipped, nor its build broken.
+function(roam_lasa_missing_test name)
+  cmake_parse_arguments(ARG "" "FIXTURES_SETUP" "MISSING;LABELS" ${ARGN})
+  list(GET ARG_MISSING 0 first)
+  list(LENGTH ARG_MISSING count)
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} "-DFIRST=${first}" -DCOUNT=${count} "-DLASA_DIR=${ROAM_LASA_DIR}"
+                   -P ${PROJECT_SOURCE_DIR}/cmake/RoamLasaMissing.cmake)
+  if(ARG_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
+  endif()
+  if(ARG_FIXTURES_SETUP)
+    set_tests_properties(${name} PROPERTIES FIXTURES_SETUP ${ARG_FIXTURES_SETUP})
+  endif()
+endfunction()
 
 function(roam_lasa_model shape out_var)
   set(dir ${PROJECT_BINARY_DIR}/lasa-models)

@@ -3,9 +3,14 @@
 # from LASA models learned at build time (roam_lasa_model) and from the example scenes.
 set(shapes Angle Sine Snake Multi_Models_1)
 set(scenes ellipse_box_2d boundary_2d ellipsoid_3d mixed_3d)
+roam_lasa_missing(missing SHAPES ${shapes})
 
 foreach(scalar IN ITEMS float double q16.16)
   string(REPLACE "." "_" tag ${scalar})
+  if(missing)  # no dataset: nothing to compile, and the test fails saying why
+    roam_lasa_missing_test(export_equivalence_${tag} MISSING ${missing})
+    continue()
+  endif()
   set(target roam-export-equivalence-${tag})
   add_executable(${target} export_equivalence.cpp)
   target_link_libraries(${target} PRIVATE roam_codegen doctest::doctest roam_warnings)

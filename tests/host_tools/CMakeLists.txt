@@ -104,12 +104,9 @@ roam_cli_test(help
 # ---- learned models: field, rollout and plot on a model learned from the real LASA data -----
 # The model is learned once per run, into the build tree, by a fixture the other tests require.
 # The dataset is not optional: without it the fixture fails (and so do the tests needing it).
-if(DEFINED ENV{ROAM_LASA_DIR})
-  set(lasa_dir "$ENV{ROAM_LASA_DIR}")
-else()
-  get_filename_component(lasa_dir "${PROJECT_SOURCE_DIR}/../shared/datasets/lasa" ABSOLUTE)
-endif()
-if(NOT EXISTS "${lasa_dir}/Angle.mat")
+set(lasa_dir ${ROAM_LASA_DIR})  # cmake/RoamLasaModels.cmake: $ROAM_LASA_DIR or ../shared/…
+roam_lasa_missing(lasa_missing SHAPES Angle)
+if(lasa_missing)
   message(WARNING "LASA dataset not found (${lasa_dir}/Angle.mat; set ROAM_LASA_DIR): the "
                   "learned-model CLI tests (cli_learn_angle_model and those needing it) will fail")
 endif()
@@ -119,11 +116,15 @@ set(angle_model ${models}/angle.json)
 # Angle demo 1's first sample (LASA Angle.mat, demos{1}.pos(:,1)).
 set(angle_demo1_start -43.793103448275822,-3.1034482758620499)
 
-roam_cli_test(learn_angle_model
-  ARGS learn --lasa ${lasa_dir}/Angle.mat --demos 1,2,3,4 --out ${angle_model}
-  EXIT_CODE 0 STDERR "roam learn: 4 demonstrations"
-  OUTPUT ${angle_model} OUTPUT_KIND file
-  FIXTURES_SETUP angle_model)
+if(lasa_missing)
+  roam_lasa_missing_test(cli_learn_angle_model MISSING ${lasa_missing} FIXTURES_SETUP angle_model)
+else()
+  roam_cli_test(learn_angle_model
+    ARGS learn --lasa ${lasa_dir}/Angle.mat --demos 1,2,3,4 --out ${angle_model}
+    EXIT_CODE 0 STDERR "roam learn: 4 demonstrations"
+    OUTPUT ${angle_model} OUTPUT_KIND file
+    FIXTURES_SETUP angle_model)
+endif()
 add_test(NAME cli_corrupt_angle_model
          COMMAND ${CMAKE_COMMAND} -DIN=${angle_model} -DOUT=${models}/angle_schema_99.json
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/corrupt_model.cmake)

@@ -16,6 +16,18 @@ if(NOT ROAM_ARM_CXX OR NOT ROAM_ARM_NM OR NOT ROAM_ARM_SIZE OR NOT ROAM_QEMU_ARM
 endif()
 
 set(shape Angle)
+set(images "m4f_float\;cortex-m4f\;float\;mps2-an386" "m3_q16\;cortex-m3\;q16.16\;mps2-an385")
+roam_lasa_missing(missing SHAPES ${shape})
+if(missing)
+  # No dataset, no model to compile in: the tier's tests fail saying why, nothing is built.
+  foreach(spec IN LISTS images)
+    list(GET spec 0 image)
+    roam_lasa_missing_test(target_build_${image} MISSING ${missing} LABELS target)
+    roam_lasa_missing_test(target_run_${image} MISSING ${missing} LABELS target)
+  endforeach()
+  roam_lasa_missing_test(target_report MISSING ${missing} LABELS target)
+  return()
+endif()
 roam_lasa_model(${shape} model)
 
 # The host side of the comparison: the same model and scenes, exported for the host.
@@ -33,8 +45,7 @@ endforeach()
 
 set(out_dir ${PROJECT_BINARY_DIR}/target)
 set(prefix ${out_dir}/roam-prefix)
-# image  toolchain  scalar  board
-set(images "m4f_float\;cortex-m4f\;float\;mps2-an386" "m3_q16\;cortex-m3\;q16.16\;mps2-an385")
+# images (above): image  toolchain  scalar  board
 foreach(spec IN LISTS images)
   list(GET spec 0 image)
   list(GET spec 1 toolchain)
