@@ -23,6 +23,7 @@ namespace {
 struct PlotCommandOptions {
   std::string model;
   std::string lasa;
+  std::string csv;
   std::string scene;
   std::string out;
   std::string method;
@@ -32,12 +33,16 @@ struct PlotCommandOptions {
   bool no_rollouts = false;
 };
 
-// All demonstrations of the file; those the model was trained on (same file name, and listed
-// in the model's training demos, or all when it lists none) are marked.
-std::vector<roam_host::PlotDemonstration> plot_demonstrations(const std::string& lasa,
+// All demonstrations of the file (LASA .mat or CSV); those the model was trained on (same file
+// name, and listed in the model's training demos, or all when it lists none) are marked.
+std::vector<roam_host::PlotDemonstration> plot_demonstrations(const std::string& file,
+                                                              const roam_host::DemonstrationSet& set,
                                                               const roam_host::ModelData& model) {
-  const roam_host::DemonstrationSet set = roam_host::load_lasa(lasa, {}, 1);
-  const bool same_file = std::filesystem::path(lasa).filename() ==
+  if (set.dimension != 2) {
+    throw roam_host::InputError(file + ": " + std::to_string(set.dimension) +
+                                "D demonstrations; roam plot draws 2D ones only");
+  }
+  const bool same_file = std::filesystem::path(file).filename() ==
                          std::filesystem::path(model.training.source).filename();
   std::vector<roam_host::PlotDemonstration> demos;
   for (std::size_t i = 0; i < set.demos.size(); ++i) {
@@ -65,7 +70,17 @@ void run_model_plot(const PlotCommandOptions& opts) {
   roam_host::ModelPlot plot;
   plot.model = &model;
   if (scene) plot.scene = &std::get<roam_host::Scene2d>(*scene);
-  if (!opts.lasa.empty()) plot.demonstrations = plot_demonstrations(opts.lasa, model);
+  if (!opts.lasa.empty() && !opts.csv.empty()) {
+    throw roam_host::InputError("roam plot: give at most one of --lasa and --csv");
+  }
+  if (!opts.lasa.empty()) {
+    plot.demonstrations =
+        plot_demonstrations(opts.lasa, roam_host::load_lasa(opts.lasa, {}, 1), model);
+  }
+  if (!opts.csv.empty()) {
+    plot.demonstrations =
+        plot_demonstrations(opts.csv, roam_host::load_demonstration_csv(opts.csv, 1), model);
+  }
   plot.rollouts = !opts.no_rollouts;
   roam_host::plot_model_png(plot, opts.plot, opts.out);
 }
@@ -79,6 +94,7 @@ void run_plot(PlotCommandOptions opts) {
   }
   if (opts.scene.empty()) throw roam_host::InputError("roam plot: give --model or --scene");
   if (!opts.lasa.empty()) throw roam_host::InputError("--lasa: only with --model");
+  if (!opts.csv.empty()) throw roam_host::InputError("--csv: only with --model");
   roam_host::AnyScene scene = roam_host::load_scene(opts.scene);
   apply_method_option(scene, opts.method);
   if (roam_host::dimension_of(scene) != 2) {
@@ -108,6 +124,7 @@ void add_plot_command(CLI::App& roam) {
   cmd->add_option("--scene", opts->scene,
                   "Scene file (JSON), 2D: the field to draw, or with --model extra obstacles");
   cmd->add_option("--lasa", opts->lasa, "With --model: LASA .mat file whose demonstrations to draw");
+  cmd->add_option("--csv", opts->csv, "With --model: CSV demonstrations to draw (as roam learn --csv)");
   cmd->add_option("--out", opts->out, "Output PNG")->required();
   add_method_option(cmd, &opts->method);
   cmd->add_option("--width", opts->plot.width, "Picture width in pixels")->capture_default_str();
