@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 using roam_host::InputError;
 using roam_host::NumberTable;
 
-using roam_test::scratch_directory;
+using namespace roam_test;  // host_checks.hpp: error_of, contains, read_bytes, …
 
 namespace {
 

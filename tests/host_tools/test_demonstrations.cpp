@@ -28,11 +28,7 @@ using roam_host::Demonstration;
 using roam_host::DemonstrationSet;
 using roam_host::InputError;
 
-using roam_test::contains;
-using roam_test::error_of;
-using roam_test::lasa_dir;
-using roam_test::read_bytes;
-using roam_test::scratch_directory;
+using namespace roam_test;  // host_checks.hpp: error_of, contains, read_bytes, …
 
 namespace {
 

@@ -33,11 +33,7 @@ using roam_host::InputError;
 using roam_host::LearnOptions;
 using roam_host::ModelData;
 
-using roam_test::contains;
-using roam_test::error_of;
-using roam_test::lasa_dir;
-using roam_test::read_bytes;
-using roam_test::scratch_directory;
+using namespace roam_test;  // host_checks.hpp: error_of, contains, read_bytes, …
 
 namespace {
 

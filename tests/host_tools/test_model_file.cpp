@@ -24,9 +24,7 @@ using nlohmann::json;
 using roam_host::InputError;
 using roam_host::ModelData;
 
-using roam_test::contains;
-using roam_test::read_bytes;
-using roam_test::scratch_directory;
+using namespace roam_test;  // host_checks.hpp: error_of, contains, read_bytes, …
 
 namespace {
 
