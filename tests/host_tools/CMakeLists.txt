@@ -1,19 +1,22 @@
-# Host-tool tests: the scene and CSV loaders, streamlines and the PNG writer (doctest), and the
+# Host-tool tests: one doctest program per library of host_tools/, named for it (the scene,
+# model and CSV files; the demonstration loaders; the learner and metrics; the plots), and the
 # `roam` command itself run as ctest entries through run_cli.cmake.
-add_executable(roam-host-tests
-  test_main.cpp
-  test_csv_io.cpp
-  test_demonstrations.cpp
-  test_learner.cpp
-  test_model_file.cpp
-  test_metrics.cpp
-  test_plot.cpp
-  test_scene_io.cpp)
+add_library(roam-host-test-main OBJECT test_main.cpp)
+target_link_libraries(roam-host-test-main PRIVATE doctest::doctest)
+function(roam_host_test component)
+  add_executable(roam-${component}-tests ${ARGN})
+  target_link_libraries(roam-${component}-tests PRIVATE roam-host-test-main roam::${component}
+                        roam_example_scenes doctest::doctest roam_warnings)
+  target_include_directories(roam-${component}-tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  target_compile_definitions(roam-${component}-tests PRIVATE ROAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME host_tools_${component} COMMAND roam-${component}-tests)
+endfunction()
+roam_host_test(schema test_csv_io.cpp test_model_file.cpp test_scene_io.cpp)
+roam_host_test(demonstrations test_demonstrations.cpp)
 # matio directly too: the demonstration tests write damaged MAT files of their own.
-target_link_libraries(roam-host-tests PRIVATE roam_host roam_example_scenes doctest::doctest
-                                              PkgConfig::MATIO roam_warnings)
-target_compile_definitions(roam-host-tests PRIVATE ROAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_test(NAME host_tools COMMAND roam-host-tests)
+target_link_libraries(roam-demonstrations-tests PRIVATE PkgConfig::MATIO)
+roam_host_test(learning test_learner.cpp test_metrics.cpp)
+roam_host_test(plot test_plot.cpp)
 
 # ---- the command line: exit codes, messages, and what lands on disk ------------------------
 # run_cli.cmake runs `roam` with ARGS (separated by "|", as ";" would split the argument) and
@@ -101,12 +104,9 @@ roam_cli_test(help
 # ---- learned models: field, rollout and plot on a model learned from the real LASA data -----
 # The model is learned once per run, into the build tree, by a fixture the other tests require.
 # The dataset is not optional: without it the fixture fails (and so do the tests needing it).
-if(DEFINED ENV{ROAM_LASA_DIR})
-  set(lasa_dir "$ENV{ROAM_LASA_DIR}")
-else()
-  get_filename_component(lasa_dir "${PROJECT_SOURCE_DIR}/../shared/datasets/lasa" ABSOLUTE)
-endif()
-if(NOT EXISTS "${lasa_dir}/Angle.mat")
+set(lasa_dir ${ROAM_LASA_DIR})  # cmake/RoamLasaModels.cmake: $ROAM_LASA_DIR or ../shared/…
+roam_lasa_missing(lasa_missing SHAPES Angle)
+if(lasa_missing)
   message(WARNING "LASA dataset not found (${lasa_dir}/Angle.mat; set ROAM_LASA_DIR): the "
                   "learned-model CLI tests (cli_learn_angle_model and those needing it) will fail")
 endif()
@@ -116,11 +116,15 @@ set(angle_model ${models}/angle.json)
 # Angle demo 1's first sample (LASA Angle.mat, demos{1}.pos(:,1)).
 set(angle_demo1_start -43.793103448275822,-3.1034482758620499)
 
-roam_cli_test(learn_angle_model
-  ARGS learn --lasa ${lasa_dir}/Angle.mat --demos 1,2,3,4 --out ${angle_model}
-  EXIT_CODE 0 STDERR "roam learn: 4 demonstrations"
-  OUTPUT ${angle_model} OUTPUT_KIND file
-  FIXTURES_SETUP angle_model)
+if(lasa_missing)
+  roam_lasa_missing_test(cli_learn_angle_model MISSING ${lasa_missing} FIXTURES_SETUP angle_model)
+else()
+  roam_cli_test(learn_angle_model
+    ARGS learn --lasa ${lasa_dir}/Angle.mat --demos 1,2,3,4 --out ${angle_model}
+    EXIT_CODE 0 STDERR "roam learn: 4 demonstrations"
+    OUTPUT ${angle_model} OUTPUT_KIND file
+    FIXTURES_SETUP angle_model)
+endif()
 add_test(NAME cli_corrupt_angle_model
          COMMAND ${CMAKE_COMMAND} -DIN=${angle_model} -DOUT=${models}/angle_schema_99.json
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/corrupt_model.cmake)

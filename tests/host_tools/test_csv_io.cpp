@@ -7,13 +7,16 @@
 #include <sstream>
 #include <string>
 
-#include "roam_host/atomic_file.hpp"
-#include "roam_host/csv_io.hpp"
-#include "roam_host/errors.hpp"
+#include "host_checks.hpp"
+#include "roam_schema/atomic_file.hpp"
+#include "roam_schema/csv_io.hpp"
+#include "roam_schema/errors.hpp"
 
 namespace fs = std::filesystem;
 using roam_host::InputError;
 using roam_host::NumberTable;
+
+using namespace roam_test;  // host_checks.hpp: error_of, contains, read_bytes, …
 
 namespace {
 
@@ -23,21 +26,7 @@ NumberTable parse(const std::string& text, int dimension) {
 }
 
 std::string error_of(const std::string& text, int dimension) {
-  try {
-    (void)parse(text, dimension);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-// A fresh, empty directory for one test case.
-fs::path scratch_directory(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("roam-host-tests-" + std::to_string(::getpid()) + "-" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return roam_test::error_of([&] { (void)parse(text, dimension); });
 }
 
 }  // namespace
