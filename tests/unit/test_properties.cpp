@@ -83,7 +83,7 @@ template <int D>
 void check_far_field(const SceneD<D>& s, const char* name) {
   std::mt19937 rng(23);
   std::normal_distribution<double> n(0.0, 1.0);
-  int checked = 0;
+  int far_field = 0;  // samples with Γ ≥ 100
   for (int i = 0; i < 2000; ++i) {
     Vector<double, D> u;
     for (int j = 0; j < D; ++j) u[j] = n(rng);
@@ -92,6 +92,7 @@ void check_far_field(const SceneD<D>& s, const char* name) {
     const double g = roam_test::min_gamma(s, x);
     const Vector<double, D> f = s.dynamics.evaluate(x);
     const auto r = roam::evaluate(s, x);
+    REQUIRE(r.ok());
     const double angle = roam::angle_between<double, D>(r.velocity.normalized(), f.normalized());
     const double speed_ratio = r.velocity.norm() / f.norm();
     INFO(std::string(name), " at ", x.transpose(), " Γ ", g);
@@ -104,9 +105,10 @@ void check_far_field(const SceneD<D>& s, const char* name) {
       // The safe slow-down (1 + 0.8 n·v)^((1/(Γ−1))^(1/3)) fades only like Γ^(−1/3).
       CHECK(speed_ratio >= std::pow(0.2, std::cbrt(1.0 / (g - 1.0))) - 1e-12);
     }
-    ++checked;
+    // Far field: Γ ≥ 100, where the bounds above say something (the turn ≤ 3.6°).
+    if (g >= 100.0) ++far_field;
   }
-  CHECK(checked == 2000);
+  CHECK(far_field == 2000);  // every sample was in the far field
 }
 
 /// True when some obstacle's convergence direction lies within `tol` rad of its (flipped, for a
