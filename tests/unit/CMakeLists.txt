@@ -24,8 +24,19 @@ if(NOT ROAM_SANITIZE)
   add_test(NAME no_heap COMMAND roam-no-heap-test)
 endif()
 
-# The core must build with exceptions and RTTI off, as on a microcontroller.
-add_executable(roam-freestanding-check freestanding_check.cpp)
+# The core must build with exceptions and RTTI off, as on a microcontroller, and give the same
+# answers bit for bit as a hosted build: roam-freestanding-expected (normal flags) writes its
+# values at build time, the freestanding program compares its own with them.
+add_executable(roam-freestanding-expected freestanding_expected.cpp)
+target_link_libraries(roam-freestanding-expected PRIVATE roam::core roam_example_scenes roam_warnings)
+set(expected ${CMAKE_CURRENT_BINARY_DIR}/freestanding/freestanding_expected.hpp)
+add_custom_command(OUTPUT ${expected}
+                   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/freestanding
+                   COMMAND roam-freestanding-expected ${expected}
+                   DEPENDS roam-freestanding-expected
+                   COMMENT "hosted values for the freestanding check" VERBATIM)
+add_executable(roam-freestanding-check freestanding_check.cpp ${expected})
+target_include_directories(roam-freestanding-check PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/freestanding)
 target_link_libraries(roam-freestanding-check PRIVATE roam::core roam_example_scenes roam_warnings)
 target_compile_options(roam-freestanding-check PRIVATE -fno-exceptions -fno-rtti)
 target_compile_definitions(roam-freestanding-check PRIVATE EIGEN_NO_MALLOC EIGEN_NO_IO)
