@@ -9,8 +9,9 @@
 namespace roam {
 
 /// Obstacles with Γ at or beyond this value are ignored (too far to matter): 1e6, or the
-/// largest value of a scalar whose range ends below that (fixed point, where S(1e6) would
-/// saturate and count as an overflow at every construction of the parameters).
+/// largest value of a scalar whose range ends below that (Q16.16, where S(1e6) would saturate
+/// and count as an overflow at every construction of the parameters). This asks about the
+/// range, not about fixed point: a fixed-point type with 11 fraction bits or fewer holds 1e6.
 template <typename S>
 constexpr S default_gamma_cutoff() {
   if constexpr (std::numeric_limits<S>::max_exponent10 < 6) {

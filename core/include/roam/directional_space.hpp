@@ -25,7 +25,7 @@ namespace detail {
 /// rounding the tests of roam/fixed_point.hpp pin down as it is.
 template <typename S>
 constexpr S direction_noise() {
-  if constexpr (std::numeric_limits<S>::is_iec559) {
+  if constexpr (!is_fixed_point_v<S>) {
     return S(64) * std::numeric_limits<S>::epsilon();
   } else {
     return S(0);

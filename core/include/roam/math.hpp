@@ -35,6 +35,19 @@ struct identity {
 template <typename S, int D>
 using VectorArg = typename detail::identity<Vector<S, D>>::type;
 
+/// True for a fixed-point scalar: a number type that std::numeric_limits calls exact but not
+/// an integer (roam::Fixed of roam/fixed_point.hpp; a user's own fixed-point type qualifies by
+/// its numeric_limits). False for float and double. Core code asks this one question wherever
+/// fixed point takes a path of its own (exact doubling before a division by a norm, no
+/// rounding-noise tolerance, the scalar's own capped power).
+template <typename S>
+struct is_fixed_point
+    : std::integral_constant<bool, std::numeric_limits<S>::is_specialized &&
+                                       std::numeric_limits<S>::is_exact &&
+                                       !std::numeric_limits<S>::is_integer> {};
+template <typename S>
+constexpr bool is_fixed_point_v = is_fixed_point<S>::value;
+
 namespace math {
 
 /// π in the scalar's precision.
@@ -43,51 +56,36 @@ constexpr S pi() {
   return S(3.14159265358979323846264338327950288);
 }
 
-template <typename S>
-inline S sqrt(S x) {
-  using std::sqrt;
-  return sqrt(x);
-}
-template <typename S>
-inline S abs(S x) {
-  using std::abs;
-  return abs(x);
-}
-template <typename S>
-inline S sin(S x) {
-  using std::sin;
-  return sin(x);
-}
-template <typename S>
-inline S cos(S x) {
-  using std::cos;
-  return cos(x);
-}
-template <typename S>
-inline S atan2(S y, S x) {
-  using std::atan2;
-  return atan2(y, x);
-}
-template <typename S>
-inline S exp(S x) {
-  using std::exp;
-  return exp(x);
-}
-template <typename S>
-inline S log(S x) {
-  using std::log;
-  return log(x);
-}
-template <typename S>
-inline S pow(S x, S y) {
-  using std::pow;
-  return pow(x, y);
-}
+// sqrt, abs, sin, cos, exp, log (S → S), atan2(y, x) and pow(x, y) (S, S → S): each calls the
+// unqualified name after `using std::name`.
+#define ROAM_MATH_FORWARD_1(name) \
+  template <typename S>           \
+  inline S name(S x) {            \
+    using std::name;              \
+    return name(x);               \
+  }
+#define ROAM_MATH_FORWARD_2(name) \
+  template <typename S>           \
+  inline S name(S a, S b) {       \
+    using std::name;              \
+    return name(a, b);            \
+  }
+ROAM_MATH_FORWARD_1(sqrt)
+ROAM_MATH_FORWARD_1(abs)
+ROAM_MATH_FORWARD_1(sin)
+ROAM_MATH_FORWARD_1(cos)
+ROAM_MATH_FORWARD_1(exp)
+ROAM_MATH_FORWARD_1(log)
+ROAM_MATH_FORWARD_2(atan2)
+ROAM_MATH_FORWARD_2(pow)
+#undef ROAM_MATH_FORWARD_1
+#undef ROAM_MATH_FORWARD_2
+
 /// x^y capped at the scalar's largest value (for Γ, whose cap means "as far as it gets"):
 /// float and double cap an infinite power; fixed point caps without counting an overflow.
 template <typename S>
 inline S pow_capped(S x, S y) {
-  if constexpr (std::is_floating_point<S>::value) {
+  if constexpr (!is_fixed_point_v<S>) {
     const S r = std::pow(x, y);
     return r > std::numeric_limits<S>::max() ? std::numeric_limits<S>::max() : r;  // NaN stays NaN
   } else {
@@ -175,7 +173,7 @@ inline Vector<S, D> doubled_up_to(Vector<S, D> v, S h) {
 /// than the few digits v has.) A v with a coefficient ≥ 1/2 is divided by n as it is.
 template <typename S, int D>
 inline Vector<S, D> unit(const Vector<S, D>& v, S n) {
-  if constexpr (std::numeric_limits<S>::is_iec559) {
+  if constexpr (!is_fixed_point_v<S>) {
     return v / n;
   } else {
     const Vector<S, D> u = detail::doubled_up_to(v, S(0.5));
@@ -202,6 +200,19 @@ inline S safe_norm(const Vector<S, D>& v) {
   for (int i = 0; i < D; ++i) m = max(m, abs(v[i]));
   if (!(m > S(0)) || !isfinite(m)) return m;
   return m * (v / m).norm();
+}
+
+/// ‖v‖ for turning v into a unit vector (`unit(v, normalizing_norm(v))`): for float and double
+/// the scaled safe_norm, because where v is tiny (near an obstacle's center or reference point)
+/// its squares fall into the denormal range, lose their digits, and v/‖v‖ is no unit vector;
+/// fixed point's `norm` is exact already.
+template <typename S, int D>
+inline S normalizing_norm(const Vector<S, D>& v) {
+  if constexpr (!is_fixed_point_v<S>) {
+    return safe_norm(v);
+  } else {
+    return norm(v);
+  }
 }
 
 }  // namespace math

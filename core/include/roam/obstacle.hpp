@@ -61,19 +61,6 @@ constexpr S gamma_max() {
   return std::numeric_limits<S>::max();
 }
 
-/// ‖v‖ for turning v into a unit vector: for float and double the scaled math::safe_norm,
-/// because where v is tiny (near an obstacle's center or reference point) its squares fall into
-/// the denormal range, lose their digits, and v/‖v‖ is no unit vector; fixed point's math::norm
-/// is exact already.
-template <typename S, int D>
-inline S normalizing_norm(const Vector<S, D>& v) {
-  if constexpr (std::numeric_limits<S>::is_iec559) {
-    return math::safe_norm(v);
-  } else {
-    return math::norm(v);
-  }
-}
-
 // Ellipse Γ and normal in the obstacle frame.
 template <typename S, int D>
 inline void ellipse_gamma_normal(const Vector<S, D>& xo, Vector<S, D> a, S* gamma,
@@ -92,7 +79,7 @@ inline void ellipse_gamma_normal(const Vector<S, D>& xo, Vector<S, D> a, S* gamm
   // keeps it the size of `scaled`: for large semi-axes x_o ⊘ a² is a few LSB in fixed point
   // (underflows in float) and its direction is lost (found by tests/fuzz/fixed_point).
   Vector<S, D> n;
-  if constexpr (std::numeric_limits<S>::is_iec559) {
+  if constexpr (!is_fixed_point_v<S>) {
     n = scaled.cwiseQuotient(a / a.maxCoeff());
   } else {
     // Fixed point: `scaled` itself is a few LSB where x_o is small against a (0.6 from the
@@ -108,7 +95,7 @@ inline void ellipse_gamma_normal(const Vector<S, D>& xo, Vector<S, D> a, S* gamm
       n[i] = xs[i] * ratio * ratio;
     }
   }
-  const S nn = normalizing_norm(n);
+  const S nn = math::normalizing_norm(n);
   *normal_o = nn > S(0) ? math::unit(n, nn) : Vector<S, D>(Vector<S, D>::Unit(0));
 }
 
@@ -125,7 +112,7 @@ inline void box_gamma_normal(const Vector<S, D>& xo, const Vector<S, D>& a, S ma
   S depth;  // distance from xo to the rounded surface, for points inside it
   if (outside_core) {
     Vector<S, D> out = rel.cwiseMax(S(0));
-    const S dist = normalizing_norm(out);
+    const S dist = math::normalizing_norm(out);
     // Gradient of the distance to the core box: face or corner direction, with signs.
     for (int i = 0; i < D; ++i) out[i] = xo[i] < S(0) ? -out[i] : out[i];
     *normal_o = math::unit(out, dist);
@@ -177,7 +164,7 @@ inline Surface<S, D> surface_at(const Obstacle<S, D>& obs, const Vector<S, D>& x
   out.gamma = gamma;
 
   const Vector<S, D> to_ref = obs.center + obs.rotation * obs.reference_point - x;
-  const S rn = detail::normalizing_norm(to_ref);
+  const S rn = math::normalizing_norm(to_ref);
   out.reference_direction = rn > S(0) ? math::unit(to_ref, rn)
                                       : Vector<S, D>(Vector<S, D>::Constant(
                                             S(1) / math::sqrt(S(D))));

@@ -70,15 +70,11 @@ template <typename S, int D>
 inline bool far_intersection(const Vector<S, D>& theta_r, const Vector<S, D>& theta_c, S radius,
                              Vector<S, D>* out) {
   Vector<S, D> d = theta_c - theta_r;
-  if constexpr (!std::is_floating_point<S>::value) {
+  if constexpr (is_fixed_point_v<S>) {
     // Fixed point: s·d does not depend on the length of d, but a = ‖d‖² drowns in the
     // resolution when θc is close to θr. Doubling d is exact there: bring its largest
     // coefficient into [1/4, 1/2).
-    for (int i = 0; i < 24; ++i) {
-      const S m = d.cwiseAbs().maxCoeff();
-      if (!(m > S(0)) || !(m < S(0.25))) break;
-      d *= S(2);
-    }
+    d = math::detail::doubled_up_to(d, S(0.25));
   }
   const S a = d.squaredNorm();
   if (!(a > S(0))) return false;
