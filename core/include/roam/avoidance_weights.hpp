@@ -1,8 +1,11 @@
 // roam/avoidance_weights.hpp — what all avoiders share: which obstacles are close enough to
-// matter, their importance weights, and the velocity of moving obstacles felt at a position.
+// matter, their importance weights, the velocity of moving obstacles felt at a position, the
+// common start of an evaluation built on these, and the weighted directional sum that
+// combines the per-obstacle directions.
 #ifndef ROAM_AVOIDANCE_WEIGHTS_HPP_INCLUDED
 #define ROAM_AVOIDANCE_WEIGHTS_HPP_INCLUDED
 
+#include "roam/directional_space.hpp"
 #include "roam/obstacle_set.hpp"
 #include "roam/status.hpp"
 
@@ -97,6 +100,75 @@ inline Vector<S, D> felt_obstacle_velocity(ObstacleView<S, D> obstacles,
     v += close.weight[k] * fade * S(1.3) * along * n;
   }
   return v;
+}
+
+/// Where every avoider starts at x: the close obstacles, the obstacle velocity felt there and
+/// the initial velocity f relative to it, as its speed and unit direction.
+template <typename S, int D, int Capacity>
+struct AvoidanceStart {
+  CloseObstacles<S, D, Capacity> close;
+  Vector<S, D> v_obs;
+  S f_norm;
+  Vector<S, D> f_hat;
+};
+
+/// The common start of an evaluation at x with initial velocity f. Returns true when there is
+/// something to avoid (then *start is filled in). Returns false when *result is already the
+/// answer: a fault for a non-finite x, f or Γ; else f itself, with the status of the close
+/// obstacles, when no obstacle is close or f is at rest relative to them.
+template <typename S, int D, int Capacity>
+inline bool start_avoidance(const Vector<S, D>& x, const Vector<S, D>& f,
+                            ObstacleView<S, D> obstacles, S gamma_cutoff,
+                            AvoidanceStart<S, D, Capacity>* start, Result<S, D>* result) {
+  if (!math::all_finite(x) || !math::all_finite(f)) {
+    *result = fault_result<S, D>(kFaultNonFiniteInput);
+    return false;
+  }
+  result->velocity = f;
+  result->status = kStatusOk;
+  if (obstacles.size() == 0) return false;
+  if (!collect_close(obstacles, x, gamma_cutoff, &start->close)) {
+    *result = fault_result<S, D>(kFaultNonFiniteInput);
+    return false;
+  }
+  result->status = start->close.status;
+  if (start->close.count == 0) return false;
+
+  start->v_obs = felt_obstacle_velocity(obstacles, start->close);
+  const Vector<S, D> f_rel = f - start->v_obs;
+  start->f_norm = math::safe_norm(f_rel);
+  if (!(start->f_norm > S(0))) return false;  // at rest relative to the obstacles
+  start->f_hat = math::unit(f_rel, start->f_norm);
+  return true;
+}
+
+/// The output direction: the per-obstacle directions `direction_of(k)` (called once for each
+/// close obstacle, in order) averaged in directional space around f̂ with the importance
+/// weights, exp_f̂(Σ w_k log_f̂(d_k)); a single close obstacle has weight 1, and its direction
+/// is the result as it is.
+template <typename S, int D, int Capacity, typename DirectionOf>
+inline Vector<S, D> weighted_direction(const AvoidanceStart<S, D, Capacity>& start,
+                                       DirectionOf&& direction_of) {
+  // Only the first close.count entries are written and read; GCC's -Wmaybe-uninitialized
+  // cannot see that through the weighted sum's loop.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+  Vector<S, D> directions[Capacity];
+  Vector<S, D> single = start.f_hat;
+  for (int k = 0; k < start.close.count; ++k) {
+    directions[k] = direction_of(k);
+    if (k == 0) single = directions[0];
+  }
+  const Vector<S, D> out_hat =
+      start.close.count == 1
+          ? single
+          : weighted_directional_sum(start.f_hat, directions, start.close.weight, start.close.count);
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+  return out_hat;
 }
 
 }  // namespace detail

@@ -26,36 +26,14 @@ struct ModulationParams {
 template <int Capacity, typename S, int D>
 inline Result<S, D> modulation_avoid(const Vector<S, D>& x, const Vector<S, D>& f,
                                      ObstacleView<S, D> obstacles, const ModulationParams<S>& p) {
-  if (!math::all_finite(x) || !math::all_finite(f)) {
-    return fault_result<S, D>(kFaultNonFiniteInput);
-  }
   Result<S, D> res;
-  res.velocity = f;
-  if (obstacles.size() == 0) return res;
-  detail::CloseObstacles<S, D, Capacity> close;
-  if (!detail::collect_close(obstacles, x, p.gamma_cutoff, &close)) {
-    return fault_result<S, D>(kFaultNonFiniteInput);
-  }
-  res.status = close.status;
-  if (close.count == 0) return res;
+  detail::AvoidanceStart<S, D, Capacity> start;
+  if (!detail::start_avoidance(x, f, obstacles, p.gamma_cutoff, &start, &res)) return res;
+  const Vector<S, D>& f_hat = start.f_hat;
 
-  const Vector<S, D> v_obs = detail::felt_obstacle_velocity(obstacles, close);
-  const Vector<S, D> f_rel = f - v_obs;
-  const S f_norm = math::safe_norm(f_rel);
-  if (!(f_norm > S(0))) return res;
-  const Vector<S, D> f_hat = math::unit(f_rel, f_norm);
-
-  // Only the first close.count entries are written and read; GCC's -Wmaybe-uninitialized
-  // cannot see that through the weighted sum's loop.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-  Vector<S, D> directions[Capacity];
-  Vector<S, D> single = f_hat;
-  S speed = S(0);
-  for (int k = 0; k < close.count; ++k) {
-    const Surface<S, D>& s = close.surface[k];
+  S speed = S(0);  // Σ w_k |ẋ_k|, accumulated as the directions are formed
+  const Vector<S, D> out_hat = detail::weighted_direction(start, [&](int k) -> Vector<S, D> {
+    const Surface<S, D>& s = start.close.surface[k];
     Matrix<S, D> e = orthogonal_basis(s.normal);
     e.col(0) = s.reference_direction;
     if (!(math::abs(e.determinant()) > S(1e-6))) e.col(0) = s.normal;
@@ -66,17 +44,10 @@ inline Result<S, D> modulation_avoid(const Vector<S, D>& x, const Vector<S, D>& 
     const Vector<S, D> y = e.partialPivLu().solve(f_hat);
     const Vector<S, D> m = e * lambda.cwiseProduct(y);
     const S mn = m.norm();
-    directions[k] = mn > S(0) ? math::unit(m, mn) : f_hat;
-    speed += close.weight[k] * mn;
-    if (k == 0) single = directions[0];
-  }
-  const Vector<S, D> out_hat =
-      close.count == 1 ? single
-                       : weighted_directional_sum(f_hat, directions, close.weight, close.count);
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
-  res.velocity = (f_norm * speed) * out_hat + v_obs;
+    speed += start.close.weight[k] * mn;
+    return mn > S(0) ? math::unit(m, mn) : f_hat;
+  });
+  res.velocity = (start.f_norm * speed) * out_hat + start.v_obs;
   if (!math::all_finite(res.velocity)) return fault_result<S, D>(kFaultNonFiniteResult);
   return res;
 }

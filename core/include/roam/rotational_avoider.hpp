@@ -188,53 +188,23 @@ template <int Capacity, typename S, int D>
 inline Result<S, D> rotational_avoid(const Vector<S, D>& x, const Vector<S, D>& f,
                                      const Vector<S, D>& c, ObstacleView<S, D> obstacles,
                                      const RoamParams<S>& p) {
-  if (!math::all_finite(x) || !math::all_finite(f) || !math::all_finite(c)) {
-    return fault_result<S, D>(kFaultNonFiniteInput);
-  }
+  if (!math::all_finite(c)) return fault_result<S, D>(kFaultNonFiniteInput);
   Result<S, D> res;
-  res.velocity = f;
-  if (obstacles.size() == 0) return res;
-
-  detail::CloseObstacles<S, D, Capacity> close;
-  if (!detail::collect_close(obstacles, x, p.gamma_cutoff, &close)) {
-    return fault_result<S, D>(kFaultNonFiniteInput);
-  }
-  res.status = close.status;
-  if (close.count == 0) return res;
-
-  const Vector<S, D> v_obs = detail::felt_obstacle_velocity(obstacles, close);
-  const Vector<S, D> f_rel = f - v_obs;
-  const S f_norm = math::safe_norm(f_rel);
-  if (!(f_norm > S(0))) return res;  // at rest relative to the obstacles: nothing to rotate
-  const Vector<S, D> f_hat = math::unit(f_rel, f_norm);
+  detail::AvoidanceStart<S, D, Capacity> start;
+  if (!detail::start_avoidance(x, f, obstacles, p.gamma_cutoff, &start, &res)) return res;
+  const detail::CloseObstacles<S, D, Capacity>& close = start.close;
+  const Vector<S, D>& f_hat = start.f_hat;
   const S c_norm = math::safe_norm(c);
 
-  // Only the first close.count entries are written and read; GCC's -Wmaybe-uninitialized
-  // cannot see that through the weighted sum's loop.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-  Vector<S, D> directions[Capacity];
-  Vector<S, D> single = f_hat;
   const Vector<S, D> c_hat = c_norm > S(0) ? math::unit(c, c_norm) : f_hat;
   const bool f_is_c = (c_hat - f_hat).isZero(S(0));  // linear dynamics without moving obstacles
-  for (int k = 0; k < close.count; ++k) {
-    directions[k] = c_norm > S(0)
-                        ? detail::rotated_direction(f_hat, c_hat, close.surface[k],
-                                                    obstacles[close.index[k]].boundary, p, f_is_c)
-                        : f_hat;
-    if (k == 0) single = directions[0];
-  }
-  // A single close obstacle has importance weight 1: its direction is the result.
-  const Vector<S, D> out_hat =
-      close.count == 1 ? single
-                       : weighted_directional_sum(f_hat, directions, close.weight, close.count);
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+  const Vector<S, D> out_hat = detail::weighted_direction(start, [&](int k) -> Vector<S, D> {
+    return c_norm > S(0) ? detail::rotated_direction(f_hat, c_hat, close.surface[k],
+                                                     obstacles[close.index[k]].boundary, p, f_is_c)
+                         : f_hat;
+  });
 
-  S speed = f_norm;
+  S speed = start.f_norm;
   if (p.sticky_surface) {
     S min_dot = S(0);
     int arg = -1;
@@ -255,7 +225,7 @@ inline Result<S, D> rotational_avoid(const Vector<S, D>& x, const Vector<S, D>& 
     }
     speed *= detail::safe_speed_factor(out_hat, mean_normal, min_gamma);
   }
-  res.velocity = speed * out_hat + v_obs;
+  res.velocity = speed * out_hat + start.v_obs;
   if (!math::all_finite(res.velocity)) return fault_result<S, D>(kFaultNonFiniteResult);
   return res;
 }
