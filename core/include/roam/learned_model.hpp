@@ -59,9 +59,6 @@ struct LearnedModel {
   const S* svr_gamma = nullptr;             // [K·D], RBF exp(−γ‖x̂ − s‖²)
 };
 
-/// Status bit of a learned evaluation: the position is outside every region of influence.
-constexpr std::uint32_t kInfoOutsideRegions = 1u << 4;
-
 /// One learned evaluation: velocity, the region's reference (convergence) velocity of the same
 /// speed, and the cluster the position belongs to.
 template <typename S, int D>

@@ -18,6 +18,8 @@ enum StatusBits : std::uint32_t {
   kInfoInsideObstacle = 1u << 2,
   /// Info: more obstacles than the evaluator's capacity; only the first ones were used.
   kInfoCapacityExceeded = 1u << 3,
+  /// Info (learned models): the position is outside every region of influence.
+  kInfoOutsideRegions = 1u << 4,
 };
 
 constexpr std::uint32_t kFaultMask = kFaultNonFiniteInput | kFaultNonFiniteResult;
