@@ -2,6 +2,7 @@ find_package(doctest REQUIRED)
 
 # One doctest runner per area; every one is registered with ctest (CI reads ctest's summary).
 add_subdirectory(unit)
+add_subdirectory(header_check)  # every public header compiles on its own (label header_check)
 if(ROAM_BUILD_TOOLS)
   add_subdirectory(host_tools)
   add_subdirectory(export)
