@@ -117,6 +117,7 @@ void check_model(const Table& table, const char* file, const char* name) {
     }
   }
   int skipped_faces = 0, steep = 0;
+  int inside = 0;  // compared points inside a region of influence (where the model acts)
   for (int j = 0; j < 120; ++j) {
     for (int i = 0; i < 120; ++i) {
       const roam::Vector<double, 2> x(lo[0] + (hi[0] - lo[0]) * (i + 0.5) / 120,
@@ -137,10 +138,14 @@ void check_model(const Table& table, const char* file, const char* name) {
         continue;
       }
       grid.add(to_double<S, 2>(b.velocity), a.velocity);
+      if ((a.status & roam::kInfoOutsideRegions) == 0) ++inside;
     }
   }
-  std::printf("%-24s grid %5d points: worst direction %.2e rad, speed %.2e; %d on cell faces, %d steep\n", name,
-              grid.points, grid.angle, grid.speed, skipped_faces, steep);
+  std::printf("%-24s grid %5d points (%5d in the regions): worst direction %.2e rad, speed %.2e; %d on cell faces, %d steep\n",
+              name, grid.points, inside, grid.angle, grid.speed, skipped_faces, steep);
+  // The bounds below mean something only over a grid that really covers the regions: at least
+  // a quarter of the 120 × 120 points compared inside them.
+  CHECK(inside >= 120 * 120 / 4);
   CHECK(grid.angle <= kDirectionTol);
   CHECK(grid.speed <= kSpeedTol);
   CHECK(skipped_faces <= grid.points / 500);
