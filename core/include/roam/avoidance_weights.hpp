@@ -102,24 +102,35 @@ inline Vector<S, D> felt_obstacle_velocity(ObstacleView<S, D> obstacles,
   return v;
 }
 
-/// Where every avoider starts at x: the close obstacles, the obstacle velocity felt there and
-/// the initial velocity f relative to it, as its speed and unit direction.
-template <typename S, int D, int Capacity>
-struct AvoidanceStart {
-  CloseObstacles<S, D, Capacity> close;
+// The avoiders' shared steps, and the per-obstacle step each passes to weighted_direction,
+// are forced inline, so that each avoider is optimized as one function, as when these steps
+// were written out in each (on a Cortex-M the instruction count, stack and code size of an
+// evaluation depend on it).
+#if defined(__GNUC__)
+#define ROAM_DETAIL_FORCE_INLINE __attribute__((always_inline))
+#else
+#define ROAM_DETAIL_FORCE_INLINE
+#endif
+
+/// The initial velocity f relative to the obstacle velocity felt at a position: that
+/// velocity, and f − v_obs as its speed and unit direction.
+template <typename S, int D>
+struct RelativeVelocity {
   Vector<S, D> v_obs;
   S f_norm;
   Vector<S, D> f_hat;
 };
 
-/// The common start of an evaluation at x with initial velocity f. Returns true when there is
-/// something to avoid (then *start is filled in). Returns false when *result is already the
-/// answer: a fault for a non-finite x, f or Γ; else f itself, with the status of the close
-/// obstacles, when no obstacle is close or f is at rest relative to them.
+/// Where every avoider starts, at x with initial velocity f: the close obstacles and f relative
+/// to their felt velocity. Returns true when there is something to avoid (then *close and *rel
+/// are filled in). Returns false when *result is already the answer: a fault for a non-finite
+/// x, f or Γ; else f itself, with the status of the close obstacles, when no obstacle is close
+/// or f is at rest relative to them. (Separate outputs, not one struct, so that the small ones
+/// stay in registers on a microcontroller.)
 template <typename S, int D, int Capacity>
-inline bool start_avoidance(const Vector<S, D>& x, const Vector<S, D>& f,
-                            ObstacleView<S, D> obstacles, S gamma_cutoff,
-                            AvoidanceStart<S, D, Capacity>* start, Result<S, D>* result) {
+ROAM_DETAIL_FORCE_INLINE inline bool start_avoidance(
+    const Vector<S, D>& x, const Vector<S, D>& f, ObstacleView<S, D> obstacles, S gamma_cutoff,
+    CloseObstacles<S, D, Capacity>* close, RelativeVelocity<S, D>* rel, Result<S, D>* result) {
   if (!math::all_finite(x) || !math::all_finite(f)) {
     *result = fault_result<S, D>(kFaultNonFiniteInput);
     return false;
@@ -127,18 +138,18 @@ inline bool start_avoidance(const Vector<S, D>& x, const Vector<S, D>& f,
   result->velocity = f;
   result->status = kStatusOk;
   if (obstacles.size() == 0) return false;
-  if (!collect_close(obstacles, x, gamma_cutoff, &start->close)) {
+  if (!collect_close(obstacles, x, gamma_cutoff, close)) {
     *result = fault_result<S, D>(kFaultNonFiniteInput);
     return false;
   }
-  result->status = start->close.status;
-  if (start->close.count == 0) return false;
+  result->status = close->status;
+  if (close->count == 0) return false;
 
-  start->v_obs = felt_obstacle_velocity(obstacles, start->close);
-  const Vector<S, D> f_rel = f - start->v_obs;
-  start->f_norm = math::safe_norm(f_rel);
-  if (!(start->f_norm > S(0))) return false;  // at rest relative to the obstacles
-  start->f_hat = math::unit(f_rel, start->f_norm);
+  rel->v_obs = felt_obstacle_velocity(obstacles, *close);
+  const Vector<S, D> f_rel = f - rel->v_obs;
+  rel->f_norm = math::safe_norm(f_rel);
+  if (!(rel->f_norm > S(0))) return false;  // at rest relative to the obstacles
+  rel->f_hat = math::unit(f_rel, rel->f_norm);
   return true;
 }
 
@@ -147,8 +158,9 @@ inline bool start_avoidance(const Vector<S, D>& x, const Vector<S, D>& f,
 /// weights, exp_f̂(Σ w_k log_f̂(d_k)); a single close obstacle has weight 1, and its direction
 /// is the result as it is.
 template <typename S, int D, int Capacity, typename DirectionOf>
-inline Vector<S, D> weighted_direction(const AvoidanceStart<S, D, Capacity>& start,
-                                       DirectionOf&& direction_of) {
+ROAM_DETAIL_FORCE_INLINE inline Vector<S, D> weighted_direction(
+    const Vector<S, D>& f_hat, const CloseObstacles<S, D, Capacity>& close,
+    DirectionOf&& direction_of) {
   // Only the first close.count entries are written and read; GCC's -Wmaybe-uninitialized
   // cannot see that through the weighted sum's loop.
 #if defined(__GNUC__) && !defined(__clang__)
@@ -156,15 +168,14 @@ inline Vector<S, D> weighted_direction(const AvoidanceStart<S, D, Capacity>& sta
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
   Vector<S, D> directions[Capacity];
-  Vector<S, D> single = start.f_hat;
-  for (int k = 0; k < start.close.count; ++k) {
+  Vector<S, D> single = f_hat;
+  for (int k = 0; k < close.count; ++k) {
     directions[k] = direction_of(k);
     if (k == 0) single = directions[0];
   }
   const Vector<S, D> out_hat =
-      start.close.count == 1
-          ? single
-          : weighted_directional_sum(start.f_hat, directions, start.close.weight, start.close.count);
+      close.count == 1 ? single
+                       : weighted_directional_sum(f_hat, directions, close.weight, close.count);
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif

@@ -27,13 +27,15 @@ template <int Capacity, typename S, int D>
 inline Result<S, D> modulation_avoid(const Vector<S, D>& x, const Vector<S, D>& f,
                                      ObstacleView<S, D> obstacles, const ModulationParams<S>& p) {
   Result<S, D> res;
-  detail::AvoidanceStart<S, D, Capacity> start;
-  if (!detail::start_avoidance(x, f, obstacles, p.gamma_cutoff, &start, &res)) return res;
-  const Vector<S, D>& f_hat = start.f_hat;
+  detail::CloseObstacles<S, D, Capacity> close;
+  detail::RelativeVelocity<S, D> rel;
+  if (!detail::start_avoidance(x, f, obstacles, p.gamma_cutoff, &close, &rel, &res)) return res;
+  const Vector<S, D>& f_hat = rel.f_hat;
 
   S speed = S(0);  // Σ w_k |ẋ_k|, accumulated as the directions are formed
-  const Vector<S, D> out_hat = detail::weighted_direction(start, [&](int k) -> Vector<S, D> {
-    const Surface<S, D>& s = start.close.surface[k];
+  // The direction of the modulated velocity at obstacle k; adds its weighted speed.
+  const auto modulated = [&](int k) ROAM_DETAIL_FORCE_INLINE -> Vector<S, D> {
+    const Surface<S, D>& s = close.surface[k];
     Matrix<S, D> e = orthogonal_basis(s.normal);
     e.col(0) = s.reference_direction;
     if (!(math::abs(e.determinant()) > S(1e-6))) e.col(0) = s.normal;
@@ -44,10 +46,11 @@ inline Result<S, D> modulation_avoid(const Vector<S, D>& x, const Vector<S, D>& 
     const Vector<S, D> y = e.partialPivLu().solve(f_hat);
     const Vector<S, D> m = e * lambda.cwiseProduct(y);
     const S mn = m.norm();
-    speed += start.close.weight[k] * mn;
+    speed += close.weight[k] * mn;
     return mn > S(0) ? math::unit(m, mn) : f_hat;
-  });
-  res.velocity = (start.f_norm * speed) * out_hat + start.v_obs;
+  };
+  const Vector<S, D> out_hat = detail::weighted_direction(f_hat, close, modulated);
+  res.velocity = (rel.f_norm * speed) * out_hat + rel.v_obs;
   if (!math::all_finite(res.velocity)) return fault_result<S, D>(kFaultNonFiniteResult);
   return res;
 }

@@ -190,21 +190,23 @@ inline Result<S, D> rotational_avoid(const Vector<S, D>& x, const Vector<S, D>& 
                                      const RoamParams<S>& p) {
   if (!math::all_finite(c)) return fault_result<S, D>(kFaultNonFiniteInput);
   Result<S, D> res;
-  detail::AvoidanceStart<S, D, Capacity> start;
-  if (!detail::start_avoidance(x, f, obstacles, p.gamma_cutoff, &start, &res)) return res;
-  const detail::CloseObstacles<S, D, Capacity>& close = start.close;
-  const Vector<S, D>& f_hat = start.f_hat;
+  detail::CloseObstacles<S, D, Capacity> close;
+  detail::RelativeVelocity<S, D> rel;
+  if (!detail::start_avoidance(x, f, obstacles, p.gamma_cutoff, &close, &rel, &res)) return res;
+  const Vector<S, D>& f_hat = rel.f_hat;
   const S c_norm = math::safe_norm(c);
 
   const Vector<S, D> c_hat = c_norm > S(0) ? math::unit(c, c_norm) : f_hat;
   const bool f_is_c = (c_hat - f_hat).isZero(S(0));  // linear dynamics without moving obstacles
-  const Vector<S, D> out_hat = detail::weighted_direction(start, [&](int k) -> Vector<S, D> {
+  // The direction obstacle k rotates f̂ to (f̂ itself for a zero convergence velocity).
+  const auto rotated = [&](int k) ROAM_DETAIL_FORCE_INLINE -> Vector<S, D> {
     return c_norm > S(0) ? detail::rotated_direction(f_hat, c_hat, close.surface[k],
                                                      obstacles[close.index[k]].boundary, p, f_is_c)
                          : f_hat;
-  });
+  };
+  const Vector<S, D> out_hat = detail::weighted_direction(f_hat, close, rotated);
 
-  S speed = start.f_norm;
+  S speed = rel.f_norm;
   if (p.sticky_surface) {
     S min_dot = S(0);
     int arg = -1;
@@ -225,7 +227,7 @@ inline Result<S, D> rotational_avoid(const Vector<S, D>& x, const Vector<S, D>& 
     }
     speed *= detail::safe_speed_factor(out_hat, mean_normal, min_gamma);
   }
-  res.velocity = speed * out_hat + start.v_obs;
+  res.velocity = speed * out_hat + rel.v_obs;
   if (!math::all_finite(res.velocity)) return fault_result<S, D>(kFaultNonFiniteResult);
   return res;
 }
