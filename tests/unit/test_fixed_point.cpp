@@ -51,6 +51,11 @@ static_assert(atan2(Q(1), Q(0)).raw() == 102944);         // π/2 · 2^16 = 1029
 static_assert(atan2(Q(0), Q(-1)).raw() == 205887);        // π · 2^16 = 205887.42
 static_assert(pow(Q(2), Q(3)).raw() == 8 << 16);
 static_assert(std::numeric_limits<Q>::max_exponent10 == 4 && std::numeric_limits<Q>::min().raw() == 1);
+// The one trait core asks: fixed point for every supported format, not for float, double, int.
+static_assert(roam::is_fixed_point_v<Q> && roam::is_fixed_point_v<roam::Fixed<std::int32_t, 4>> &&
+              roam::is_fixed_point_v<roam::Fixed<std::int32_t, 26>>);
+static_assert(!roam::is_fixed_point_v<float> && !roam::is_fixed_point_v<double> &&
+              !roam::is_fixed_point_v<long double> && !roam::is_fixed_point_v<int>);
 
 double err_lsb(Q got, double want) { return std::abs(double(got) - want) / kLsb; }
 
