@@ -1,16 +1,20 @@
 // roam/avoidance_weights.hpp — what all avoiders share: which obstacles are close enough to
-// matter, their importance weights, and the velocity of moving obstacles felt at a position.
+// matter, their importance weights, the velocity of moving obstacles felt at a position, the
+// common start of an evaluation built on these, and the weighted directional sum that
+// combines the per-obstacle directions.
 #ifndef ROAM_AVOIDANCE_WEIGHTS_HPP_INCLUDED
 #define ROAM_AVOIDANCE_WEIGHTS_HPP_INCLUDED
 
+#include "roam/directional_space.hpp"
 #include "roam/obstacle_set.hpp"
 #include "roam/status.hpp"
 
 namespace roam {
 
 /// Obstacles with Γ at or beyond this value are ignored (too far to matter): 1e6, or the
-/// largest value of a scalar whose range ends below that (fixed point, where S(1e6) would
-/// saturate and count as an overflow at every construction of the parameters).
+/// largest value of a scalar whose range ends below that (Q16.16, where S(1e6) would saturate
+/// and count as an overflow at every construction of the parameters). This asks about the
+/// range, not about fixed point: a fixed-point type with 11 fraction bits or fewer holds 1e6.
 template <typename S>
 constexpr S default_gamma_cutoff() {
   if constexpr (std::numeric_limits<S>::max_exponent10 < 6) {
@@ -96,6 +100,86 @@ inline Vector<S, D> felt_obstacle_velocity(ObstacleView<S, D> obstacles,
     v += close.weight[k] * fade * S(1.3) * along * n;
   }
   return v;
+}
+
+// The avoiders' shared steps, and the per-obstacle step each passes to weighted_direction,
+// are forced inline, so that each avoider is optimized as one function, as when these steps
+// were written out in each (on a Cortex-M the instruction count, stack and code size of an
+// evaluation depend on it).
+#if defined(__GNUC__)
+#define ROAM_DETAIL_FORCE_INLINE __attribute__((always_inline))
+#else
+#define ROAM_DETAIL_FORCE_INLINE
+#endif
+
+/// The initial velocity f relative to the obstacle velocity felt at a position: that
+/// velocity, and f − v_obs as its speed and unit direction.
+template <typename S, int D>
+struct RelativeVelocity {
+  Vector<S, D> v_obs;
+  S f_norm;
+  Vector<S, D> f_hat;
+};
+
+/// Where every avoider starts, at x with initial velocity f: the close obstacles and f relative
+/// to their felt velocity. Returns true when there is something to avoid (then *close and *rel
+/// are filled in). Returns false when *result is already the answer: a fault for a non-finite
+/// x, f or Γ; else f itself, with the status of the close obstacles, when no obstacle is close
+/// or f is at rest relative to them. (Separate outputs, not one struct, so that the small ones
+/// stay in registers on a microcontroller.)
+template <typename S, int D, int Capacity>
+ROAM_DETAIL_FORCE_INLINE inline bool start_avoidance(
+    const Vector<S, D>& x, const Vector<S, D>& f, ObstacleView<S, D> obstacles, S gamma_cutoff,
+    CloseObstacles<S, D, Capacity>* close, RelativeVelocity<S, D>* rel, Result<S, D>* result) {
+  if (!math::all_finite(x) || !math::all_finite(f)) {
+    *result = fault_result<S, D>(kFaultNonFiniteInput);
+    return false;
+  }
+  result->velocity = f;
+  result->status = kStatusOk;
+  if (obstacles.size() == 0) return false;
+  if (!collect_close(obstacles, x, gamma_cutoff, close)) {
+    *result = fault_result<S, D>(kFaultNonFiniteInput);
+    return false;
+  }
+  result->status = close->status;
+  if (close->count == 0) return false;
+
+  rel->v_obs = felt_obstacle_velocity(obstacles, *close);
+  const Vector<S, D> f_rel = f - rel->v_obs;
+  rel->f_norm = math::safe_norm(f_rel);
+  if (!(rel->f_norm > S(0))) return false;  // at rest relative to the obstacles
+  rel->f_hat = math::unit(f_rel, rel->f_norm);
+  return true;
+}
+
+/// The output direction: the per-obstacle directions `direction_of(k)` (called once for each
+/// close obstacle, in order) averaged in directional space around f̂ with the importance
+/// weights, exp_f̂(Σ w_k log_f̂(d_k)); a single close obstacle has weight 1, and its direction
+/// is the result as it is.
+template <typename S, int D, int Capacity, typename DirectionOf>
+ROAM_DETAIL_FORCE_INLINE inline Vector<S, D> weighted_direction(
+    const Vector<S, D>& f_hat, const CloseObstacles<S, D, Capacity>& close,
+    DirectionOf&& direction_of) {
+  // Only the first close.count entries are written and read; GCC's -Wmaybe-uninitialized
+  // cannot see that through the weighted sum's loop.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+  Vector<S, D> directions[Capacity];
+  Vector<S, D> single = f_hat;
+  for (int k = 0; k < close.count; ++k) {
+    directions[k] = direction_of(k);
+    if (k == 0) single = directions[0];
+  }
+  const Vector<S, D> out_hat =
+      close.count == 1 ? single
+                       : weighted_directional_sum(f_hat, directions, close.weight, close.count);
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+  return out_hat;
 }
 
 }  // namespace detail
