@@ -23,11 +23,21 @@ namespace rig {
 
 using namespace roam::port;
 
+/// Without the watchdog proof: the tests of other behaviours arm at once (the proof's own
+/// tests, test_no_heap and the fail-safe runs use proving_drive_config).
 inline OdriveDriveConfig drive_config(std::uint8_t node) {
   OdriveDriveConfig c;
   c.node_id = node;
   c.heartbeat_timeout_us = 250'000;
   c.arm_timeout_us = 500'000;
+  c.prove_watchdog = false;
+  return c;
+}
+/// With the watchdog proof, for sim_config's watchdog (100 ms).
+inline OdriveDriveConfig proving_drive_config(std::uint8_t node) {
+  OdriveDriveConfig c = drive_config(node);
+  c.prove_watchdog = true;
+  c.watchdog_timeout_us = 100'000;
   return c;
 }
 

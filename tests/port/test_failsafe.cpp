@@ -212,7 +212,7 @@ struct OdriveBench {
   double slew_tol = 0.0;  // |Δcmd| bound slack
 
   OdriveBench(const Clock& host_clock, const Scenario& sc, double x0, double y0)
-      : host(bus.endpoint(0), host_clock, true_now), x(host, rig::drive_config(0)), y(host, rig::drive_config(1)) {
+      : host(bus.endpoint(0), host_clock, true_now), x(host, rig::proving_drive_config(0)), y(host, rig::proving_drive_config(1)) {
     sim.axis(0).configure(rig::sim_config(0, x0));  // the port tests' ODrive settings
     sim.axis(1).configure(rig::sim_config(1, y0));
     vel_tol = sc.cfg.max_vel_turns_per_s * 1e-6;

@@ -3,6 +3,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "rig.hpp"
 
@@ -300,6 +302,229 @@ TEST_CASE("contract: a non-finite or unrepresentable command latches non-finite 
       CHECK_FALSE(r.x.command(1.0, r.now()));
       REQUIRE(r.x.arm(r.now()));
       CHECK(r.x.feedback(r.now()).faults == 0);
+    }
+  }
+}
+
+// ---- the drive-side watchdog proof (docs/can.md S1; issue 14 item 1) ------------------------
+namespace {
+// One adapter with the proof (or without: `c`) next to the rig's (unused) x and y.
+struct ProofBench : Rig {
+  OdriveDrive p;
+  explicit ProofBench(const OdriveDriveConfig& c, std::int64_t sim_watchdog_us) : p(bus.endpoint(0), c) {
+    OdriveSimConfig sc = rig::sim_config(0, 0.0);
+    sc.watchdog_timeout_us = sim_watchdog_us;  // 0: off, as a real ODrive ships
+    sim.axis(0).configure(sc);
+    tick_sim(1000);
+    drain_p();
+  }
+  void drain_p() {
+    CanFrame f;
+    while (bus.endpoint(0).receive(&f, 0) == RxStatus::frame) p.on_frame(f, now());
+  }
+  /// 2 ms: the sim, the adapter's frames and poll, then command(vel) while arming or armed
+  /// (the streamer's cycle). Returns what command() returned.
+  bool cycle(double vel) {
+    tick_sim(2000);
+    drain_p();
+    p.poll(now());
+    const DriveState s = p.feedback(now()).state;
+    const bool sent = (s == DriveState::armed || s == DriveState::arming) && p.command(vel, now());
+    sniff();
+    return sent;
+  }
+  /// Every Set_Input_Vel to node 0 from log index `from` on, decoded (a frame that does not
+  /// decode is a NaN, so that no check passes on it).
+  std::vector<float> setpoints(std::size_t from) const {
+    std::vector<float> out;
+    for (const CanFrame& f : frames(odrive::make_id(0, odrive::kSetInputVel), from)) {
+      float v = 0.f, t = 0.f;
+      out.push_back(odrive::decode_set_input_vel(f, &v, &t) == odrive::Decode::ok && t == 0.f ? v : std::nanf(""));
+    }
+    return out;
+  }
+};
+
+OdriveDriveConfig proving(float vel_limit = 0.f, float current_limit = 0.f) {
+  OdriveDriveConfig c = rig::proving_drive_config(0);
+  c.vel_limit_turns_per_s = vel_limit;
+  c.current_limit_a = current_limit;
+  return c;
+}
+}  // namespace
+
+TEST_CASE("watchdog proof: an ODrive without its watchdog refuses the arm; no setpoint while probing, never non-zero") {
+  ProofBench b(proving(), 0);  // the drive's watchdog off
+  const std::size_t from = b.log.size();
+  REQUIRE(b.p.arm(b.now()));
+  const std::int64_t t_arm = b.now();
+  CHECK(b.p.watchdog_proof() == WatchdogProof::running);
+  b.sniff();
+  const std::size_t after_arm = b.log.size();
+  bool any_sent = false;
+  for (int i = 0; i < 500 && b.p.feedback(b.now()).state == DriveState::arming; ++i) {
+    any_sent = b.cycle(1.0) || any_sent;  // the streamer asks for motion: nothing goes out
+  }
+  CHECK_FALSE(any_sent);
+  CHECK(b.p.counters().commands_sent == 0);
+  const DriveFeedback fb = b.p.feedback(b.now());
+  CHECK(fb.state == DriveState::fault);
+  CHECK(fb.faults == kDriveFaultWatchdogUnproven);
+  CHECK(b.p.watchdog_proof() == WatchdogProof::no_trip);
+  // Refused after the watchdog time (100 ms) + the margin (the heartbeat timeout, 250 ms).
+  CHECK(b.p.watchdog_proof_us() > 350'000);
+  CHECK(b.p.watchdog_proof_us() <= 350'000 + 2'000);
+  CHECK(b.now() - t_arm <= 350'000 + 2'000);
+  // On the wire, decoded: the arm sequence's zero, then nothing to the axis until the safe
+  // stop (zero, then IDLE); every setpoint zero.
+  const std::vector<std::uint8_t> cmds = b.host_commands(0, after_arm);
+  REQUIRE(cmds.size() == 2);
+  CHECK(cmds[0] == odrive::kSetInputVel);
+  CHECK(cmds[1] == odrive::kSetAxisState);
+  for (float v : b.setpoints(from)) CHECK(v == 0.f);
+  CHECK(b.setpoints(from).size() == 2);
+  std::uint32_t s = 0;
+  REQUIRE(odrive::decode_set_axis_state(b.frames(odrive::make_id(0, odrive::kSetAxisState), after_arm)[0], &s) ==
+          odrive::Decode::ok);
+  CHECK(s == odrive::kStateIdle);
+  b.tick_sim(1000);
+  CHECK(b.sim.axis(0).state() == odrive::kStateIdle);
+  CHECK(b.sim.axis(0).vel_turns_per_s() == 0.0);
+  char names[64];
+  CHECK(std::string(drive_fault_names(fb.faults, names, int(sizeof names))) == "watchdog-unproven");
+  // Latched: commands send nothing; a re-arm proves again (and is refused again).
+  CHECK_FALSE(b.p.command(1.0, b.now()));
+  REQUIRE(b.p.arm(b.now()));
+  CHECK(b.p.watchdog_proof() == WatchdogProof::running);
+  for (int i = 0; i < 500 && b.p.feedback(b.now()).state == DriveState::arming; ++i) CHECK_FALSE(b.cycle(1.0));
+  CHECK(b.p.feedback(b.now()).faults == kDriveFaultWatchdogUnproven);
+  for (float v : b.setpoints(from)) CHECK(v == 0.f);
+}
+
+TEST_CASE("watchdog proof: with the watchdog on, the trip is seen, Clear_Errors re-arms, streaming follows") {
+  ProofBench b(proving(), 100'000);
+  const std::size_t from = b.log.size();
+  REQUIRE(b.p.arm(b.now()));
+  const std::int64_t t_arm = b.now();
+  b.sniff();
+  const std::size_t after_arm = b.log.size();
+  REQUIRE(b.host_commands(0, from).size() == 4);  // Clear_Errors, mode, zero, closed loop
+  std::int64_t armed_at = 0;
+  std::size_t armed_log = 0;  // the log before the cycle that armed (and sent the first 1.0)
+  for (int i = 0; i < 500 && !armed_at; ++i) {
+    const std::size_t before = b.log.size();
+    const bool sent = b.cycle(1.0);
+    if (b.p.watchdog_proof() == WatchdogProof::running) CHECK_FALSE(sent);
+    if (b.p.feedback(b.now()).state == DriveState::armed) {
+      armed_at = b.now();
+      armed_log = before;
+    }
+  }
+  REQUIRE(armed_at != 0);
+  CHECK(b.p.watchdog_proof() == WatchdogProof::proven);
+  CHECK(b.sim.axis(0).counters().watchdog_expiries == 1);
+  // The proof: at least the watchdog time, at most that + a heartbeat period (+ a tick).
+  CHECK(b.p.watchdog_proof_us() > 100'000);
+  CHECK(b.p.watchdog_proof_us() <= 200'000 + 2'000);
+  CHECK(armed_at - t_arm <= b.p.watchdog_proof_us() + 100'000 + 2'000);  // + a heartbeat
+  // The wire after arm(): nothing to the axis until its heartbeat reported the trip; then the
+  // arm sequence again, Clear_Errors first; then zeros until armed.
+  const std::int64_t trip = [&] {
+    for (std::size_t i = after_arm; i < b.log.size(); ++i) {
+      odrive::Heartbeat hb;
+      if (b.log[i].id == odrive::make_id(0, odrive::kHeartbeat) && odrive::decode_heartbeat(b.log[i], &hb) == odrive::Decode::ok &&
+          hb.axis_error == odrive::kAxisErrorWatchdogTimerExpired && hb.axis_state == odrive::kStateIdle) {
+        return std::int64_t(i);
+      }
+    }
+    return std::int64_t(-1);
+  }();
+  REQUIRE(trip > 0);
+  CHECK(b.host_commands(0, after_arm).size() > 4);
+  CHECK(b.host_commands(0, after_arm).size() == b.host_commands(0, std::size_t(trip)).size());  // none before
+  const std::vector<std::uint8_t> rearm = b.host_commands(0, std::size_t(trip));
+  REQUIRE(rearm.size() >= 4);
+  CHECK(rearm[0] == odrive::kClearErrors);
+  CHECK(rearm[1] == odrive::kSetControllerMode);
+  CHECK(rearm[2] == odrive::kSetInputVel);
+  CHECK(rearm[3] == odrive::kSetAxisState);
+  const std::vector<float> before_armed = b.setpoints(from);
+  const std::size_t n_before = before_armed.size() - b.setpoints(armed_log).size();
+  CHECK(n_before >= 2);
+  for (std::size_t i = 0; i < n_before; ++i) CHECK(before_armed[i] == 0.f);  // zeros only until armed
+  // Streaming: the commands go out and the axis follows.
+  for (int i = 0; i < 500; ++i) CHECK(b.cycle(1.0));
+  CHECK(b.p.feedback(b.now()).state == DriveState::armed);
+  CHECK(b.p.feedback(b.now()).faults == 0);
+  CHECK(b.sim.axis(0).vel_turns_per_s() == doctest::Approx(1.0).epsilon(0.01));
+}
+
+TEST_CASE("watchdog proof: an old WATCHDOG_TIMER_EXPIRED heartbeat proves nothing; nor does a trip before closed loop") {
+  // A heartbeat sent before the drive saw Clear_Errors (an expiry of a previous run) arrives
+  // after arm(): it must not count; the drive's watchdog is off now.
+  ProofBench b(proving(), 0);
+  REQUIRE(b.p.arm(b.now()));
+  odrive::Heartbeat old;
+  old.axis_error = odrive::kAxisErrorWatchdogTimerExpired;
+  old.axis_state = odrive::kStateIdle;
+  CanFrame f;
+  REQUIRE(odrive::encode_heartbeat(0, old, &f));
+  f.timestamp_us = b.now();
+  b.bus.inject(f, 1);
+  for (int i = 0; i < 500 && b.p.feedback(b.now()).state == DriveState::arming; ++i) CHECK_FALSE(b.cycle(1.0));
+  CHECK(b.p.feedback(b.now()).faults == kDriveFaultWatchdogUnproven);
+  CHECK(b.p.watchdog_proof() == WatchdogProof::no_trip);
+
+  // A watchdog shorter than the heartbeat period: the trip comes before any heartbeat said
+  // closed loop; it cannot be told from an old one: refused, as trip_unconfirmed.
+  OdriveDriveConfig c = proving();
+  c.watchdog_timeout_us = 50'000;
+  ProofBench s(c, 50'000);
+  const std::uint64_t hb = s.sim.axis(0).counters().heartbeats_sent;
+  while (s.sim.axis(0).counters().heartbeats_sent == hb) s.cycle(0.0);  // just after a heartbeat
+  REQUIRE(s.p.arm(s.now()));
+  for (int i = 0; i < 500 && s.p.feedback(s.now()).state == DriveState::arming; ++i) CHECK_FALSE(s.cycle(1.0));
+  CHECK(s.sim.axis(0).counters().watchdog_expiries == 1);
+  CHECK(s.p.feedback(s.now()).faults == kDriveFaultWatchdogUnproven);
+  CHECK(s.p.watchdog_proof() == WatchdogProof::trip_unconfirmed);
+}
+
+TEST_CASE("watchdog proof off (--no-drive-watchdog-check): armed at once, the watchdog assumed") {
+  OdriveDriveConfig c = proving();
+  c.prove_watchdog = false;
+  ProofBench b(c, 0);
+  REQUIRE(b.p.arm(b.now()));
+  CHECK(b.p.watchdog_proof() == WatchdogProof::off);
+  CHECK(b.cycle(1.0));  // zeros go out at once
+  for (int i = 0; i < 100 && b.p.feedback(b.now()).state != DriveState::armed; ++i) b.cycle(1.0);
+  CHECK(b.p.feedback(b.now()).state == DriveState::armed);
+  CHECK(b.p.watchdog_proof_us() == 0);
+  CHECK(b.sim.axis(0).counters().watchdog_expiries == 0);
+}
+
+TEST_CASE("Set_Limits with the configured velocity limit in every arm sequence") {
+  for (bool prove : {true, false}) {
+    CAPTURE(prove);
+    OdriveDriveConfig c = proving(1.25f, 4.5f);
+    c.prove_watchdog = prove;
+    ProofBench b(c, 100'000);
+    std::size_t from = b.log.size();
+    for (int arm = 0; arm < 3; ++arm) {
+      REQUIRE(b.p.arm(b.now()));
+      for (int i = 0; i < 500 && b.p.feedback(b.now()).state == DriveState::arming; ++i) b.cycle(0.5);
+      REQUIRE(b.p.feedback(b.now()).state == DriveState::armed);
+      const auto limits = b.frames(odrive::make_id(0, odrive::kSetLimits), from);
+      REQUIRE(limits.size() == (prove ? 2u : 1u));  // the proof's closed loop is limited too
+      for (const CanFrame& l : limits) {
+        float v = 0.f, a = 0.f;
+        REQUIRE(odrive::decode_set_limits(l, &v, &a) == odrive::Decode::ok);
+        CHECK(v == 1.25f);
+        CHECK(a == 4.5f);
+      }
+      CHECK(b.sim.axis(0).vel_limit() == doctest::Approx(1.25));
+      b.p.disarm(b.now());
+      b.sniff();
+      from = b.log.size();
     }
   }
 }

@@ -13,19 +13,22 @@
 //  - An adapter sends frames only from these calls: there is no background keep-alive, so a
 //    drive-side watchdog is fed only by fresh setpoints of a live application (S2, S3).
 //  - command() while armed sends the value. While arming it sends zero, whatever the value,
-//    as soon as the protocol can carry a setpoint (ODrive: at once; CiA 402: once the
-//    configuration is written and the node started): the host's zeros keep the drive-side
-//    watchdogs (ODrive watchdog, CiA 402 RPDO event timer) fed until the drive confirms, and
-//    nothing but zero can move a drive that is not confirmed. Disarmed, in a fault, or
-//    arming before that point: nothing is sent, it returns false. It returns true only when
-//    the setpoint was sent (counted in commands_sent).
+//    as soon as the protocol can carry a setpoint (ODrive: once its watchdog proof passed —
+//    at once without the proof; CiA 402: once the configuration is written and the node
+//    started): the host's zeros keep the drive-side watchdogs (ODrive watchdog, CiA 402 RPDO
+//    event timer) fed until the drive confirms, and nothing but zero can move a drive that is
+//    not confirmed. Disarmed, in a fault, or arming before that point (an ODrive watchdog
+//    proof is the host sending nothing on purpose): nothing is sent, it returns false. It
+//    returns true only when the setpoint was sent (counted in commands_sent).
 //  - A value the protocol cannot carry — non-finite, or beyond its range (ODrive: a float;
 //    CiA 402: max_vel_units) — never reaches the wire, while armed or arming: command()
 //    latches non-finite (so the safe stop goes out) and returns false.
 //  - Faults latch (state `fault`, bits in `faults`): on latching, the adapter sends its safe
 //    stop (zero, then disable) once and refuses commands until an explicit arm() (S10).
 //  - arm() is the only way out of a fault: it clears the latched faults and re-runs the arm
-//    sequence, which completes only when the drive itself confirms it is enabled.
+//    sequence, which completes only when the drive itself confirms it is enabled — and, where
+//    the adapter proves the drive-side watchdog (ODrive, docs/can.md S1), only after the drive
+//    showed that it stops by itself; a watchdog that does not trip latches watchdog-unproven.
 //  - Unit: turns and turns/s on the motor side; the streamer scales task space to turns.
 #ifndef ROAM_PORT_DRIVE_HPP_INCLUDED
 #define ROAM_PORT_DRIVE_HPP_INCLUDED
@@ -51,6 +54,7 @@ enum DriveFault : std::uint32_t {
   kDriveFaultSetpointTimeout = 1u << 7,  ///< the host did not produce a setpoint in time
   kDriveFaultTx = 1u << 8,               ///< a safety-relevant frame could not be sent
   kDriveFaultClock = 1u << 9,            ///< the host clock went backwards (its timeouts are void)
+  kDriveFaultWatchdogUnproven = 1u << 10,  ///< arming: the drive-side watchdog did not trip when tested
 };
 
 inline constexpr std::int64_t kAgeNever = INT64_MAX;
@@ -109,11 +113,11 @@ inline const char* drive_fault_names(std::uint32_t faults, char* buf, int size) 
   static constexpr const char* kNames[] = {"heartbeat-lost", "drive-error",   "unexpected-state",
                                            "arm-timeout",    "stale-feedback", "bus-off",
                                            "non-finite",     "setpoint-timeout", "tx-failure",
-                                           "clock-backwards"};
+                                           "clock-backwards", "watchdog-unproven"};
   int n = 0;
   if (size <= 0) return buf;
   buf[0] = '\0';
-  for (int bit = 0; bit < 10; ++bit) {
+  for (int bit = 0; bit < 11; ++bit) {
     if (!(faults & (1u << bit))) continue;
     for (const char* p = n ? " " : ""; *p && n < size - 1; ++p) buf[n++] = *p;
     for (const char* p = kNames[bit]; *p && n < size - 1; ++p) buf[n++] = *p;
