@@ -62,7 +62,7 @@ struct DriveSimOptions : roam_cli::Cia402Units {  // cia402: --counts-per-turn, 
   double time_constant_ms = 20.0;
   double heartbeat_ms = 100.0;
   double encoder_ms = 10.0;
-  double watchdog_ms = 200.0;
+  double watchdog_ms = 0.0;  // off, as a real ODrive ships (axis.config.enable_watchdog)
   double duration_s = 0.0;
   double tick_ms = 1.0;
   std::string fault;
@@ -457,8 +457,9 @@ void add_drive_sim_command(CLI::App& roam) {
   cmd->footer(
       "Each --node is one axis: IDLE / CLOSED_LOOP_CONTROL, velocity control following "
       "Set_Input_Vel with a first-order lag and an acceleration limit, heartbeat and encoder "
-      "estimates at the ODrive default rates, and the watchdog (fed by every message to the "
-      "axis; on expiry WATCHDOG_TIMER_EXPIRED and IDLE). Fault injection: --fault "
+      "estimates at the ODrive default rates, and the watchdog (off by default, as on a real "
+      "ODrive; --watchdog-timeout-ms: fed by every message to the axis; on expiry "
+      "WATCHDOG_TIMER_EXPIRED and IDLE; Clear_Errors clears it). Fault injection: --fault "
       "heartbeat-stop | estimates-stop | silent | axis-error (--fault-error CODE) on "
       "--fault-node after --fault-after-s. Runs until --duration-s or SIGINT/SIGTERM.\n"
       "--protocol cia402: each --node (1..127) is a CiA 402 drive (CANopen): SDO server, NMT, "
@@ -482,7 +483,7 @@ void add_drive_sim_command(CLI::App& roam) {
       ->capture_default_str();
   cmd->add_option("--heartbeat-ms", o->heartbeat_ms, "Heartbeat period")->capture_default_str();
   cmd->add_option("--encoder-ms", o->encoder_ms, "Encoder estimates period")->capture_default_str();
-  cmd->add_option("--watchdog-timeout-ms", o->watchdog_ms, "Watchdog timeout, 0 = off")->capture_default_str();
+  cmd->add_option("--watchdog-timeout-ms", o->watchdog_ms, "Watchdog timeout, 0 = off (the ODrive default)")->capture_default_str();
   cmd->add_option("--duration-s", o->duration_s, "Stop after this time, 0 = until a signal")
       ->capture_default_str();
   cmd->add_option("--tick-ms", o->tick_ms, "Simulation step")->capture_default_str();

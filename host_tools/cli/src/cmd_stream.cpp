@@ -67,6 +67,8 @@ struct StreamOptions : roam_cli::Cia402Units {  // cia402: --counts-per-turn, --
   double setpoint_timeout_ms = 100.0;
   double arm_timeout_ms = 1000.0;
   double current_limit_a = 0.0;
+  double drive_watchdog_ms = 200.0;     // odrive: the drives' axis.config.watchdog_timeout
+  bool no_drive_watchdog_check = false; // odrive: skip the watchdog proof at arm time
   int rt_priority = 0;
   bool mlock = false;
   // cia402
@@ -190,6 +192,39 @@ std::string config_failure(const roam::port::Cia402Drive& d, char axis) {
   return m.str();
 }
 
+// The summary line of an ODrive axis's watchdog proof ("drive watchdog: ..."), and, after a
+// newline, the error message when the proof refused the axis.
+std::string watchdog_proof_line(const roam::port::OdriveDrive& d, char axis) {
+  using roam::port::WatchdogProof;
+  const WatchdogProof p = d.watchdog_proof();
+  const double ms = double(d.watchdog_proof_us()) * 1e-3;
+  const double wd_ms = double(d.config().watchdog_timeout_us) * 1e-3;
+  std::ostringstream m;
+  m << std::fixed << std::setprecision(1) << "axis " << axis << " (node " << int(d.node_id()) << "): drive watchdog ";
+  switch (p) {
+    case WatchdogProof::off: m << "NOT checked (--no-drive-watchdog-check)"; return m.str();
+    case WatchdogProof::proven: m << "proven: tripped and reported after " << ms << " ms without commands"; return m.str();
+    case WatchdogProof::running: m << "proof not finished"; return m.str();
+    case WatchdogProof::aborted: m << "proof aborted (another fault)"; return m.str();
+    default: break;
+  }
+  m << "NOT proven (" << roam::port::watchdog_proof_name(p) << ", after " << ms << " ms)\n";
+  m << "roam stream: error: axis " << axis << " (node " << int(d.node_id()) << "): ";
+  if (p == WatchdogProof::no_trip) {
+    m << "the drive-side watchdog did not trip: no WATCHDOG_TIMER_EXPIRED in the heartbeat " << ms
+      << " ms after closed loop at zero velocity with no commands; on the ODrive set axis.config.enable_watchdog = "
+         "True and axis.config.watchdog_timeout = " << wd_ms * 1e-3 << " (s, --drive-watchdog-ms " << wd_ms << ")";
+  } else if (p == WatchdogProof::trip_unconfirmed) {
+    m << "the drive reported WATCHDOG_TIMER_EXPIRED before any heartbeat showed CLOSED_LOOP_CONTROL, so the trip "
+         "cannot be told from an old one; make axis.config.watchdog_timeout (--drive-watchdog-ms " << wd_ms
+      << ") longer than the heartbeat period (axis.config.can.heartbeat_rate_ms), with axis.config.enable_watchdog = True";
+  } else {
+    m << "the axis never reported CLOSED_LOOP_CONTROL for the watchdog proof (calibrated? errors?); needs "
+         "axis.config.enable_watchdog = True and axis.config.watchdog_timeout = " << wd_ms * 1e-3 << " (s)";
+  }
+  return m.str();
+}
+
 template <int D, typename Field>
 void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
             const std::vector<double>& attractor) {
@@ -251,10 +286,11 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
     c.node_id = std::uint8_t(axes[std::size_t(k)].node);
     c.heartbeat_timeout_us = std::int64_t(o.heartbeat_timeout_ms * 1000.0);
     c.arm_timeout_us = std::int64_t(o.arm_timeout_ms * 1000.0);
-    if (o.current_limit_a > 0.0) {
-      c.current_limit_a = float(o.current_limit_a);
-      c.vel_limit_turns_per_s = float(o.max_vel * 1.2);  // the drive's own limit, above ours
-    }
+    // Set_Limits in every arm sequence: the drive's own velocity limit is ours.
+    c.current_limit_a = float(o.current_limit_a);
+    c.vel_limit_turns_per_s = float(o.max_vel);
+    c.prove_watchdog = !o.no_drive_watchdog_check;
+    c.watchdog_timeout_us = std::int64_t(std::llround(o.drive_watchdog_ms * 1000.0));
     owned.push_back(std::make_unique<OdriveDrive>(can, c));
     drives[k] = owned.back().get();
   }
@@ -297,6 +333,11 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
     }, &log);
   }
 
+  if (!o.cia402() && o.no_drive_watchdog_check) {
+    std::cerr << "roam stream: warning: --no-drive-watchdog-check: the drives' own watchdog is not proven; an "
+                 "ODrive without axis.config.enable_watchdog keeps its last velocity if this program dies or the "
+                 "bus fails\n" << std::flush;
+  }
   install_stop_signals();
   const RealtimeResult rt = setup_realtime({o.rt_priority, o.mlock});
   MonotonicClock clock;
@@ -372,6 +413,11 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
   }
   std::cout << "drives idle after stop: " << (idle_confirmed ? "confirmed by heartbeat" : "NOT confirmed") << "\n";
   std::string config_errors;
+  for (std::size_t k = 0; k < owned.size(); ++k) {
+    const std::string line = watchdog_proof_line(*owned[k], axes[k].name);
+    std::cout << line.substr(0, line.find('\n')) << "\n";
+    if (line.find('\n') != std::string::npos) config_errors += line.substr(line.find('\n') + 1) + "\n";
+  }
   for (const std::unique_ptr<Cia402Drive>& d : owned402) {
     const char name = axes[std::size_t(&d - owned402.data())].name;
     const std::string e = config_failure(*d, name);
@@ -409,8 +455,10 @@ void run_stream(const StreamOptions& o) {
     throw roam_host::InputError("--protocol: \"odrive\" or \"cia402\" (got \"" + o.protocol + "\")");
   }
   if (o.cia402()) {
-    if (o.cmd != nullptr && o.cmd->count("--current-limit-a") > 0) {
-      throw roam_host::InputError("--current-limit-a: only with --protocol odrive");
+    for (const char* opt : {"--current-limit-a", "--drive-watchdog-ms", "--no-drive-watchdog-check"}) {
+      if (o.cmd != nullptr && o.cmd->count(opt) > 0) {
+        throw roam_host::InputError(std::string(opt) + ": only with --protocol odrive");
+      }
     }
     roam_cli::check_cia402_units(o);
     require_positive(o.sdo_timeout_ms, "--sdo-timeout-ms");
@@ -433,6 +481,15 @@ void run_stream(const StreamOptions& o) {
       throw roam_host::InputError("--heartbeat-timeout-ms: must exceed --drive-heartbeat-ms");
     }
   } else {
+    if (!(std::isfinite(o.current_limit_a) && o.current_limit_a > 0.0 && o.current_limit_a <= 1000.0)) {
+      throw roam_host::InputError(
+          "--current-limit-a: required with --protocol odrive, 0 < A <= 1000: every arm sends Set_Limits, which "
+          "carries the velocity limit (--max-vel-turns-per-s) and the current limit together; give the motor's "
+          "current limit (axis.motor.config.current_lim)");
+    }
+    if (!(std::isfinite(o.drive_watchdog_ms) && o.drive_watchdog_ms >= 1.0 && o.drive_watchdog_ms <= 10000.0)) {
+      throw roam_host::InputError("--drive-watchdog-ms: 1..10000 ms, the drives' axis.config.watchdog_timeout");
+    }
     for (const char* opt : {"--counts-per-turn", "--vel-units-per-turn-per-s", "--mode", "--master-node",
                             "--drive-heartbeat-ms", "--master-heartbeat-ms", "--master-heartbeat-timeout-ms",
                             "--rpdo-timeout-ms", "--sdo-timeout-ms"}) {
@@ -500,8 +557,11 @@ void add_stream_command(CLI::App& roam) {
   cmd->footer(
       "Each cycle: the latest encoder estimates -> position (turns / --turns-per-unit) -> "
       "field -> saturation (--max-vel-turns-per-s) and slew (--max-accel-turns-per-s2) -> "
-      "Set_Input_Vel. Arms the drives first (Clear_Errors, velocity mode, closed loop, "
-      "confirmed by heartbeat); stops (zero, then IDLE) within --tolerance of the attractor, "
+      "Set_Input_Vel. Arms the drives first (Clear_Errors, velocity mode, Set_Limits with "
+      "--max-vel-turns-per-s and --current-limit-a, closed loop, confirmed by heartbeat), after "
+      "proving each drive's own watchdog: closed loop at zero, no commands for --drive-watchdog-ms "
+      "+ the heartbeat timeout, until the heartbeat says WATCHDOG_TIMER_EXPIRED and IDLE (else "
+      "exit 3: set axis.config.enable_watchdog and axis.config.watchdog_timeout); stops (zero, then IDLE) within --tolerance of the attractor, "
       "after --duration-s, on SIGINT/SIGTERM, or on a latched fault: heartbeat loss, drive "
       "error, stale feedback, bus-off, a stalled loop, a non-finite value (exit code 3). "
       "Enable the ODrive watchdog: it is what stops the motors if this program dies.\n"
@@ -534,7 +594,13 @@ void add_stream_command(CLI::App& roam) {
   cmd->add_option("--feedback-timeout-ms", o->feedback_timeout_ms, "Fault after stale feedback for this long")->capture_default_str();
   cmd->add_option("--setpoint-timeout-ms", o->setpoint_timeout_ms, "Fault when a cycle comes this late")->capture_default_str();
   cmd->add_option("--arm-timeout-ms", o->arm_timeout_ms, "Drives must confirm closed loop within")->capture_default_str();
-  cmd->add_option("--current-limit-a", o->current_limit_a, "Send Set_Limits with this current limit (0: don't)");
+  cmd->add_option("--current-limit-a", o->current_limit_a,
+                  "odrive (required): the current limit Set_Limits sends with the velocity limit on every arm");
+  cmd->add_option("--drive-watchdog-ms", o->drive_watchdog_ms,
+                  "odrive: the drives' watchdog timeout (axis.config.watchdog_timeout), proven at every arm")
+      ->capture_default_str();
+  cmd->add_flag("--no-drive-watchdog-check", o->no_drive_watchdog_check,
+                "odrive: don't prove the drives' watchdog at arm time (a warning on every start)");
   cmd->add_option("--realtime-priority", o->rt_priority, "SCHED_FIFO priority 1..99 (0: off)")->capture_default_str();
   cmd->add_flag("--mlock", o->mlock, "mlockall before the loop");
   roam_cli::add_cia402_unit_options(cmd, o.get());
