@@ -18,6 +18,9 @@ PIDS=()
 # 100-200 ms now and then; the cases test other things (the watchdog has its unit tests), so
 # they allow 500 ms.
 STREAM_VM_OPTS=(--setpoint-timeout-ms 500)
+# ODrive: roam stream sends Set_Limits on every arm — the velocity limit (--max-vel-turns-per-s)
+# and the current limit together — and requires the current limit (the simulator ignores it).
+case $CASE in *cia402*) ;; *) STREAM_VM_OPTS+=(--current-limit-a 10) ;; esac
 # ROAM_HIL_SANITIZED=1 (the sanitize tier sets it): roam is built with ASan + UBSan and runs 2-4
 # times slower, in the VM's emulation, on one emulated CPU it shares with the simulated drives
 # and cangen. The cases make the same checks, with room for that: the streamer runs at 250 Hz

@@ -23,7 +23,7 @@ case $PROTOCOL in
   odrive)
     start_sim --node 0 --node 1 --start-turns 0=1 --start-turns 1=-1 --watchdog-timeout-ms 500
     flood_odrive
-    STREAM_ARGS=(--axis x=0 --axis y=1)
+    STREAM_ARGS=(--axis x=0 --axis y=1 --drive-watchdog-ms 500)  # the simulator's, proven at arm time
     ;;
   cia402)
     start_sim --protocol cia402 --node 2 --node 3 --start-turns 2=1 --start-turns 3=-1
