@@ -13,7 +13,8 @@
 //    writes is a valid frame that decodes back bit for bit;
 //  * every frame the adapter sends (captured on a LoopbackBus endpoint) is a valid classic
 //    frame of its node: Clear_Errors, Set_Controller_Mode(VELOCITY, configured input mode),
-//    Set_Limits (the configured values) and Set_Axis_State(CLOSED_LOOP) only from arm();
+//    Set_Limits (the configured values) and Set_Axis_State(CLOSED_LOOP) only from arm(), or
+//    from the poll() that ends a passed watchdog proof; nothing from command() during the proof;
 //    Set_Input_Vel finite with zero torque, non-zero only as command(v) while armed, then
 //    exactly float(v); any other Set_Axis_State is IDLE;
 //  * states: `armed` only from `arming` on a heartbeat of its node with no error in
@@ -22,7 +23,9 @@
 //    fault sends the safe stop (zero, then IDLE) when the bus takes frames; no fault bits
 //    outside the fault state;
 //  * after poll() with monotonic time: armed ⇒ a heartbeat within heartbeat_timeout_us,
-//    arming ⇒ within arm_timeout_us of arm(); ages are never negative;
+//    arming ⇒ within arm_timeout_us of arm() (the proof: within watchdog_timeout_us +
+//    heartbeat_timeout_us; then arm_timeout_us of its end); armed only after a proof passed
+//    (or without one); ages are never negative;
 //  * feedback is finite; counters only grow.
 #include <cmath>
 #include <cstdint>
@@ -310,13 +313,16 @@ struct Harness {
   OdriveDriveConfig config;
   OdriveDrive* drive = nullptr;
   roam_fuzz::TxFaults tx_faults;
-  std::int64_t arm_time = 0;
+  std::int64_t arm_time = 0;   // arm(), or the poll() that armed for real after the proof
+  bool proving = false;        // the watchdog proof of the last arm() is running
 };
 
 template <typename Context>
-void check_frames(const Harness& h, Op op, double commanded, DriveState before, const std::vector<CanFrame>& tx,
-                  const Context& ctx) {
+void check_frames(const Harness& h, Op op, double commanded, DriveState before, bool proof_passed,
+                  const std::vector<CanFrame>& tx, const Context& ctx) {
   const OdriveDriveConfig& c = h.config;
+  // The arm sequence: from arm(), and again from the poll() after a passed watchdog proof.
+  const bool arming_op = op == Op::arm || (op == Op::poll && proof_passed);
   for (std::size_t i = 0; i < tx.size(); ++i) {
     const CanFrame& f = tx[i];
     const auto where = [&] { return ctx() + ": sent " + hex(f); };
@@ -324,11 +330,11 @@ void check_frames(const Harness& h, Op op, double commanded, DriveState before, 
     ROAM_FUZZ_CHECK(od::node_of(f.id) == c.node_id, where() + ": another node's id");
     switch (od::command_of(f.id)) {
       case od::kClearErrors:
-        ROAM_FUZZ_CHECK(op == Op::arm && f.len == 1, where() + ": Clear_Errors outside arm()");
+        ROAM_FUZZ_CHECK(arming_op && f.len == 1, where() + ": Clear_Errors outside arm()");
         break;
       case od::kSetControllerMode: {
         std::int32_t cm = 0, im = 0;
-        ROAM_FUZZ_CHECK(op == Op::arm, where() + ": Set_Controller_Mode outside arm()");
+        ROAM_FUZZ_CHECK(arming_op, where() + ": Set_Controller_Mode outside arm()");
         ROAM_FUZZ_CHECK(od::decode_set_controller_mode(f, &cm, &im) == od::Decode::ok &&
                             cm == od::kControlVelocity && im == c.input_mode,
                         where() + ": wrong controller mode");
@@ -336,7 +342,7 @@ void check_frames(const Harness& h, Op op, double commanded, DriveState before, 
       }
       case od::kSetLimits: {
         float v = 0.f, a = 0.f;
-        ROAM_FUZZ_CHECK(op == Op::arm, where() + ": Set_Limits outside arm()");
+        ROAM_FUZZ_CHECK(arming_op, where() + ": Set_Limits outside arm()");
         ROAM_FUZZ_CHECK(od::decode_set_limits(f, &v, &a) == od::Decode::ok &&
                             same_bits(v, c.vel_limit_turns_per_s) && same_bits(a, c.current_limit_a) &&
                             v > 0.f && a > 0.f,
@@ -360,7 +366,7 @@ void check_frames(const Harness& h, Op op, double commanded, DriveState before, 
         std::uint32_t s = 0;
         ROAM_FUZZ_CHECK(od::decode_set_axis_state(f, &s) == od::Decode::ok, where() + ": undecodable Set_Axis_State");
         if (s == od::kStateClosedLoop) {
-          ROAM_FUZZ_CHECK(op == Op::arm, where() + ": CLOSED_LOOP requested outside arm()");
+          ROAM_FUZZ_CHECK(arming_op, where() + ": CLOSED_LOOP requested outside arm()");
         } else {
           ROAM_FUZZ_CHECK(s == od::kStateIdle, where() + ": an axis state other than IDLE/CLOSED_LOOP");
         }
@@ -383,6 +389,8 @@ void run(ByteReader& in) {
     h.config.vel_limit_turns_per_s = static_cast<float>(in.number());
     h.config.current_limit_a = static_cast<float>(in.number());
   }
+  h.config.prove_watchdog = (cfg & 32u) != 0;
+  if (cfg & 64u) h.config.watchdog_timeout_us = any_timeout(in);
   roam_fuzz::FuzzTime time((cfg & 16u) ? std::int64_t(in.raw<std::uint32_t>()) : 1'000'000);
   OdriveDrive drive(h.bus.endpoint(0), h.config);
   h.drive = &drive;
@@ -394,6 +402,8 @@ void run(ByteReader& in) {
     const std::int64_t now = time.now();
     const DriveFeedback before = drive.feedback(now);
     const DriveCounters counters = drive.counters();
+    const WatchdogProof proof_before = drive.watchdog_proof();
+    const bool probing_before = h.proving && before.state == DriveState::arming;
     double commanded = 0.0;
     bool returned = false;
     bool hb_ok_closed = false;  // the op fed a heartbeat of this node: no error, CLOSED_LOOP
@@ -438,6 +448,7 @@ void run(ByteReader& in) {
       case Op::arm:
         returned = drive.arm(now);
         h.arm_time = now;
+        h.proving = h.config.prove_watchdog;
         break;
       case Op::command:
         commanded = in.number();
@@ -476,7 +487,26 @@ void run(ByteReader& in) {
     std::fprintf(stderr, "%s\n", ctx().c_str());
     for (const CanFrame& g : tx) std::fprintf(stderr, "  tx %s\n", hex(g).c_str());
 #endif
-    check_frames(h, op, commanded, before.state, tx, ctx);
+    const bool proof_passed = op == Op::poll && probing_before && proof_before == WatchdogProof::proven;
+    check_frames(h, op, commanded, before.state, proof_passed, tx, ctx);
+    if (probing_before && op == Op::command) ROAM_FUZZ_CHECK(tx.empty(), ctx() + ": a setpoint during the watchdog proof");
+    if (after.state == DriveState::armed && before.state != DriveState::armed) {
+      ROAM_FUZZ_CHECK(!probing_before, ctx() + ": armed during the watchdog proof");
+    }
+    if (probing_before && op == Op::poll && after.state == DriveState::arming) {
+      if (proof_passed) {
+        h.arm_time = now;  // armed for real from here
+        h.proving = false;
+      } else {
+        const std::int64_t wd = h.config.watchdog_timeout_us > 0 ? h.config.watchdog_timeout_us : 0;
+        const std::int64_t hbt = h.config.heartbeat_timeout_us > 0 ? h.config.heartbeat_timeout_us : 0;
+        if (time.monotonic()) {
+          ROAM_FUZZ_CHECK(now <= saturating_add(saturating_add(h.arm_time, wd), hbt),
+                          ctx() + ": still proving past the watchdog time + heartbeat timeout");
+        }
+      }
+    }
+    if (after.state != DriveState::arming) h.proving = false;
 
     // States.
     if (before.state == DriveState::fault && op != Op::arm) {
@@ -533,7 +563,7 @@ void run(ByteReader& in) {
           ROAM_FUZZ_CHECK(after.heartbeat_age_us <= h.config.heartbeat_timeout_us,
                           ctx() + ": armed after poll() without a recent heartbeat");
         }
-        if (after.state == DriveState::arming) {
+        if (after.state == DriveState::arming && !h.proving) {
           ROAM_FUZZ_CHECK(now - h.arm_time <= h.config.arm_timeout_us, ctx() + ": still arming past the arm timeout");
         }
       }
