@@ -3,6 +3,7 @@
 # disturb the loop: the closed loop still reaches the attractor without a fault.
 CASE=bus_noise
 . "$(dirname "$0")/case_lib.sh"
+use_shm
 start_candump
 start_sim --node 0 --node 1 --start-turns 0=1 --start-turns 1=-1 --watchdog-timeout-ms 200
 flood_odrive  # case_lib.sh

@@ -5,6 +5,7 @@
 # Set_Limits carrying --max-vel-turns-per-s) and streaming; the summary gives the proof's cost.
 CASE=odrive_watchdog_proof
 . "$(dirname "$0")/case_lib.sh"
+use_shm
 start_candump_big
 start_sim --node 0 --node 1 --start-turns 0=0.4 --start-turns 1=0.4 --watchdog-timeout-ms 200
 "$BIN/roam" stream "${STREAM_VM_OPTS[@]}" --iface vcan0 --axis x=0 --axis y=1 --scene "$SRC/examples/scenes/ellipse_2d.json" \
