@@ -33,6 +33,7 @@ int main() {
   OdriveSim<1> sim;
   OdriveSimConfig sc;
   sc.initial_pos_turns = 1.0;
+  sc.watchdog_timeout_us = 200'000;  // the adapter proves it at arm (its default: 200 ms)
   sim.axis(0).configure(sc);
   OdriveDrive drive(bus.endpoint(0), OdriveDriveConfig{});
   VelocityDrive* drives[1] = {&drive};
