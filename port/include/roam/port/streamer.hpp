@@ -18,7 +18,8 @@
 //     clock went backwards: every timeout would wait out the jump) latches clock-backwards;
 //  4. drive timeouts (heartbeat, arming); any drive fault stops every drive (zero, then idle)
 //     and the streamer latches: only rearm() (explicit) starts again (S10);
-//  5. arming: zero to every drive until all confirm; running: x_k = pos_k / turns_per_unit_k +
+//  5. arming: zero to every drive until all confirm (an ODrive adapter proving its drive's
+//     watchdog sends nothing until the proof passed: odrive_drive.hpp); running: x_k = pos_k / turns_per_unit_k +
 //     offset_units_k; within goal_tolerance_units of the attractor → stop (goal); else
 //     v = field(x), cmd_k = limit(v_k · turns_per_unit_k). Feedback older than
 //     stale_feedback_us is refused (S15): the target becomes 0 (counted) and after
