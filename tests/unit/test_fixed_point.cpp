@@ -13,10 +13,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <ostream>
+#include <type_traits>
 #include <vector>
 
 namespace roam {
@@ -85,6 +87,74 @@ TEST_CASE("fixed point: construction, conversion and rounding") {
   CHECK(roam::fixed_point_overflows() == 10);
   roam::reset_fixed_point_overflows();
   CHECK(roam::fixed_point_overflows() == 0);
+}
+
+// Every integer type, signed and unsigned, 8 to 64 bits (std::size_t and std::uint64_t were
+// SIZE_MAX for every positive value): in range exact, beyond it saturated and counted.
+template <typename I>
+void check_integer_conversion() {
+  CAPTURE(sizeof(I));
+  CAPTURE(std::is_signed<I>::value);
+  roam::reset_fixed_point_overflows();
+  CHECK(static_cast<I>(Q(3)) == I(3));
+  CHECK(static_cast<I>(Q(2.7)) == I(2));
+  CHECK(static_cast<I>(Q(0)) == I(0));
+  CHECK(static_cast<I>(Q(0.9)) == I(0));
+  CHECK(static_cast<I>(Q(127)) == I(127));
+  CHECK(static_cast<I>(Q(-0.9)) == I(0));  // truncates to 0: no overflow, even unsigned
+  CHECK(roam::fixed_point_overflows() == 0);
+  const long long top = static_cast<long long>(std::numeric_limits<Q>::max());  // 32767
+  if (static_cast<unsigned long long>(std::numeric_limits<I>::max()) >= 32767ull) {
+    CHECK(static_cast<long long>(static_cast<I>(std::numeric_limits<Q>::max())) == top);
+  } else {
+    CHECK(static_cast<I>(std::numeric_limits<Q>::max()) == std::numeric_limits<I>::max());
+    CHECK(roam::fixed_point_overflows() == 1);
+    roam::reset_fixed_point_overflows();
+  }
+  if (std::is_signed<I>::value) {
+    CHECK(static_cast<long long>(static_cast<I>(Q(-3))) == -3);
+    CHECK(static_cast<long long>(static_cast<I>(Q(-2.7))) == -2);
+    const bool wide = static_cast<long long>(std::numeric_limits<I>::min()) <= -32768;
+    CHECK(static_cast<I>(std::numeric_limits<Q>::lowest()) ==
+          (wide ? I(-32768) : std::numeric_limits<I>::min()));
+    CHECK(roam::fixed_point_overflows() == (wide ? 0 : 1));
+  } else {
+    CHECK(static_cast<I>(Q(-3)) == I(0));  // saturated to 0, counted
+    CHECK(static_cast<I>(std::numeric_limits<Q>::lowest()) == I(0));
+    CHECK(roam::fixed_point_overflows() == 2);
+  }
+  roam::reset_fixed_point_overflows();
+}
+
+TEST_CASE("fixed point: conversion to every integer type") {
+  check_integer_conversion<signed char>();
+  check_integer_conversion<unsigned char>();
+  check_integer_conversion<char>();
+  check_integer_conversion<short>();
+  check_integer_conversion<unsigned short>();
+  check_integer_conversion<int>();
+  check_integer_conversion<unsigned>();
+  check_integer_conversion<long>();
+  check_integer_conversion<unsigned long>();
+  check_integer_conversion<long long>();
+  check_integer_conversion<unsigned long long>();
+  check_integer_conversion<std::int8_t>();
+  check_integer_conversion<std::uint8_t>();
+  check_integer_conversion<std::int16_t>();
+  check_integer_conversion<std::uint16_t>();
+  check_integer_conversion<std::int32_t>();
+  check_integer_conversion<std::uint32_t>();
+  check_integer_conversion<std::int64_t>();
+  check_integer_conversion<std::uint64_t>();
+  check_integer_conversion<std::size_t>();
+  check_integer_conversion<std::ptrdiff_t>();
+  check_integer_conversion<char16_t>();
+  check_integer_conversion<char32_t>();
+  check_integer_conversion<wchar_t>();
+  // And at compile time.
+  static_assert(static_cast<std::size_t>(Q(3)) == 3u, "size_t");
+  static_assert(static_cast<std::uint64_t>(Q(32767)) == 32767u, "uint64");
+  static_assert(static_cast<unsigned long long>(Q(-0.5)) == 0u, "truncates to 0, no overflow");
 }
 
 TEST_CASE("fixed point: saturating arithmetic and the overflow counter") {

@@ -248,7 +248,8 @@ class Fixed {
   template <typename I, if_integer<I> = 0>
   constexpr explicit operator I() const {
     const std::int64_t t = std::int64_t(raw_) / raw_one;
-    if (t > std::int64_t(std::numeric_limits<I>::max())) {
+    // Compared as unsigned 64-bit: int64(max) of a 64-bit unsigned type would be -1.
+    if (t > 0 && std::uint64_t(t) > std::uint64_t(std::numeric_limits<I>::max())) {
       fixed_detail::note_overflow();
       return std::numeric_limits<I>::max();
     }
