@@ -1,6 +1,6 @@
 // fuzz target model_json — roam_host::read_model_file (model files, JSON) on any bytes. Asserts:
 //  * it returns a model or throws roam_host::InputError naming the file; nothing else (no other
-//    exception type, crash, UB or leak);
+//    exception type, crash, UB or leak; nesting deeper than 64 levels is such an InputError);
 //  * a loaded model passes roam::model_is_valid, and the core's learned evaluator
 //    (roam::evaluate_learned) at the attractor, the mean, every center, local attractor and a few
 //    support vectors, far away and at non-finite positions gives either a fault with zero

@@ -1,7 +1,8 @@
 // fuzz target scene_json — roam_host::parse_scene, the loader behind `roam field --scene`, on any
 // bytes. Asserts:
 //  * it returns a scene or throws roam_host::InputError; any other exception, a crash, UB or a
-//    leak fails (ASan, UBSan and LeakSanitizer run with it);
+//    leak fails (ASan, UBSan and LeakSanitizer run with it); nesting deeper than 64 levels is
+//    such an InputError, found in memory linear in the depth (the corpus holds 100 000 '[');
 //  * a loaded scene, evaluated (all three methods) at its attractor, at and around every obstacle
 //    (center, reference point, surface, far side), at the origin and at huge and non-finite
 //    positions, gives a finite velocity within the bounds of core_checks.hpp, or zero velocity

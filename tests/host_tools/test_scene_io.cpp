@@ -284,6 +284,38 @@ TEST_CASE("bad scene files are rejected with the JSON path") {
   }
 }
 
+// JSON nesting is limited to 64 levels: deeper is an error with line and column, found before
+// anything grows with the depth (100 000 '[' took gigabytes of path strings before the limit).
+TEST_CASE("JSON nested deeper than 64 levels is refused with line and column") {
+  const auto nested = [](int depth) {
+    return std::string(std::size_t(depth), '[') + std::string(std::size_t(depth), ']');
+  };
+  // 64 levels are read (and the scene is then refused for what it is).
+  CHECK(parse_error_of("{\"dimension\": 2, \"x\": " + nested(63) + "}") ==
+        "bad.json: x: unknown key (known here: dimension, dynamics, obstacles, avoidance)");
+  CHECK(parse_error_of(nested(64)) == "bad.json: top level: must be an object (got array)");
+  // 65 are not: the 65th opening bracket is named.
+  CHECK(parse_error_of(nested(65)) ==
+        "bad.json: parse error at line 1, column 65: nested deeper than 64 levels");
+  CHECK(parse_error_of("{\"dimension\": 2,\n \"x\": [{\"[\\\"{\": " + nested(63) + "}]}") ==
+        "bad.json: parse error at line 2, column 78: nested deeper than 64 levels");
+  const std::string deep(100000, '[');
+  CHECK(parse_error_of(deep) ==
+        "bad.json: parse error at line 1, column 65: nested deeper than 64 levels");
+  const std::string deep_objects = [] {
+    std::string t;
+    for (int i = 0; i < 100000; ++i) t += "{\"a\":";
+    return t;
+  }();
+  CHECK(parse_error_of(deep_objects) ==
+        "bad.json: parse error at line 1, column 321: nested deeper than 64 levels");
+  // Paths are still named exactly at depth (built only for the message).
+  CHECK(parse_error_of("{\"x\": [[0, {\"a\": [1, {\"b\": 1, \"b\": 2}]}]]}") ==
+        "bad.json: x[0][1].a[1].b: duplicate key");
+  CHECK(parse_error_of("[{\"\": [[1e999]]}]") ==
+        "bad.json: [0].[0][0]: must be a finite number (got 1e999, line 1, column 13)");
+}
+
 TEST_CASE("methods by name") {
   for (roam::Method m : {roam::Method::rotation, roam::Method::modulation, roam::Method::none}) {
     CHECK(roam_host::method_from_name(roam_host::method_name(m)) == m);

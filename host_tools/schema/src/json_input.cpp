@@ -35,8 +35,34 @@ std::string describe_path(const std::string& path) {
   return path.empty() ? std::string("top level") : path;
 }
 
-// Builds the DOM like nlohmann's own SAX DOM parser, and knows at every event the JSON path of
-// the value being read.
+// The 0-based offset of the opening bracket that starts nesting level `depth` (1-based), found
+// by scanning brackets outside strings; the text before it was valid JSON to the parser.
+std::size_t offset_of_level(std::string_view text, std::size_t depth) {
+  std::size_t level = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++level == depth) return i;
+    } else if ((c == ']' || c == '}') && level > 0) {
+      --level;
+    }
+  }
+  return text.size();
+}
+
+// Builds the DOM like nlohmann's own SAX DOM parser, and can name at every event the JSON path
+// of the value being read. Each open container keeps only its own key or index, so memory grows
+// with the depth, not its square; the path is assembled only for an error message. Nesting
+// deeper than kMaxJsonDepth is an error before anything is allocated for it.
 class PathTrackingDomBuilder final : public nlohmann::json_sax<json> {
  public:
   PathTrackingDomBuilder(std::string_view text, const std::string& source)
@@ -55,15 +81,13 @@ class PathTrackingDomBuilder final : public nlohmann::json_sax<json> {
   bool binary(binary_t& value) override { return put(json::binary(std::move(value))); }
 
   bool start_object(std::size_t /*elements*/) override {
-    const std::string path = next_value_path();
-    json* object = place(json::object());
-    open_.push_back(Container{object, path, {}, 0});
+    open_container(json::object());
     return true;
   }
   bool key(string_t& name) override {
     Container& top = open_.back();
     if (top.value->contains(name)) {
-      throw InputError(source_ + ": " + member_path(top.path, name) + ": duplicate key");
+      throw InputError(source_ + ": " + member_path(path_of_top(), name) + ": duplicate key");
     }
     top.pending_key = std::move(name);
     return true;
@@ -73,9 +97,7 @@ class PathTrackingDomBuilder final : public nlohmann::json_sax<json> {
     return true;
   }
   bool start_array(std::size_t /*elements*/) override {
-    const std::string path = next_value_path();
-    json* array = place(json::array());
-    open_.push_back(Container{array, path, {}, 0});
+    open_container(json::array());
     return true;
   }
   bool end_array() override {
@@ -105,16 +127,37 @@ class PathTrackingDomBuilder final : public nlohmann::json_sax<json> {
  private:
   struct Container {
     json* value;
-    std::string path;
-    std::string pending_key;  // objects: the key just read
+    std::string pending_key;  // objects: the key just read (of the member being read)
     std::size_t next_index;   // arrays: index of the next element
   };
 
+  // Where a child of `c` goes: its key, or its index (the one place() just used for an open
+  // child, next_index - 1, or the next one for the value being read).
+  static std::string step(const std::string& parent, const Container& c, bool child_open) {
+    return c.value->is_array() ? element_path(parent, child_open ? c.next_index - 1 : c.next_index)
+                               : member_path(parent, c.pending_key);
+  }
+
+  // The path of the innermost open container.
+  std::string path_of_top() const {
+    std::string path;
+    for (std::size_t i = 0; i + 1 < open_.size(); ++i) path = step(path, open_[i], true);
+    return path;
+  }
+
   std::string next_value_path() const {
     if (open_.empty()) return std::string();
-    const Container& top = open_.back();
-    return top.value->is_array() ? element_path(top.path, top.next_index)
-                                 : member_path(top.path, top.pending_key);
+    return step(path_of_top(), open_.back(), false);
+  }
+
+  void open_container(json value) {
+    if (open_.size() >= kMaxJsonDepth) {
+      const std::size_t at = offset_of_level(text_, kMaxJsonDepth + 1);
+      throw InputError(source_ + ": parse error at " + line_and_column(at + 1) +
+                       ": nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    }
+    json* container = place(std::move(value));
+    open_.push_back(Container{container, {}, 0});
   }
 
   // Stores `value` where the next value goes; the address stays valid while it is open,

@@ -18,8 +18,12 @@
 
 namespace roam_host {
 
-/// The DOM of `text`; InputError `source: …` on malformed JSON (with line and column), on a
-/// duplicate key or a number out of range (with the JSON path).
+/// Arrays and objects nest at most this deep; deeper is a parse error with line and column.
+inline constexpr std::size_t kMaxJsonDepth = 64;
+
+/// The DOM of `text`; InputError `source: …` on malformed JSON or nesting deeper than
+/// kMaxJsonDepth (with line and column), on a duplicate key or a number out of range (with the
+/// JSON path).
 nlohmann::json parse_json_document(std::string_view text, const std::string& source);
 
 /// Shortest decimal text that reads back as `value` (for messages: "got 0.1", not 0.100…01).
