@@ -37,14 +37,7 @@ class Writer {
   /// One value as a C++ expression of the scalar type. `what` names it in range errors.
   std::string number(double v, const std::string& what) const {
     char buf[64];
-    // A table value the scalar cannot hold (a derived bound can overflow where the model's own
-    // numbers do not) is an export error, never an `inf` in the header.
-    const double limit = type_ == ScalarType::float32 ? double(std::numeric_limits<float>::max())
-                                                      : std::numeric_limits<double>::max();
-    if (type_ != ScalarType::q16_16 && !(std::abs(v) <= limit)) {
-      throw roam_host::InputError(source_ + ": " + what + " = " + std::to_string(v) + " does not fit " +
-                                  scalar_name(type_) + "; export as double or rescale the model");
-    }
+    check_range(v, what);
     switch (type_) {
       case ScalarType::float64:
         std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -56,10 +49,6 @@ class Writer {
         return s;
       }
       case ScalarType::q16_16: {
-        if (!(std::abs(v) <= kQ16Max)) {
-          throw roam_host::InputError(source_ + ": " + what + " = " + std::to_string(v) +
-                                      " does not fit Q16.16 (|x| < 32768); export as float or double");
-        }
         const auto raw = static_cast<std::int32_t>(std::llround(v * 65536.0));
         std::snprintf(buf, sizeof buf, "roam::q16_16::from_raw(%" PRId32 ")", raw);
         return buf;
@@ -68,15 +57,42 @@ class Writer {
     return "0";
   }
 
+  /// `number` of a parameter that must stay positive (a radius, a gain, a speed limit, a
+  /// kernel width: 0 would switch something off or divide by it): a positive `v` that the
+  /// scalar rounds to 0 is refused, naming it.
+  /// `element`, if given, names it in that message instead of `what` (an index into a vector
+  /// that range errors name as a whole).
+  std::string positive(double v, const std::string& what, const std::string& element = "") const {
+    check_range(v, what);
+    const bool zero = type_ == ScalarType::float32 ? float(v) == 0.0f
+                      : type_ == ScalarType::q16_16 ? std::llround(v * 65536.0) == 0
+                                                    : false;
+    if (v > 0.0 && zero) {
+      char got[32];
+      std::snprintf(got, sizeof got, "%.6g", v);
+      throw roam_host::InputError(source_ + ": " + (element.empty() ? what : element) + " = " + got +
+                                  " rounds to 0 in " +
+                                  scalar_name(type_) + " (" +
+                                  (type_ == ScalarType::q16_16 ? "resolution 2^-16 = 1.5e-05"
+                                                               : "smallest float 1.4e-45") +
+                                  "); export as " +
+                                  (type_ == ScalarType::q16_16 ? "float or double" : "double") +
+                                  " or rescale the " + (is_scene_ ? "scene" : "model"));
+    }
+    return number(v, what);
+  }
+
   /// `constexpr Scalar name[n] = {...};` with `per_line` values a line.
+  /// `positive_values`: every element is a parameter that must stay positive (see positive).
   void array(std::ostringstream& out, const std::string& comment, const std::string& name,
-             const std::vector<double>& v, int per_line) const {
+             const std::vector<double>& v, int per_line, bool positive_values = false) const {
     if (!comment.empty()) out << "/// " << comment << "\n";
     out << "inline constexpr Scalar " << name << "[" << std::max<std::size_t>(v.size(), 1) << "] = {";
     if (v.empty()) out << number(0.0, name);  // C++ has no empty arrays; counts say it is unused
     for (std::size_t i = 0; i < v.size(); ++i) {
       if (i % std::size_t(per_line) == 0) out << "\n    ";
-      out << number(v[i], name + "[" + std::to_string(i) + "]") << (i + 1 < v.size() ? ", " : "");
+      const std::string what = name + "[" + std::to_string(i) + "]";
+      out << (positive_values ? positive(v[i], what) : number(v[i], what)) << (i + 1 < v.size() ? ", " : "");
       if (type_ == ScalarType::q16_16 && (i + 1) % std::size_t(per_line) == 0) {
         char buf[48];
         std::snprintf(buf, sizeof buf, "  // %.6g", v[i]);
@@ -87,10 +103,27 @@ class Writer {
   }
 
   bool fixed() const { return type_ == ScalarType::q16_16; }
+  void for_scene() { is_scene_ = true; }
 
  private:
+  void check_range(double v, const std::string& what) const {
+    // A table value the scalar cannot hold (a derived bound can overflow where the model's own
+    // numbers do not) is an export error, never an `inf` in the header.
+    const double limit = type_ == ScalarType::float32 ? double(std::numeric_limits<float>::max())
+                                                      : std::numeric_limits<double>::max();
+    if (type_ != ScalarType::q16_16 && !(std::abs(v) <= limit)) {
+      throw roam_host::InputError(source_ + ": " + what + " = " + std::to_string(v) + " does not fit " +
+                                  scalar_name(type_) + "; export as double or rescale the model");
+    }
+    if (type_ == ScalarType::q16_16 && !(std::abs(v) <= kQ16Max)) {
+      throw roam_host::InputError(source_ + ": " + what + " = " + std::to_string(v) +
+                                  " does not fit Q16.16 (|x| < 32768); export as float or double");
+    }
+  }
+
   ScalarType type_;
   std::string source_;
+  bool is_scene_ = false;
 };
 
 void check_identifier(const std::string& name) {
@@ -221,7 +254,7 @@ std::string model_header(const roam_host::ModelData& original, ScalarType scalar
   w.array(out, "Bounds the tables assume: the box around every region of influence (physical units).", "kRegionMin", lo, 4);
   w.array(out, "", "kRegionMax", hi, 4);
   w.array(out, "Normalization x̂ = (x − position_mean) ⊘ position_scale.", "position_mean", m.position_mean, 4);
-  w.array(out, "", "position_scale", m.position_scale, 4);
+  w.array(out, "", "position_scale", m.position_scale, 4, /*positive_values=*/true);
   w.array(out, "The attractor, normalized.", "attractor", m.attractor, 4);
   w.array(out, "Cluster centers, normalized [kClusters][kDimension].", "centers", m.centers, d * 2);
   out << "/// Parent of each cluster toward the attractor; -1 for the root.\n";
@@ -239,7 +272,8 @@ std::string model_header(const roam_host::ModelData& original, ScalarType scalar
           m.support_vectors, d * 3);
   w.array(out, "Dual coefficients of the support vectors.", "sv_coefficients", m.sv_coefficients, 6);
   w.array(out, "Regressor biases [kClusters·kDimension].", "svr_bias", m.svr_bias, 6);
-  w.array(out, "RBF kernel widths: exp(−γ ‖x̂ − s‖²) [kClusters·kDimension].", "svr_gamma", m.svr_gamma, 6);
+  w.array(out, "RBF kernel widths: exp(−γ ‖x̂ − s‖²) [kClusters·kDimension].", "svr_gamma", m.svr_gamma, 6,
+          /*positive_values=*/true);
 
   out << "/// Bytes of the arrays above that the model points to (what it costs in flash).\n"
       << "inline constexpr std::size_t kTableBytes =\n"
@@ -250,13 +284,13 @@ std::string model_header(const roam_host::ModelData& original, ScalarType scalar
   out << "inline constexpr roam::LearnedModel<Scalar, kDimension> model = {\n"
       << "    roam::kModelSchemaVersion,\n    kClusters,\n    position_mean,\n    position_scale,\n"
       << "    attractor,\n    centers,\n    parent,\n    local_attractor,\n"
-      << "    " << w.number(m.region_radius, "region_radius") << ",  // region_radius\n"
-      << "    " << w.number(m.shell_width, "shell_width") << ",  // shell_width\n"
-      << "    " << w.number(m.gamma_power, "gamma_power") << ",  // gamma_power\n"
-      << "    " << w.number(m.max_deviation, "max_deviation") << ",  // max_deviation\n"
-      << "    " << w.number(m.min_speed, "min_speed") << ",  // min_speed\n"
-      << "    " << w.number(m.max_speed, "max_speed") << ",  // max_speed\n"
-      << "    " << w.number(m.fade_radius, "fade_radius") << ",  // fade_radius\n"
+      << "    " << w.positive(m.region_radius, "region_radius") << ",  // region_radius\n"
+      << "    " << w.positive(m.shell_width, "shell_width") << ",  // shell_width\n"
+      << "    " << w.positive(m.gamma_power, "gamma_power") << ",  // gamma_power\n"
+      << "    " << w.positive(m.max_deviation, "max_deviation") << ",  // max_deviation\n"
+      << "    " << w.positive(m.min_speed, "min_speed") << ",  // min_speed\n"
+      << "    " << w.positive(m.max_speed, "max_speed") << ",  // max_speed\n"
+      << "    " << w.positive(m.fade_radius, "fade_radius") << ",  // fade_radius\n"
       << "    sv_begin,\n    " << (m.support_vector_count() ? "support_vectors" : "nullptr") << ",\n    "
       << (m.support_vector_count() ? "sv_coefficients" : "nullptr") << ",\n    svr_bias,\n    svr_gamma,\n};\n\n";
   out << "}  // namespace " << name << "\n\n#endif\n";
@@ -279,6 +313,13 @@ void scene_body(std::ostringstream& out, const roam::Scene<double, D, roam_host:
     for (int i = 0; i < count; ++i) text += (i ? ", " : "") + w.number(double(v[i]), what);
     return text + "}";
   };
+  auto positive_vec = [&](const auto& v, int count, const std::string& what) {
+    std::string text = "{";
+    for (int i = 0; i < count; ++i) {
+      text += (i ? ", " : "") + w.positive(double(v[i]), what, what + "[" + std::to_string(i) + "]");
+    }
+    return text + "}";
+  };
   for (int k = 0; k < std::max(n, 1); ++k) {
     if (n == 0) {
       out << "    {0, 0, {}, {}, {}, " << w.number(0, "margin") << ", {}, {}},  // unused: no obstacles\n";
@@ -291,7 +332,7 @@ void scene_body(std::ostringstream& out, const roam::Scene<double, D, roam_host:
       for (int b = 0; b < D; ++b) rot.push_back(o.rotation(a, b));
     out << "    {" << int(o.shape) << ", " << int(o.boundary) << ", " << vec(o.center, D, at + ".center") << ",\n"
         << "     " << vec(rot, D * D, at + ".rotation") << ",\n"
-        << "     " << vec(o.semi_axes, D, at + ".semi_axes") << ", " << w.number(o.margin, at + ".margin") << ", "
+        << "     " << positive_vec(o.semi_axes, D, at + ".semi_axes") << ", " << w.positive(o.margin, at + ".margin") << ", "
         << vec(o.reference_point, D, at + ".reference_point") << ", " << vec(o.velocity, D, at + ".velocity")
         << "},\n";
   }
@@ -300,11 +341,11 @@ void scene_body(std::ostringstream& out, const roam::Scene<double, D, roam_host:
   out << "inline constexpr roam::SceneTable<Scalar, kDimension> scene = {\n"
       << "    roam::kSceneSchemaVersion,\n    kObstacles,\n    obstacles,\n"
       << "    " << vec(s.dynamics.attractor, D, "dynamics.attractor") << ",  // attractor\n"
-      << "    " << w.number(s.dynamics.gain, "dynamics.gain") << ",  // gain\n"
-      << "    " << w.number(s.dynamics.max_speed, "dynamics.max_speed") << ",  // max_speed (0: none)\n"
+      << "    " << w.positive(s.dynamics.gain, "dynamics.gain") << ",  // gain\n"
+      << "    " << w.positive(s.dynamics.max_speed, "dynamics.max_speed") << ",  // max_speed (0: none)\n"
       << "    " << int(s.method) << ",  // method: 0 rotation, 1 modulation, 2 none\n"
-      << "    " << w.number(s.roam.convergence_radius, "avoidance.convergence_radius") << ",  // convergence_radius\n"
-      << "    " << w.number(s.roam.smoothness, "avoidance.smoothness") << ",  // smoothness\n"
+      << "    " << w.positive(s.roam.convergence_radius, "avoidance.convergence_radius") << ",  // convergence_radius\n"
+      << "    " << w.positive(s.roam.smoothness, "avoidance.smoothness") << ",  // smoothness\n"
       << "    " << int(s.roam.sticky_surface) << ",  // sticky_surface\n};\n\n";
 }
 
@@ -313,7 +354,8 @@ void scene_body(std::ostringstream& out, const roam::Scene<double, D, roam_host:
 std::string scene_header(const roam_host::AnyScene& scene, ScalarType scalar, const std::string& name,
                          const std::string& source) {
   check_identifier(name);
-  const Writer w(scalar, source);
+  Writer w(scalar, source);
+  w.for_scene();
   std::ostringstream out;
   preamble(out, name, "a roam scene as constexpr tables", source, scalar, "roam/scene_table.hpp");
   out << "static_assert(roam::kSceneSchemaVersion == " << roam::kSceneSchemaVersion << ", \"" << name

@@ -284,8 +284,11 @@ void export_all(Export make, Check check) {
     try {
       header = make(scalar);
     } catch (const roam_host::InputError& e) {
-      // Only a value outside the scalar's range may refuse an export (fixed point today).
-      ROAM_FUZZ_CHECK(std::string_view(e.what()).find("does not fit") != std::string_view::npos,
+      // Only a value outside the scalar's range, or a positive parameter the scalar rounds to
+      // 0, may refuse an export.
+      const std::string_view what = e.what();
+      ROAM_FUZZ_CHECK(what.find("does not fit") != std::string_view::npos ||
+                          what.find(" rounds to 0 in ") != std::string_view::npos,
                       std::string("export refused: ") + e.what());
       continue;
     }

@@ -101,6 +101,24 @@ roam_cli_test(help
   ARGS --help
   EXIT_CODE 0)
 
+# ---- the exporter refuses a positive parameter that its scalar rounds to 0 ------------------
+roam_cli_test(export_tiny_semi_axis_q16
+  ARGS export --scene ${data}/tiny_semi_axis_2d.json --scalar q16.16 --name tiny
+       --out ${cli_out}/never_written_tiny_q16.hpp
+  EXIT_CODE 2
+  STDERR "^roam: error: [^\n]*tiny_semi_axis_2d.json: obstacles\\[1\\]\\.semi_axes\\[1\\] = 5e-06 rounds to 0 in q16.16"
+  OUTPUT ${cli_out}/never_written_tiny_q16.hpp OUTPUT_KIND absent)
+roam_cli_test(export_tiny_semi_axis_float
+  ARGS export --scene ${data}/tiny_semi_axis_2d.json --scalar float --name tiny
+       --out ${cli_out}/tiny_float.hpp
+  EXIT_CODE 0 OUTPUT ${cli_out}/tiny_float.hpp OUTPUT_KIND file)
+roam_cli_test(export_tiny_gain_float
+  ARGS export --scene ${data}/tiny_gain_2d.json --scalar float --name tiny
+       --out ${cli_out}/never_written_tiny_float.hpp
+  EXIT_CODE 2
+  STDERR "^roam: error: [^\n]*tiny_gain_2d.json: dynamics\\.gain = 1e-50 rounds to 0 in float"
+  OUTPUT ${cli_out}/never_written_tiny_float.hpp OUTPUT_KIND absent)
+
 # ---- learned models: field, rollout and plot on a model learned from the real LASA data -----
 # The model is learned once per run, into the build tree, by a fixture the other tests require.
 # The dataset is not optional: without it the fixture fails (and so do the tests needing it).
