@@ -1,8 +1,9 @@
-// fuzz target csv — the CSV readers on any bytes: roam_host::parse_points_csv (2D and 3D, the
-// `--points` files) and roam_host::parse_demonstration_csv (subsample 1 and 3, `roam learn
+// fuzz target csv — the CSV readers on any bytes: roam_host::parse_points_csv and the streaming
+// roam_host::for_each_point (2D and 3D, the `--points` files) and roam_host::parse_demonstration_csv (subsample 1 and 3, `roam learn
 // --csv`). Asserts:
 //  * each returns its table or throws roam_host::InputError naming the source; nothing else;
-//  * points: `dimension` columns, a whole number of rows, every value finite;
+//  * points: `dimension` columns, a whole number of rows, every value finite; the streaming
+//    reader gives the same points;
 //  * demonstrations: dimension 2 or 3, ≥ 1 demo, each with ≥ 2 samples, positions and
 //    velocities of `dimension` per sample, every number finite, t strictly increasing, an end
 //    position of `dimension` numbers; subsampling by 3 keeps samples 0, 3, 6, … of each demo.
@@ -34,6 +35,16 @@ void points(const std::string& text, int dimension) {
     return;
   }
   ROAM_FUZZ_CHECK(table.columns == dimension, "points: wrong column count");
+  // The streaming reader (roam field --points) sees the same points, one row at a time.
+  {
+    std::istringstream stream(text);
+    std::vector<double> streamed;
+    const std::size_t count = roam_host::for_each_point(
+        stream, "fuzz.csv", dimension,
+        [&](const double* p) { streamed.insert(streamed.end(), p, p + dimension); });
+    ROAM_FUZZ_CHECK(count == table.rows() && streamed == table.values,
+                    "points: for_each_point differs from parse_points_csv");
+  }
   ROAM_FUZZ_CHECK(table.values.size() % std::size_t(dimension) == 0, "points: partial row");
   ROAM_FUZZ_CHECK(roam_fuzz::finite_vector(table.values.data(), int(table.values.size())),
                   "points: a non-finite value");

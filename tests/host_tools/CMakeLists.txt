@@ -30,7 +30,7 @@ file(MAKE_DIRECTORY ${cli_out})
 # (a learned model) sets one up, and ctest runs it first, also under -R.
 function(roam_cli_test name)
   cmake_parse_arguments(PARSE_ARGV 1 arg ""
-    "EXIT_CODE;STDERR;OUTPUT;OUTPUT_FIRST_LINE;OUTPUT_LINES;OUTPUT_KIND;DIFFERS_FROM;FIXTURES_SETUP"
+    "EXIT_CODE;STDERR;OUTPUT;OUTPUT_FIRST_LINE;OUTPUT_LINES;OUTPUT_KIND;DIFFERS_FROM;FIXTURES_SETUP;MEMORY_LIMIT_MB"
     "ARGS;FIXTURES_REQUIRED")
   list(JOIN arg_ARGS "|" joined)
   add_test(NAME cli_${name}
@@ -44,6 +44,7 @@ function(roam_cli_test name)
                    -DOUTPUT_LINES=${arg_OUTPUT_LINES}
                    -DOUTPUT_KIND=${arg_OUTPUT_KIND}
                    -DDIFFERS_FROM=${arg_DIFFERS_FROM}
+                   -DMEMORY_LIMIT_MB=${arg_MEMORY_LIMIT_MB}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
   if(arg_FIXTURES_SETUP)
     set_tests_properties(cli_${name} PROPERTIES FIXTURES_SETUP ${arg_FIXTURES_SETUP})
@@ -100,6 +101,80 @@ roam_cli_test(field_bad_points_row
 roam_cli_test(help
   ARGS --help
   EXIT_CODE 0)
+
+# ---- bounded inputs: nesting, file size, row count; any failure is exit 2 -------------------
+# The large inputs are generated into the build tree by a fixture (make_large_inputs.cmake),
+# never committed; the over-size file is sparse. MEMORY_LIMIT_MB (ulimit -v) proves the memory
+# bound in the release tier; under ASan (which reserves terabytes of shadow) it is left out.
+set(large ${CMAKE_CURRENT_BINARY_DIR}/cli-large)
+file(MAKE_DIRECTORY ${large})
+add_test(NAME cli_make_large_inputs
+         COMMAND ${CMAKE_COMMAND} -DDIR=${large} -P ${CMAKE_CURRENT_SOURCE_DIR}/make_large_inputs.cmake)
+set_tests_properties(cli_make_large_inputs PROPERTIES FIXTURES_SETUP large_inputs)
+set(memory_limit 512)
+set(stream_memory_limit 128)
+if(ROAM_SANITIZE)
+  set(memory_limit "")
+  set(stream_memory_limit "")
+endif()
+# Before the nesting limit, 100 000 '[' took gigabytes (the JSON path of every open array) and
+# ended in bad_alloc, exit 1.
+roam_cli_test(deep_nesting_scene
+  ARGS field --scene ${large}/deep.json --grid 0,1,0,1,2,2 --out ${cli_out}/never_written_deep.csv
+  EXIT_CODE 2
+  STDERR "^roam: error: [^\n]*deep.json: parse error at line 1, column 65: nested deeper than 64 levels"
+  OUTPUT ${cli_out}/never_written_deep.csv OUTPUT_KIND absent
+  MEMORY_LIMIT_MB ${memory_limit} FIXTURES_REQUIRED large_inputs)
+roam_cli_test(deep_nesting_model
+  ARGS export --model ${large}/deep.json --name deep --out ${cli_out}/never_written_deep.hpp
+  EXIT_CODE 2
+  STDERR "^roam: error: [^\n]*deep.json: parse error at line 1, column 65: nested deeper than 64 levels"
+  OUTPUT ${cli_out}/never_written_deep.hpp OUTPUT_KIND absent
+  MEMORY_LIMIT_MB ${memory_limit} FIXTURES_REQUIRED large_inputs)
+# Every reader refuses a file over 256 MiB before reading it: scene, model, points CSV,
+# demonstrations CSV, MAT.
+foreach(reader scene model points csv lasa)
+  if(reader STREQUAL "scene")
+    set(reader_args field --scene ${large}/oversize.bin --grid 0,1,0,1,2,2)
+  elseif(reader STREQUAL "model")
+    set(reader_args field --model ${large}/oversize.bin --grid 0,1,0,1,2,2)
+  elseif(reader STREQUAL "points")
+    set(reader_args field --scene ${data}/origin_2d.json --points ${large}/oversize.bin)
+  else()
+    set(reader_args learn --${reader} ${large}/oversize.bin)
+  endif()
+  roam_cli_test(oversize_${reader}
+    ARGS ${reader_args} --out ${cli_out}/never_written_oversize_${reader}
+    EXIT_CODE 2
+    STDERR "^roam: error: [^\n]*oversize.bin: 314572800 bytes, over the 256 MiB limit of an input file"
+    OUTPUT ${cli_out}/never_written_oversize_${reader} OUTPUT_KIND absent
+    MEMORY_LIMIT_MB ${memory_limit} FIXTURES_REQUIRED large_inputs)
+endforeach()
+# 3 000 000 points stream through `roam field` row by row, in far less memory than the points
+# and the output would need (about 200 MB held whole before).
+roam_cli_test(field_huge_points
+  ARGS field --scene ${data}/origin_2d.json --points ${large}/huge_points.csv
+       --out ${large}/huge_field.csv
+  EXIT_CODE 0 STDERR "roam field: 3000000 points, 0 faults, 0 inside obstacles"
+  OUTPUT ${large}/huge_field.csv OUTPUT_KIND file
+  MEMORY_LIMIT_MB ${stream_memory_limit} FIXTURES_REQUIRED large_inputs)
+# A bad row after 3 000 000 good ones still leaves nothing behind.
+roam_cli_test(field_huge_points_bad_last_row
+  ARGS field --scene ${data}/origin_2d.json --points ${large}/huge_points_bad.csv
+       --out ${cli_out}/never_written_huge.csv
+  EXIT_CODE 2 STDERR "^roam: error: [^\n]*huge_points_bad.csv:3000002: column 2: not a number \"x\""
+  OUTPUT ${cli_out}/never_written_huge.csv OUTPUT_KIND absent
+  MEMORY_LIMIT_MB ${stream_memory_limit} FIXTURES_REQUIRED large_inputs)
+# Out of memory (a 1e8-point grid in 512 MB of address space) is exit 2 with a message, not
+# "internal error", exit 1 (release tier only: ASan would allocate the 1.6 GB).
+if(NOT ROAM_SANITIZE)
+  roam_cli_test(out_of_memory
+    ARGS field --scene ${data}/origin_2d.json --grid -1,1,-1,1,10000,10000
+         --out ${cli_out}/never_written_oom.csv
+    EXIT_CODE 2 STDERR "^roam: error: out of memory"
+    OUTPUT ${cli_out}/never_written_oom.csv OUTPUT_KIND absent
+    MEMORY_LIMIT_MB 512)
+endif()
 
 # ---- the exporter refuses a positive parameter that its scalar rounds to 0 ------------------
 roam_cli_test(export_tiny_semi_axis_q16

@@ -10,12 +10,20 @@
 #                      file: exists and is not empty (e.g. a model file)
 #   DIFFERS_FROM       (optional) a file OUTPUT must differ from (e.g. the same command's output
 #                      without an obstacle)
+#   MEMORY_LIMIT_MB    (optional) the address space roam may use (ulimit -v), for the tests
+#                      that an input is read in bounded memory (not under ASan, which reserves
+#                      terabytes of shadow memory)
 string(REPLACE "|" ";" args "${ARGS}")
 if(OUTPUT)
   file(REMOVE "${OUTPUT}")  # a file left by an earlier run must not pass the test
 endif()
 
-execute_process(COMMAND "${ROAM}" ${args}
+set(limit "")
+if(MEMORY_LIMIT_MB)
+  math(EXPR limit_kb "${MEMORY_LIMIT_MB} * 1024")
+  set(limit sh -c "ulimit -v ${limit_kb} && exec \"$0\" \"$@\"")
+endif()
+execute_process(COMMAND ${limit} "${ROAM}" ${args}
                 RESULT_VARIABLE exit_code
                 OUTPUT_VARIABLE out
                 ERROR_VARIABLE err)

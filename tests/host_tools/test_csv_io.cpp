@@ -4,8 +4,10 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "host_checks.hpp"
 #include "roam_schema/atomic_file.hpp"
@@ -108,5 +110,42 @@ TEST_CASE("outputs are written whole or not at all") {
 
   CHECK_THROWS_WITH_AS(roam_host::write_csv(dir / "missing" / "out.csv", {"x", "y"}, t),
                        doctest::Contains("does not exist"), InputError);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("points stream row by row, and a bad row stops the stream") {
+  std::istringstream in("x,y\n1,2\n-3.5,4e-3\n");
+  std::vector<double> seen;
+  const std::size_t n = roam_host::for_each_point(in, "in.csv", 2, [&](const double* p) {
+    seen.push_back(p[0]);
+    seen.push_back(p[1]);
+  });
+  CHECK(n == 2);
+  CHECK(seen == std::vector<double>{1.0, 2.0, -3.5, 4e-3});
+
+  std::istringstream bad("x,y\n1,2\n3,abc\n5,6\n");
+  int calls = 0;
+  CHECK_THROWS_WITH_AS(
+      (void)roam_host::for_each_point(bad, "in.csv", 2, [&](const double*) { ++calls; }),
+      "in.csv:3: column 2: not a number \"abc\"", InputError);
+  CHECK(calls == 1);  // the rows before the bad one, none after
+}
+
+TEST_CASE("input files over 256 MiB are refused before they are read") {
+  const fs::path dir = scratch_directory("size");
+  const fs::path at_limit = dir / "at_limit.csv";
+  const fs::path over = dir / "over.csv";
+  // Sparse files: truncate sets the length, nothing is written.
+  { std::ofstream(at_limit) << "x,y\n"; }
+  { std::ofstream(over) << "x,y\n"; }
+  REQUIRE(::truncate(at_limit.c_str(), off_t(256) << 20) == 0);
+  REQUIRE(::truncate(over.c_str(), (off_t(256) << 20) + 1) == 0);
+  CHECK(roam_host::kMaxInputFileBytes == std::uintmax_t(256) << 20);
+  CHECK_NOTHROW(roam_host::check_input_file_size(at_limit));
+  const std::string message =
+      over.string() + ": 268435457 bytes, over the 256 MiB limit of an input file";
+  CHECK_THROWS_WITH_AS(roam_host::check_input_file_size(over), message.c_str(), InputError);
+  CHECK_THROWS_WITH_AS((void)roam_host::read_text_file(over), message.c_str(), InputError);
+  CHECK_THROWS_WITH_AS((void)roam_host::read_points_csv(over, 2), message.c_str(), InputError);
   fs::remove_all(dir);
 }

@@ -1,6 +1,12 @@
 // roam field — the avoided velocity at given points (a CSV list, or a 2D grid), as CSV: of a
 // scene's own dynamics (--scene), or of a learned model (--model) with a scene's obstacles.
+// A --points file streams: each row is evaluated and written as it is read (constant memory).
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -11,6 +17,7 @@
 
 #include "cli_options.hpp"
 #include "commands.hpp"
+#include "roam_schema/atomic_file.hpp"
 #include "roam_schema/csv_io.hpp"
 #include "roam_schema/errors.hpp"
 #include "roam_schema/model.hpp"
@@ -73,37 +80,70 @@ roam_host::NumberTable grid_points(const std::string& text) {
   return points;
 }
 
-// Positions and velocities side by side: x, y[, z], vx, vy[, vz]. `field(x)` gives a
-// roam::Result (zero velocity on a fault, as core returns it).
-template <int D, typename Field>
-roam_host::NumberTable evaluate_at(const Field& field, const roam_host::NumberTable& points,
-                                   FieldCounts* counts) {
-  roam_host::NumberTable out;
-  out.columns = 2 * D;
-  out.values.reserve(points.rows() * 2 * D);
-  for (std::size_t r = 0; r < points.rows(); ++r) {
-    const roam::Vector<double, D> x = Eigen::Map<const roam::Vector<double, D>>(points.row(r));
-    const roam::Result<double, D> result = field(x);
-    ++counts->points;
-    if (!result.ok()) ++counts->faults;
-    if (result.status & roam::kInfoInsideObstacle) ++counts->inside;
-    if (result.status & roam::kInfoOutsideRegions) ++counts->outside_regions;
-    for (int i = 0; i < D; ++i) out.values.push_back(x[i]);
-    for (int i = 0; i < D; ++i) out.values.push_back(result.velocity[i]);
-  }
-  return out;
-}
+// Where the points come from: a grid (made up front, at most 1e8 points) or a CSV file, read
+// row by row while the output is written, so a file of millions of rows takes constant memory.
+struct PointSource {
+  roam_host::NumberTable grid;
+  std::ifstream file;
+  std::string file_name;
 
-roam_host::NumberTable input_points(const FieldOptions& opts, int dimension,
-                                    const std::string& what) {
+  void for_each(int dimension, const std::function<void(const double* point)>& visit) {
+    if (file_name.empty()) {
+      for (std::size_t r = 0; r < grid.rows(); ++r) visit(grid.row(r));
+    } else {
+      roam_host::for_each_point(file, file_name, dimension, visit);
+    }
+  }
+};
+
+PointSource input_points(const FieldOptions& opts, int dimension, const std::string& what) {
+  PointSource source;
   if (!opts.grid.empty()) {
     if (dimension != 2) {
       throw roam_host::InputError("--grid: " + what + " is " + std::to_string(dimension) +
                                   "D; --grid is for 2D, use --points");
     }
-    return grid_points(opts.grid);
+    source.grid = grid_points(opts.grid);
+  } else {
+    source.file = roam_host::open_points_csv(opts.points);
+    source.file_name = opts.points;
   }
-  return roam_host::read_points_csv(opts.points, dimension);
+  return source;
+}
+
+// Positions and velocities side by side, x, y[, z], vx, vy[, vz], written to `out` atomically
+// as the points are read. `field(x)` gives a roam::Result (zero velocity on a fault, as core
+// returns it).
+template <int D, typename Field>
+void write_field(const Field& field, PointSource& points, const std::string& out,
+                 FieldCounts* counts) {
+  std::vector<std::string> header = {"x", "y", "vx", "vy"};
+  if (D == 3) header = {"x", "y", "z", "vx", "vy", "vz"};
+  roam_host::write_file_atomically(out, [&](const std::filesystem::path& temporary) {
+    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
+    if (!file) throw roam_host::InputError(out + ": cannot write: " + std::strerror(errno));
+    std::string text = roam_host::csv_header_line(header);
+    const auto flush = [&] {
+      file.write(text.data(), static_cast<std::streamsize>(text.size()));
+      text.clear();
+    };
+    points.for_each(D, [&](const double* p) {
+      const roam::Vector<double, D> x = Eigen::Map<const roam::Vector<double, D>>(p);
+      const roam::Result<double, D> result = field(x);
+      ++counts->points;
+      if (!result.ok()) ++counts->faults;
+      if (result.status & roam::kInfoInsideObstacle) ++counts->inside;
+      if (result.status & roam::kInfoOutsideRegions) ++counts->outside_regions;
+      double row[2 * D];
+      for (int i = 0; i < D; ++i) row[i] = x[i];
+      for (int i = 0; i < D; ++i) row[D + i] = result.velocity[i];
+      roam_host::append_csv_row(text, row, 2 * D);
+      if (text.size() >= (std::size_t(1) << 16)) flush();
+    });
+    flush();
+    file.close();
+    if (!file) throw roam_host::InputError(out + ": write failed");
+  });
 }
 
 void run_field(const FieldOptions& opts) {
@@ -116,17 +156,15 @@ void run_field(const FieldOptions& opts) {
   const std::optional<roam_host::AnyScene> scene = load_scene_option(opts.scene, opts.method);
 
   FieldCounts counts;
-  roam_host::NumberTable samples;
-  int dimension = 0;
   if (!opts.model.empty()) {
     const roam_host::ModelData model = roam_host::read_model_file(opts.model);
-    dimension = model.dimension;
+    const int dimension = model.dimension;
     if (scene) roam_host::check_scene_for_model(*scene, dimension, opts.scene);
-    const roam_host::NumberTable points = input_points(opts, dimension, opts.model);
+    PointSource points = input_points(opts, dimension, opts.model);
     const auto run = [&](auto dim) {
       constexpr int D = decltype(dim)::value;
       const roam_host::Scene<D>* obstacles = scene ? &std::get<roam_host::Scene<D>>(*scene) : nullptr;
-      samples = evaluate_at<D>(roam_host::ModelField<D>(model, obstacles), points, &counts);
+      write_field<D>(roam_host::ModelField<D>(model, obstacles), points, opts.out, &counts);
     };
     if (dimension == 2) {
       run(std::integral_constant<int, 2>{});
@@ -134,19 +172,15 @@ void run_field(const FieldOptions& opts) {
       run(std::integral_constant<int, 3>{});
     }
   } else {
-    dimension = roam_host::dimension_of(*scene);
-    const roam_host::NumberTable points = input_points(opts, dimension, opts.scene);
-    samples = std::visit(
+    PointSource points = input_points(opts, roam_host::dimension_of(*scene), opts.scene);
+    std::visit(
         [&](const auto& s) {
           constexpr int D = std::decay_t<decltype(s.dynamics.attractor)>::RowsAtCompileTime;
-          return evaluate_at<D>([&s](const roam::Vector<double, D>& x) { return roam::evaluate(s, x); },
-                                points, &counts);
+          write_field<D>([&s](const roam::Vector<double, D>& x) { return roam::evaluate(s, x); },
+                         points, opts.out, &counts);
         },
         *scene);
   }
-  std::vector<std::string> header = {"x", "y", "vx", "vy"};
-  if (dimension == 3) header = {"x", "y", "z", "vx", "vy", "vz"};
-  roam_host::write_csv(opts.out, header, samples);
 
   std::cerr << "roam field: " << counts.points << " points, " << counts.faults << " faults, "
             << counts.inside << " inside obstacles";

@@ -7,6 +7,7 @@
 
 #include "loader_support.hpp"
 #include "roam_demonstrations/demonstrations.hpp"
+#include "roam_schema/atomic_file.hpp"
 #include "roam_schema/csv_io.hpp"
 #include "roam_schema/errors.hpp"
 
@@ -50,6 +51,7 @@ void require_regular_file(const std::string& path) {
   const fs::file_status status = fs::status(path, ec);
   if (status.type() == fs::file_type::not_found) fail(path, "no such file");
   if (status.type() == fs::file_type::directory) fail(path, "is a directory, not a file");
+  check_input_file_size(path);  // over 256 MiB: refused before anything is read
 }
 
 

@@ -23,7 +23,8 @@ std::size_t subsampled_count(std::size_t n, int subsample);
 std::string too_few_samples(std::size_t n, int subsample);
 
 /// Missing files and directories get their own message instead of the reader's vaguer one (a
-/// directory even "opens" as a stream on Linux and fails only on the first read).
+/// directory even "opens" as a stream on Linux and fails only on the first read); a file over
+/// 256 MiB is refused (roam_schema/atomic_file.hpp, kMaxInputFileBytes).
 void require_regular_file(const std::string& path);
 
 /// Where from_chars must start: past the leading '+' that strtod and spreadsheets write ("+-1"

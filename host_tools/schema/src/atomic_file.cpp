@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <string>
 #include <system_error>
 
 #include "roam_schema/errors.hpp"
@@ -60,15 +61,42 @@ void write_text_file_atomically(const fs::path& destination, std::string_view co
   });
 }
 
+namespace {
+
+std::string over_the_limit(const fs::path& file, const std::string& size) {
+  return file.string() + ": " + size + ", over the 256 MiB limit of an input file";
+}
+
+}  // namespace
+
+void check_input_file_size(const fs::path& file) {
+  static_assert(kMaxInputFileBytes == std::uintmax_t(256) << 20, "the messages say 256 MiB");
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return;  // a pipe has no size (read_text_file counts)
+  const std::uintmax_t size = fs::file_size(file, ec);
+  if (!ec && size > kMaxInputFileBytes) {
+    throw InputError(over_the_limit(file, std::to_string(size) + " bytes"));
+  }
+}
+
 std::string read_text_file(const fs::path& file) {
   std::error_code ec;
   if (fs::is_directory(file, ec)) throw InputError(file.string() + ": is a directory");
+  check_input_file_size(file);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ": cannot open: " + std::strerror(errno));
-  std::ostringstream content;
-  content << in.rdbuf();
+  // Read in pieces up to the limit: a pipe or a growing file has no size to check first.
+  std::string content;
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    content.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (content.size() > kMaxInputFileBytes) {
+      throw InputError(
+          over_the_limit(file, "more than " + std::to_string(kMaxInputFileBytes) + " bytes"));
+    }
+  }
   if (in.bad()) throw InputError(file.string() + ": read failed");
-  return content.str();
+  return content;
 }
 
 }  // namespace roam_host

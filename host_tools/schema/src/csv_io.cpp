@@ -93,14 +93,15 @@ double parse_cell(std::string_view cell, const std::string& source, std::size_t 
 
 std::string points_header(int dimension) { return dimension == 3 ? "x,y,z" : "x,y"; }
 
-NumberTable parse_points_csv(std::istream& in, const std::string& source, int dimension) {
+std::size_t for_each_point(std::istream& in, const std::string& source, int dimension,
+                           const std::function<void(const double* point)>& point) {
   if (dimension != 2 && dimension != 3) {
     throw InputError(source + ": points must be 2D or 3D (asked for " + std::to_string(dimension) +
                      ")");
   }
   const std::string expected_header = points_header(dimension);
-  NumberTable table;
-  table.columns = dimension;
+  double values[3] = {0.0, 0.0, 0.0};
+  std::size_t count = 0;
 
   const std::size_t lines = read_csv_lines(
       in, source,
@@ -127,7 +128,7 @@ NumberTable parse_points_csv(std::istream& in, const std::string& source, int di
                          "expected " + std::to_string(dimension) + " columns (got " +
                              std::to_string(cells) + ")");
           }
-          table.values.push_back(parse_cell(cell, source, line, column));
+          values[column] = parse_cell(cell, source, line, column);
           ++column;
           if (comma == std::string_view::npos) break;
           start = comma + 1;
@@ -137,36 +138,59 @@ NumberTable parse_points_csv(std::istream& in, const std::string& source, int di
                        "expected " + std::to_string(dimension) + " columns (got " +
                            std::to_string(column) + ")");
         }
+        ++count;
+        point(values);
       });
   if (lines == 0) {
     fail_at_line(source, 1, "empty file, expected the header \"" + expected_header + "\"");
   }
+  return count;
+}
+
+NumberTable parse_points_csv(std::istream& in, const std::string& source, int dimension) {
+  NumberTable table;
+  table.columns = dimension;
+  for_each_point(in, source, dimension, [&](const double* p) {
+    table.values.insert(table.values.end(), p, p + dimension);
+  });
   return table;
 }
 
-NumberTable read_points_csv(const std::filesystem::path& file, int dimension) {
+std::ifstream open_points_csv(const std::filesystem::path& file) {
+  check_input_file_size(file);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ": cannot open");
+  return in;
+}
+
+NumberTable read_points_csv(const std::filesystem::path& file, int dimension) {
+  std::ifstream in = open_points_csv(file);
   return parse_points_csv(in, file.string(), dimension);
 }
 
-std::string format_csv(const std::vector<std::string>& header, const NumberTable& table) {
+std::string csv_header_line(const std::vector<std::string>& header) {
   std::string out;
   for (std::size_t i = 0; i < header.size(); ++i) {
     if (i > 0) out += ',';
     out += header[i];
   }
   out += '\n';
+  return out;
+}
+
+void append_csv_row(std::string& out, const double* row, int columns) {
   char buffer[32];
-  for (std::size_t r = 0; r < table.rows(); ++r) {
-    const double* row = table.row(r);
-    for (int c = 0; c < table.columns; ++c) {
-      if (c > 0) out += ',';
-      std::snprintf(buffer, sizeof buffer, "%.17g", row[c]);
-      out += buffer;
-    }
-    out += '\n';
+  for (int c = 0; c < columns; ++c) {
+    if (c > 0) out += ',';
+    std::snprintf(buffer, sizeof buffer, "%.17g", row[c]);
+    out += buffer;
   }
+  out += '\n';
+}
+
+std::string format_csv(const std::vector<std::string>& header, const NumberTable& table) {
+  std::string out = csv_header_line(header);
+  for (std::size_t r = 0; r < table.rows(); ++r) append_csv_row(out, table.row(r), table.columns);
   return out;
 }
 

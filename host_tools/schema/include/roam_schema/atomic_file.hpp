@@ -4,9 +4,12 @@
 // rename stays on one file system and is atomic); only when it finished without error is the
 // temporary renamed over the destination. On error the temporary is removed and nothing at
 // the destination changes.
+//
+// Inputs, too, are bounded here: no reader takes a file over kMaxInputFileBytes (256 MiB).
 #ifndef ROAM_SCHEMA_ATOMIC_FILE_HPP_INCLUDED
 #define ROAM_SCHEMA_ATOMIC_FILE_HPP_INCLUDED
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -23,7 +26,15 @@ void write_file_atomically(const std::filesystem::path& destination,
 /// `content` to `destination`, atomically.
 void write_text_file_atomically(const std::filesystem::path& destination, std::string_view content);
 
-/// The whole file as bytes; InputError naming the file when it cannot be read.
+/// The largest input file any roam tool reads (scene, model, points, demonstrations, MAT).
+inline constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t(256) << 20;
+
+/// InputError `file: N bytes, over the 256 MiB limit of an input file` when `file` is a regular
+/// file larger than kMaxInputFileBytes; nothing for other files (the reader reports those).
+void check_input_file_size(const std::filesystem::path& file);
+
+/// The whole file as bytes; InputError naming the file when it cannot be read or is over
+/// kMaxInputFileBytes.
 std::string read_text_file(const std::filesystem::path& file);
 
 }  // namespace roam_host

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <istream>
 #include <string>
@@ -58,11 +59,22 @@ std::string points_header(int dimension);
 double parse_csv_number(std::string_view text, const std::string& source, std::size_t line,
                         const std::string& where);
 
-/// The points of a CSV file of `dimension` (2 or 3) columns.
+/// The points of a CSV file of `dimension` (2 or 3) columns (a file over 256 MiB is refused:
+/// atomic_file.hpp, kMaxInputFileBytes).
 NumberTable read_points_csv(const std::filesystem::path& file, int dimension);
 /// Same, from a stream; `source` names it in messages.
 NumberTable parse_points_csv(std::istream& in, const std::string& source, int dimension);
+/// The same rules, in constant memory: `point` gets each row's `dimension` numbers as it is
+/// read (an error stops the stream, after the rows before it). Returns the number of points.
+std::size_t for_each_point(std::istream& in, const std::string& source, int dimension,
+                           const std::function<void(const double* point)>& point);
+/// A points file opened for for_each_point, with read_points_csv's checks (size, open).
+std::ifstream open_points_csv(const std::filesystem::path& file);
 
+/// The header line of format_csv ("x,y\n").
+std::string csv_header_line(const std::vector<std::string>& header);
+/// One row of format_csv appended to `out`: `columns` numbers as %.17g, a newline.
+void append_csv_row(std::string& out, const double* row, int columns);
 /// Header line, then one line per row, numbers as %.17g.
 std::string format_csv(const std::vector<std::string>& header, const NumberTable& table);
 /// `format_csv` to `file`, atomically. `table.columns` must equal `header.size()`.
