@@ -1,7 +1,10 @@
 # roam_schema: the model and scene schema (model.hpp, scene_io.hpp), their JSON input, CSV
 # points and field samples (csv_io.hpp, also the one CSV line reader), atomic output and
 # InputError. Depends on the core and nlohmann-json only: codegen and roam-export stop here.
-find_package(nlohmann_json 3.2 REQUIRED)
+# 3.11: string_view keys (find, contains and operator[] with std::string_view, the default
+# std::less<> object comparator); also used: the SAX interface with binary values (3.8) and
+# ordered_json (3.9). Debian 12 ships 3.11.2.
+find_package(nlohmann_json 3.11 REQUIRED)
 add_library(roam_schema STATIC
   src/atomic_file.cpp
   src/csv_io.cpp
