@@ -149,3 +149,46 @@ TEST_CASE("input files over 256 MiB are refused before they are read") {
   CHECK_THROWS_WITH_AS((void)roam_host::read_points_csv(over, 2), message.c_str(), InputError);
   fs::remove_all(dir);
 }
+
+TEST_CASE("atomic writes: synced, and no temporary left when the rename or the fsync fails") {
+  const fs::path dir = scratch_directory("rename");
+  const fs::path taken = dir / "taken";
+  fs::create_directories(taken / "inside");  // a non-empty directory: rename over it fails
+  const std::string expected = taken.string() + ": cannot write";
+  CHECK_THROWS_WITH_AS(roam_host::write_text_file_atomically(taken, "x,y\n"),
+                       doctest::Contains(expected.c_str()), InputError);
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    CAPTURE(entry.path().string());
+    ++files;
+  }
+  CHECK(files == 1);
+  // A written file is complete, on disk, with nothing else left.
+  const fs::path out = dir / "out.csv";
+  roam_host::write_text_file_atomically(out, "x,y\n1,2\n");
+  CHECK(roam_host::read_text_file(out) == "x,y\n1,2\n");
+  files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    CAPTURE(entry.path().string());
+    ++files;
+  }
+  CHECK(files == 2);
+  // The temporary is synced before the rename, and a failed fsync is an error: here the writer
+  // leaves a link to /dev/null, which fsync refuses (EINVAL); without the check the destination
+  // became that link.
+  const std::string failed_sync = out.string() + ": cannot write: fsync: ";
+  CHECK_THROWS_WITH_AS(roam_host::write_file_atomically(
+                           out, [](const fs::path& temporary) {
+                             fs::create_symlink("/dev/null", temporary);
+                           }),
+                       doctest::Contains(failed_sync.c_str()), InputError);
+  CHECK(fs::is_regular_file(fs::symlink_status(out)));
+  CHECK(roam_host::read_text_file(out) == "x,y\n1,2\n");
+  files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    CAPTURE(entry.path().string());
+    ++files;
+  }
+  CHECK(files == 2);
+  fs::remove_all(dir);
+}

@@ -1,5 +1,6 @@
 #include "roam_schema/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -26,6 +27,20 @@ fs::path temporary_path_for(const fs::path& destination) {
   return destination.parent_path() / name.str();
 }
 
+// fsync(2) of `path` (a file or a directory), retried on EINTR; false with errno set on error.
+bool sync_path(const fs::path& path, int flags) {
+  const int fd = ::open(path.c_str(), flags | O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  int rc = 0;
+  do {
+    rc = ::fsync(fd);
+  } while (rc != 0 && errno == EINTR);
+  const int saved = errno;
+  ::close(fd);
+  errno = saved;
+  return rc == 0;
+}
+
 }  // namespace
 
 void write_file_atomically(const fs::path& destination,
@@ -41,11 +56,23 @@ void write_file_atomically(const fs::path& destination,
   const fs::path temporary = temporary_path_for(destination);
   try {
     write(temporary);
+    // The content is on disk before the name points to it: after a crash or a power loss the
+    // destination is the old file or the whole new one, never a truncated one.
+    if (!sync_path(temporary, 0)) {
+      const int error = errno;
+      throw InputError(destination.string() + ": cannot write: fsync: " + std::strerror(error));
+    }
     fs::rename(temporary, destination, ec);
     if (ec) throw InputError(destination.string() + ": cannot write: " + ec.message());
   } catch (...) {
     fs::remove(temporary, ec);
     throw;
+  }
+  // And the rename itself is on disk (the directory entry).
+  if (!sync_path(parent.empty() ? fs::path(".") : parent, O_DIRECTORY)) {
+    const int error = errno;
+    throw InputError(destination.string() + ": written, but fsync of its directory failed: " +
+                     std::strerror(error));
   }
 }
 

@@ -2,8 +2,9 @@
 //
 // A writer fills a temporary file next to the destination (same directory, so the final
 // rename stays on one file system and is atomic); only when it finished without error is the
-// temporary renamed over the destination. On error the temporary is removed and nothing at
-// the destination changes.
+// temporary synced to disk (fsync) and renamed over the destination, and then the directory
+// synced, so that even after a crash the destination is the old file or the whole new one. On
+// error the temporary is removed and nothing at the destination changes.
 //
 // Inputs, too, are bounded here: no reader takes a file over kMaxInputFileBytes (256 MiB).
 #ifndef ROAM_SCHEMA_ATOMIC_FILE_HPP_INCLUDED
@@ -17,9 +18,10 @@
 
 namespace roam_host {
 
-/// Calls `write(temporary_path)`, then renames the temporary to `destination`. Throws
-/// InputError when the destination's directory is missing or the rename fails; exceptions
-/// from `write` propagate after the temporary is removed.
+/// Calls `write(temporary_path)`, fsyncs the temporary, renames it to `destination` and fsyncs
+/// the directory. Throws InputError naming the destination when its directory is missing or
+/// an fsync or the rename fails; exceptions from `write` propagate after the temporary is
+/// removed.
 void write_file_atomically(const std::filesystem::path& destination,
                            const std::function<void(const std::filesystem::path&)>& write);
 
