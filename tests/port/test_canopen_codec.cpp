@@ -1,4 +1,4 @@
-// The CANopen codec against every worked frame of can-protocols.md §1.1 (node 2, PV mode),
+// The CANopen codec against every worked frame of docs/can.md §1.1 (node 2, PV mode),
 // byte for byte; the decoders' checks; the CiA 402 transition table; the SDO client.
 #include <doctest/doctest.h>
 

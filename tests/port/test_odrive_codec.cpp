@@ -1,4 +1,4 @@
-// The ODrive CAN Simple codec: the worked frames of can-protocols.md §1.2 byte for byte, round
+// The ODrive CAN Simple codec: the worked frames of docs/can.md §1.2 byte for byte, round
 // trips, and every kind of malformed input rejected.
 #include <doctest/doctest.h>
 
@@ -48,7 +48,7 @@ TEST_CASE("ODrive IDs: node_id << 5 | cmd_id") {
   }
 }
 
-TEST_CASE("worked frames of can-protocols.md 1.2, node 3") {
+TEST_CASE("worked frames of docs/can.md 1.2, node 3") {
   CanFrame f;
   SUBCASE("06D#0000C03F00000000 = Set_Input_Vel 1.5 turn/s") {
     REQUIRE(odrive::encode_set_input_vel(3, 1.5f, 0.f, &f));

@@ -1,6 +1,6 @@
 // The streamer on the loopback bus against two simulated axes, with a ManualClock: closed loop
 // to the attractor with every command within limits, and each safety behaviour of
-// can-protocols.md §2 (bus-off latch and explicit re-arm, host watchdog, stale feedback,
+// docs/can.md §2 (bus-off latch and explicit re-arm, host watchdog, stale feedback,
 // heartbeat loss, non-finite field, stop flag, overruns, garbage and floods on the bus).
 #include <doctest/doctest.h>
 

@@ -1,4 +1,4 @@
-// A defined, finite answer everywhere (algorithm.md, "Edge cases").
+// A defined, finite answer everywhere (docs/algorithm.md §7, edge cases).
 #include <doctest/doctest.h>
 
 #include "example_scenes.hpp"

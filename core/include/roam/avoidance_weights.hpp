@@ -2,6 +2,8 @@
 // matter, their importance weights, the velocity of moving obstacles felt at a position, the
 // common start of an evaluation built on these, and the weighted directional sum that
 // combines the per-obstacle directions.
+//
+// Formulas: docs/algorithm.md §3.2 and §4.1.
 #ifndef ROAM_AVOIDANCE_WEIGHTS_HPP_INCLUDED
 #define ROAM_AVOIDANCE_WEIGHTS_HPP_INCLUDED
 

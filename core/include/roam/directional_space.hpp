@@ -10,6 +10,8 @@
 //
 // Degenerate inputs have defined answers: log_{b0}(−b0) has length π in the direction
 // `any_perpendicular(b0)`; the log of a zero vector is zero; exp of a zero tangent is b0.
+//
+// Formulas: docs/algorithm.md §3.
 #ifndef ROAM_DIRECTIONAL_SPACE_HPP_INCLUDED
 #define ROAM_DIRECTIONAL_SPACE_HPP_INCLUDED
 

@@ -65,6 +65,8 @@
 // Rounding of internal right shifts uses only non-negative operands; the CORDIC loop relies on
 // arithmetic right shift of negative integers (implementation-defined before C++20, arithmetic
 // on every compiler roam supports; a static_assert checks it).
+//
+// Formulas: docs/algorithm.md §8.
 #ifndef ROAM_FIXED_POINT_HPP_INCLUDED
 #define ROAM_FIXED_POINT_HPP_INCLUDED
 

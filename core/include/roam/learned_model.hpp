@@ -22,6 +22,8 @@
 // Outside every region the direction turns from ĉ (at the region border, continuous with the
 // inside) to the nearest center (over shell_width), so the motion returns into the regions.
 // Velocities come out in physical units: v = speed · normalize(scale ⊙ direction).
+//
+// Formulas: docs/algorithm.md §6 (and §10.2 for where it departs from the reference).
 #ifndef ROAM_LEARNED_MODEL_HPP_INCLUDED
 #define ROAM_LEARNED_MODEL_HPP_INCLUDED
 

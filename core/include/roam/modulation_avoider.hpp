@@ -8,6 +8,8 @@
 // Known property of the baseline (the reason for ROAM): where f is parallel to r at the
 // surface the modulated velocity vanishes (a spurious attractor). Where E is singular
 // (r tangent to the surface, only for odd reference points) E = [n, e_1 …] is used instead.
+//
+// Formulas: docs/algorithm.md §5.
 #ifndef ROAM_MODULATION_AVOIDER_HPP_INCLUDED
 #define ROAM_MODULATION_AVOIDER_HPP_INCLUDED
 

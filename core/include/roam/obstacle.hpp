@@ -20,6 +20,8 @@
 //   r(x)     (x_r − x)/‖x_r − x‖; at the reference point itself (1, …, 1)/√D.
 // None of this allocates; non-finite inputs propagate to a non-finite Γ, which the avoiders
 // turn into a fault.
+//
+// Formulas: docs/algorithm.md §1.3 (Γ, normal, reference direction) and §2 (each shape, margins).
 #ifndef ROAM_OBSTACLE_HPP_INCLUDED
 #define ROAM_OBSTACLE_HPP_INCLUDED
 

@@ -6,8 +6,9 @@
 // the surface and fades with distance; the rotated directions of all obstacles are averaged in
 // directional space around f, and the speed is kept (or reduced toward zero where the output
 // would still point into an obstacle: "sticky surface"). The method is that of Huber's paper
-// and of its reference implementation, with the fixes listed in docs (argument order of the
-// rotation weight, no snapping of small rotations, no renormalization undoing the safe speed).
+// and of its reference implementation, with the fixes listed in docs/algorithm.md §10.1
+// (argument order of the rotation weight, no snapping of small rotations, no renormalization
+// undoing the safe speed); the formulas are §4 there.
 //
 // Per obstacle, at x (b0 = −n points into the obstacle; for a hull r is flipped too; if then
 // r·b0 < 0, b0 is flipped):

@@ -1,6 +1,8 @@
 // roam/scene.hpp — a complete avoidance problem as plain data: initial dynamics, a fixed-capacity
 // obstacle set and the avoidance method with its parameters; `evaluate` gives the velocity.
 // Host tools fill it from a scene file; firmware from exported tables.
+//
+// Formulas: docs/algorithm.md §4–§7.
 #ifndef ROAM_SCENE_HPP_INCLUDED
 #define ROAM_SCENE_HPP_INCLUDED
 

@@ -1,4 +1,6 @@
 // roam/status.hpp — errors as values: every evaluation returns its velocity with status bits.
+//
+// Formulas: docs/algorithm.md §7 (edge cases).
 #ifndef ROAM_STATUS_HPP_INCLUDED
 #define ROAM_STATUS_HPP_INCLUDED
 

@@ -1,7 +1,7 @@
 // roam_learning/metrics.hpp — LASA-benchmark metrics for a learned vector field (pure, no I/O).
 //
 // The definitions follow the ds-opt evaluation that produced the published SEDS numbers
-// (shared note lasa-benchmark.md §3; ds-opt `rmse_error.m`, `edot_error.m`,
+// (docs/algorithm.md §9; ds-opt `rmse_error.m`, `edot_error.m`,
 // `SEDS_lib/Simulation.m`, `dtw.m` v2.1 by Q. Wang, `evaluate_SEDS.m`), so results computed here
 // can sit next to that table. Any dimension d >= 1 works; LASA is 2D, our scenes are 2D or 3D.
 //

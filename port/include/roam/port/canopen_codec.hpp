@@ -10,7 +10,7 @@
 //   canopen::Tpdo1 s;
 //   if (canopen::decode_tpdo1(rx, &s) == canopen::Decode::ok) ... // 182#370603 → 0x0637, mode 3
 //
-// The protocol (CiA 301 predefined connection set, node-ID N = 1..127; can-protocols.md §1.1):
+// The protocol (CiA 301 predefined connection set, node-ID N = 1..127; docs/can.md §1.1):
 //  - NMT 0x000 [cs, N] (N 0 = all) · SYNC 0x080 (len 0, or 1 with a counter) · EMCY 0x080+N
 //    [EEC LE, error register, 5 manufacturer bytes] · heartbeat/boot-up 0x700+N [NMT state].
 //  - expedited SDO: client → server 0x600+N, server → client 0x580+N, always 8 bytes:

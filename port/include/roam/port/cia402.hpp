@@ -9,7 +9,7 @@
 //   if (e.send) send_controlword(e.controlword);                       // 0x80/0x00, 0x06, 0x07, 0x0F
 //   if (e.done) ...                                                    // Operation enabled
 //
-// The table (can-protocols.md §1.1; statusword bits 6,5,3,2,1,0):
+// The table (docs/can.md §1.1; statusword bits 6,5,3,2,1,0):
 //   Fault x0xx1000 → fault reset: 0x0080, then 0x0000 (bit 7 acts on its rising edge, so the
 //   master alternates while the drive stays in Fault) · Switch-on disabled x1xx0000 → 0x0006
 //   shutdown · Ready to switch on x01x0001 → 0x0007 switch on · Switched on x01x0011 → 0x000F

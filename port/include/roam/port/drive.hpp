@@ -9,7 +9,7 @@
 //   d.command(vel_turns_per_s, now);               // armed: the value; arming: zero
 //   d.disarm(now);                                 // zero velocity, then disable
 //
-// Contracts every adapter keeps (can-protocols.md §2):
+// Contracts every adapter keeps (docs/can.md §2):
 //  - An adapter sends frames only from these calls: there is no background keep-alive, so a
 //    drive-side watchdog is fed only by fresh setpoints of a live application (S2, S3).
 //  - command() while armed sends the value. While arming it sends zero, whatever the value,

@@ -189,7 +189,7 @@ class SdoClient {
   SdoCounters counters_;
 };
 
-// ---- the CiA 402 start-up configuration (can-protocols.md §1.1) ------------------------------
+// ---- the CiA 402 start-up configuration (docs/can.md §1.1) ------------------------------
 
 /// What the master writes into a drive in pre-operational before NMT start.
 struct Cia402Startup {

@@ -9,7 +9,7 @@
 // Contracts:
 //  - send() never blocks and never retries: a frame the driver can't take now is dropped and
 //    counted (tx_dropped; tx_enobufs for Linux's ENOBUFS). A stale velocity setpoint sent late
-//    is worse than none (can-protocols.md S3, S12).
+//    is worse than none (docs/can.md S3, S12).
 //  - receive() waits at most `timeout_us` (0: poll) and returns only data/remote frames; error
 //    frames are decoded by the transport into state() and the counters.
 //  - state() is the controller's error state as last reported; bus_off_events counts entries
@@ -48,7 +48,7 @@ struct CanFilter {
 
 enum class BusState : std::uint8_t { error_active, error_warning, error_passive, bus_off, stopped };
 
-/// Diagnostics as counters (can-protocols.md S18); they only grow.
+/// Diagnostics as counters (docs/can.md S18); they only grow.
 struct TransportCounters {
   std::uint64_t tx_frames = 0;
   std::uint64_t tx_dropped = 0;   ///< every frame not sent, whatever the reason

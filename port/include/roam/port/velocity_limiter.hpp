@@ -1,5 +1,5 @@
 // roam/port/velocity_limiter.hpp — saturation and slew limit of one velocity command
-// (can-protocols.md S8). Header-only, no heap, no exceptions; float or double.
+// (docs/can.md S8). Header-only, no heap, no exceptions; float or double.
 //
 //   roam::port::VelocityLimiter<double> lim(2.0, 20.0);   // |v| ≤ 2 turn/s, |dv/dt| ≤ 20 turn/s²
 //   bool fault = false;

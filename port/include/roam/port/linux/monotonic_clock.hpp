@@ -1,6 +1,6 @@
 // roam/port/linux/monotonic_clock.hpp — roam::port::Clock on CLOCK_MONOTONIC, sleeping with
 // clock_nanosleep(TIMER_ABSTIME) (absolute deadlines: no drift, the cheapest expiry path —
-// can-protocols.md S14). Linux only.
+// docs/can.md S14). Linux only.
 //
 //   roam::port::MonotonicClock clock;
 //   std::int64_t next = clock.now_us();

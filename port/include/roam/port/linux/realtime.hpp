@@ -1,5 +1,5 @@
 // roam/port/linux/realtime.hpp — optional real-time setup of the calling thread before a
-// cyclic loop (can-protocols.md S14): SCHED_FIFO, mlockall, a pre-faulted stack. Linux only.
+// cyclic loop (docs/can.md S14): SCHED_FIFO, mlockall, a pre-faulted stack. Linux only.
 //
 //   const roam::port::RealtimeResult rt = roam::port::setup_realtime({50, true});
 //   if (rt.sched_errno) ... // e.g. EPERM without CAP_SYS_NICE / rtprio limit: runs, not RT

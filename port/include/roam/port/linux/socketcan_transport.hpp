@@ -7,7 +7,7 @@
 //   roam::port::SocketCanTransport can;
 //   if (const int err = can.open("vcan0", opt)) { /* errno value: strerror(err) */ }
 //
-// What open() sets up (can-protocols.md S6, S11-S13, S15, S17):
+// What open() sets up (docs/can.md S6, S11-S13, S15, S17):
 //  - a non-blocking CAN_RAW socket bound to the interface; CAN_RAW_FILTER with the given
 //    filters (none given: everything);
 //  - CAN_RAW_ERR_FILTER for bus-off, controller problems (warning, passive, overflow),

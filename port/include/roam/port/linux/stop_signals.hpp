@@ -1,5 +1,5 @@
 // roam/port/linux/stop_signals.hpp — SIGINT and SIGTERM as a stop flag for a cyclic loop
-// (can-protocols.md S9): the handler only sets an atomic flag; the loop sees it within one
+// (docs/can.md S9): the handler only sets an atomic flag; the loop sees it within one
 // cycle and stops the drives (zero, then idle). SIGKILL cannot be caught: the drive-side
 // watchdog covers it (S1). Linux only.
 //
