@@ -86,10 +86,11 @@ readonly script_dir
 # shellcheck source=vm/common.sh
 . "$script_dir/vm/common.sh" || { echo "roam: vcan-run: $script_dir/vm/common.sh is missing" >&2; exit 125; }
 
+# usage [STATUS]: the synopsis on stderr; 125 (a harness error) unless asked for with --help.
 usage() {
-  sed -n '3p' "${BASH_SOURCE[0]}" | sed 's/^# *//' >&2
+  sed -n '4p' "${BASH_SOURCE[0]}" | sed 's/^# *//' >&2
   echo "see the header of ${BASH_SOURCE[0]} for the manual" >&2
-  exit 125
+  exit "${1:-125}"
 }
 
 # ---------------------------------------------------------------------------------------------
@@ -109,7 +110,7 @@ while (($#)); do
     --cwd=*) run_dir=${1#*=}; shift ;;
     --vm) mode=vm; shift ;;
     --native) mode=native; shift ;;
-    -h | --help) usage ;;
+    -h | --help) usage 0 ;;
     --) shift; break ;;
     *) echo "roam: vcan-run: unknown argument '$1' (the command goes after --)" >&2; usage ;;
   esac
