@@ -160,6 +160,13 @@ struct Cia402Rig : Bench {
     tick_sim(1000);  // the boot-up messages
     drain_host();
   }
+  /// Drive x (node 2) with its own configuration and simulator (e.g. other units).
+  Cia402Rig(const Cia402DriveConfig& xc, const Cia402SimConfig& xs) : x{bus.endpoint(0), master, xc} {
+    sim[0].configure(xs);
+    sim[1].configure(cia402_sim_config(3, 0.0));
+    tick_sim(1000);
+    drain_host();
+  }
   void sim_poll(std::int64_t t) { sim::poll_nodes(bus.endpoint(1), sim, 2, t); }
   void tick_sim(std::int64_t dt_us) {
     clock.advance_us(dt_us);

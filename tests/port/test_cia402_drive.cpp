@@ -4,6 +4,7 @@
 // watchdogs (consumer heartbeat of the master, RPDO event timer → quick stop), safe stop.
 #include <doctest/doctest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -504,4 +505,127 @@ TEST_CASE("contract: a non-finite command while arming latches non-finite and se
     REQUIRE(r.index_of(canopen::kCobNmt, from) >= 0);
     CHECK(is_nmt(r.log[std::size_t(r.index_of(canopen::kCobNmt, from))], canopen::kNmtPreOperational, 2));
   }
+}
+
+TEST_CASE("drive-side limits: 0x607F, 0x6083/0x6084, 0x6085 from the limits and units; the drive honours them") {
+  Cia402DriveConfig c = rig::cia402_drive_config(2, 1000.0);  // 1000 velocity units per turn/s
+  c.max_profile_vel_turns_per_s = 1.25;
+  c.profile_accel_turns_per_s2 = 8.0;
+  c.quick_stop_decel_turns_per_s2 = 16.0;
+  Rig r(c, rig::cia402_sim_config(2, 0.0, 1000.0));
+  REQUIRE(r.x.configured());
+  const SdoWriteList<Cia402Drive::kMaxWrites>& w = r.x.startup_writes();
+  CHECK(w.size() == kCia402StartupWrites + kCia402LimitWrites);
+  const struct { std::uint16_t index; std::uint32_t value; } expected[] = {
+      {0x607F, 1250}, {0x6083, 8000}, {0x6084, 8000}, {0x6085, 16000}};
+  for (const auto& e : expected) {
+    int found = 0;
+    for (int i = 0; i < w.size(); ++i) {
+      if (w[i].index == e.index && w[i].sub == 0) {
+        ++found;
+        CHECK(w[i].value == e.value);
+        CHECK(w[i].size == 4);
+      }
+    }
+    CHECK(found == 1);
+  }
+  REQUIRE(r.arm_x());
+  for (const auto& e : expected) CHECK(r.sim[0].object(e.index, 0) == e.value);
+  // Commanded above 0x607F (our own max_vel_units allows it): the drive clamps to 1.25 turns/s,
+  // and ramps at 0x6083 (8 turns/s²: 0.8 turn/s after 100 ms at most).
+  r.run(100, 2.0);
+  CHECK(r.sim[0].vel_turns_per_s() <= 8.0 * 0.1 + 0.02);
+  r.run(900, 2.0);
+  CHECK(r.sim[0].vel_turns_per_s() == doctest::Approx(1.25).epsilon(0.01));
+  // The fault safe stop (quick stop): the ramp is 0x6085 = 16 turns/s², 1.25 → 0 in 78 ms.
+  r.x.latch_fault(kDriveFaultHeartbeatLost, r.now());
+  r.tick_sim(1000);  // the drive reads the quick stop
+  r.tick_sim(40'000);
+  CHECK(r.sim[0].vel_turns_per_s() == doctest::Approx(1.25 - 16.0 * 0.04).epsilon(0.05));
+  r.tick_sim(50'000);
+  CHECK(r.sim[0].vel_turns_per_s() == 0.0);
+}
+
+TEST_CASE("drive-side limits: 0 writes nothing; values beyond UNSIGNED32 are an invalid configuration") {
+  Cia402DriveConfig c = rig::cia402_drive_config(2);
+  CHECK(Rig(c, rig::cia402_sim_config(2, 0.0)).x.startup_writes().size() == kCia402StartupWrites);
+  c.max_profile_vel_turns_per_s = 2e6;  // × 4096 > 2^32
+  CHECK_FALSE(Rig(c, rig::cia402_sim_config(2, 0.0)).x.configured());
+  c.max_profile_vel_turns_per_s = 1.0;
+  c.quick_stop_decel_turns_per_s2 = std::numeric_limits<double>::quiet_NaN();
+  CHECK_FALSE(Rig(c, rig::cia402_sim_config(2, 0.0)).x.configured());
+  c.quick_stop_decel_turns_per_s2 = -1.0;
+  CHECK_FALSE(Rig(c, rig::cia402_sim_config(2, 0.0)).x.configured());
+}
+
+TEST_CASE("a clean stop clears the drive's master heartbeat consumer (0x1016:01 = 0) once it is pre-operational") {
+  Rig r;
+  REQUIRE(r.arm_x());
+  r.run(100, 0.5);
+  CHECK(r.sim[0].object(0x1016, 1) == 0x0001012Cu);
+  const std::size_t from = r.log.size();
+  r.x.disarm(r.now());
+  r.sniff();
+  CHECK_FALSE(r.x.consumer_cleared());
+  r.run(400, 0.0, false);  // the master keeps its heartbeat while the host still polls
+  CHECK(r.x.consumer_cleared());
+  CHECK(r.sim[0].object(0x1016, 1) == 0);
+  CHECK(r.sim[0].nmt_state() == canopen::kNmtPreOp);
+  CHECK(r.sim[0].state() == cia402::State::ready_to_switch_on);
+  // On the wire: the write of 0x1016:01 = 0 after the shutdown (0x06) and the NMT pre-op.
+  std::int64_t preop = -1, clear = -1;
+  for (std::size_t i = from; i < r.log.size(); ++i) {
+    if (preop < 0 && is_nmt(r.log[i], canopen::kNmtPreOperational, 2)) preop = std::int64_t(i);
+    canopen::Sdo s;
+    if (r.log[i].id == canopen::kCobSdoRx + 2 && canopen::decode_sdo_request(r.log[i], &s) == canopen::Decode::ok &&
+        s.index == 0x1016 && s.sub == 1 && s.value == 0) {
+      clear = std::int64_t(i);
+    }
+  }
+  REQUIRE(preop >= 0);
+  CHECK(clear > preop);
+  // The master goes away (the process ends): no heartbeat-loss EMCY, no pending error.
+  const std::size_t gone = r.log.size();
+  for (int t = 0; t < 1000; t += 2) r.tick_sim(2000);
+  CHECK(r.sim[0].counters().consumer_timeouts == 0);
+  CHECK(r.frames(canopen::kCobEmcy + 2, gone).empty());
+  CHECK(r.sim[0].object(0x1001, 0) == 0);
+}
+
+TEST_CASE("a stop during the SDO configuration clears the consumer too; no NMT start") {
+  Rig r;
+  const std::size_t from = r.log.size();
+  REQUIRE(r.x.arm(r.now()));
+  for (int t = 0; t < 1000 && r.sim[0].object(0x1016, 1) == 0; t += 2) r.run(2, 0.0);
+  REQUIRE(r.sim[0].object(0x1016, 1) != 0);
+  REQUIRE(r.x.phase() == Cia402Drive::Phase::configuring);
+  r.x.disarm(r.now());
+  r.run(100, 0.0, false);
+  CHECK(r.x.consumer_cleared());
+  CHECK(r.sim[0].object(0x1016, 1) == 0);
+  CHECK(r.sim[0].nmt_state() == canopen::kNmtPreOp);
+  for (std::size_t i = from; i < r.log.size(); ++i) CHECK_FALSE(is_nmt(r.log[i], canopen::kNmtStart, 2));
+  for (int t = 0; t < 1000; t += 2) r.tick_sim(2000);
+  CHECK(r.sim[0].counters().consumer_timeouts == 0);
+}
+
+TEST_CASE("a stop requested before start() arms nothing: no NMT, no SDO on the bus") {
+  Rig r;
+  struct Zero {
+    bool operator()(const double*, double* v) const { v[0] = v[1] = 0.0; return true; }
+  } field;
+  StreamerConfig<2> c;
+  c.turns_per_unit[0] = c.turns_per_unit[1] = 1.0;
+  VelocityDrive* drives[2] = {&r.x, &r.y};
+  Streamer<2, Zero> s(r.bus.endpoint(0), drives, field, c);
+  const std::size_t from = r.log.size();
+  std::atomic<bool> stop{true};
+  CHECK(s.run(r.clock, &stop, 0) == StopReason::stop_requested);
+  r.tick_sim(10'000);
+  for (std::size_t i = from; i < r.log.size(); ++i) {
+    CHECK(r.log[i].id != canopen::kCobNmt);
+    CHECK(r.log[i].id != canopen::kCobSdoRx + 2);
+    CHECK(r.log[i].id != canopen::kCobRpdo1 + 2);
+  }
+  CHECK(r.sim[0].nmt_state() == canopen::kNmtPreOp);
 }

@@ -346,3 +346,24 @@ TEST_CASE("an unconfigured streamer never arms") {
   Bench<LinearField> n(1.0, 1.0, c);
   CHECK_FALSE(n.s.configured());
 }
+
+TEST_CASE("a stop requested before start() arms nothing (the flag set before run())") {
+  Bench<LinearField> b(30.0, 30.0);
+  std::atomic<bool> stop{true};  // e.g. SIGTERM during the set-up
+  const std::size_t from = b.r.log.size();
+  CHECK(b.s.run(b.r.clock, &stop, 0) == StopReason::stop_requested);
+  CHECK(b.s.phase() == StreamPhase::stopped);
+  CHECK(b.s.faults() == 0);
+  b.r.tick_sim(10'000);
+  for (std::uint8_t node = 0; node < 2; ++node) {
+    CHECK(b.r.frames(odrive::make_id(node, odrive::kClearErrors), from).empty());
+    for (const CanFrame& f : b.r.frames(odrive::make_id(node, odrive::kSetAxisState), from)) {
+      std::uint32_t state = 0;
+      REQUIRE(odrive::decode_set_axis_state(f, &state) == odrive::Decode::ok);
+      CHECK(state != odrive::kStateClosedLoop);
+    }
+    CHECK(b.r.sim.axis(node).state() == odrive::kStateIdle);
+  }
+  CHECK(b.r.x.feedback(b.r.now()).state == DriveState::disarmed);
+  CHECK(b.s.counters().cycles == 0);
+}

@@ -136,6 +136,12 @@ struct Cia402DriveConfig {
   std::int64_t sdo_timeout_us = 100'000;
   std::int64_t arm_timeout_us = 2'000'000;           ///< whole arm sequence
   bool map_pdos = true;
+  /// Drive-side limits written at start-up (0: not written, the drive keeps its own):
+  /// 0x607F max profile velocity, 0x6083/0x6084 profile acceleration/deceleration, 0x6085
+  /// quick stop deceleration, in the drive's velocity units (× vel_units_per_turn_per_s).
+  double max_profile_vel_turns_per_s = 0.0;
+  double profile_accel_turns_per_s2 = 0.0;
+  double quick_stop_decel_turns_per_s2 = 0.0;
 };
 
 class Cia402Drive final : public DriveBase<Cia402Drive> {
@@ -144,7 +150,11 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
   enum class Phase : std::uint8_t { idle, configuring, enabling, running };
 
   Cia402Drive(Transport& transport, CanopenMaster& master, const Cia402DriveConfig& config)
-      : DriveBase(transport), master_(master), config_(config), sdo_(transport, config.sdo_timeout_us) {
+      : DriveBase(transport),
+        master_(master),
+        config_(config),
+        sdo_(transport, config.sdo_timeout_us),
+        clear_sdo_(transport, config.sdo_timeout_us) {
     Cia402Startup st;
     st.node_id = config.node_id;
     st.master_node_id = master.config().node_id;
@@ -154,11 +164,17 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
     st.abort_connection_option = config.abort_connection_option;
     st.rpdo_timeout_ms = config.rpdo_timeout_ms;
     st.map_pdos = config.map_pdos;
+    const double scale = std::fabs(config.vel_units_per_turn_per_s);
+    const bool limits_ok = drive_units(config.max_profile_vel_turns_per_s, scale, &st.max_profile_velocity) &&
+                           drive_units(config.profile_accel_turns_per_s2, scale, &st.profile_acceleration) &&
+                           drive_units(config.quick_stop_decel_turns_per_s2, scale, &st.quick_stop_deceleration);
+    st.profile_deceleration = st.profile_acceleration;
     // A scale must turn every I32 reading into a finite value: non-zero is not enough (a
     // subnormal or 1e-300 counts_per_turn makes 2^31 / scale overflow to Inf).
-    configured_ = build_cia402_startup(st, &writes_) && usable_scale(config.counts_per_turn) &&
+    configured_ = limits_ok && build_cia402_startup(st, &writes_) && usable_scale(config.counts_per_turn) &&
                   usable_scale(config.vel_units_per_turn_per_s) && config.max_vel_units > 0.0 &&
                   config.max_vel_units <= 2147483647.0;
+    clear_consumer_.add(0x1016, 1, 0, 4);
   }
 
   /// The config is valid (node IDs, scales); arm() of an invalid one returns false and
@@ -179,6 +195,11 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
     }
     const std::int64_t stamp = reception_time_us(frame, now_us);
     if (id == canopen::kCobSdoTx + n) {
+      if (closing_ == Closing::writing) {
+        clear_sdo_.on_frame(frame, now_us);
+        after_consumer_clear();
+        return true;
+      }
       sdo_.on_frame(frame, now_us);
       after_sdo(now_us);
     } else if (id == canopen::kCobHeartbeat + n) {
@@ -218,6 +239,10 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
 
   void poll(std::int64_t now_us) override {
     master_.service(now_us);
+    if (closing_ == Closing::writing) {
+      clear_sdo_.poll(now_us);
+      after_consumer_clear();
+    }
     if (state_ != DriveState::arming && state_ != DriveState::armed) return;
     if (phase_ == Phase::configuring) {
       sdo_.poll(now_us);
@@ -243,6 +268,9 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
       return false;
     }
     phase_ = Phase::configuring;
+    closing_ = Closing::none;  // the start-up writes set 0x1016 anew
+    clear_sdo_.cancel();
+    consumer_may_be_set_ = true;
     CanFrame f;
     // PDO mapping is only writable in pre-operational (the drive may still be operational).
     if (!canopen::encode_nmt(canopen::kNmtPreOperational, config_.node_id, &f) || !send(f) ||
@@ -254,12 +282,22 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
     return true;
   }
 
-  void disarm(std::int64_t /*now_us*/) override {
+  void disarm(std::int64_t now_us) override {
     sdo_.cancel();
+    const bool clean = state_ == DriveState::arming || state_ == DriveState::armed;
+    const bool started = phase_ != Phase::configuring;  // NMT start was sent
     if (state_ != DriveState::disarmed) stop(false);
     monitoring_ = false;
     phase_ = Phase::idle;
     end_disarm();
+    // A clean stop leaves no armed master heartbeat consumer behind: when this program ends,
+    // the drive would raise a heartbeat-loss EMCY (0x8130) and keep it pending. Switched off
+    // once the drive is pre-operational (its heartbeat says so: the disable went first); while
+    // configuring the drive was never started, so at once.
+    if (clean && config_.master_heartbeat_timeout_ms != 0) {
+      closing_ = started ? Closing::await_preop : Closing::none;
+      if (!started) start_consumer_clear(now_us);
+    }
   }
 
   std::uint8_t node_id() const { return config_.node_id; }
@@ -272,6 +310,14 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
   std::uint8_t nmt_state() const { return nmt_state_; }
   std::uint64_t emcy_count() const { return emcy_count_; }
   std::uint64_t boot_ups() const { return boot_ups_; }
+  /// The drive's master heartbeat consumer is off: never written (not armed since
+  /// construction, or master_heartbeat_timeout_ms 0) or, after a clean stop (disarm() while
+  /// arming or armed), 0x1016:01 = 0 acknowledged. False until then, and if the write failed.
+  bool consumer_cleared() const {
+    return config_.master_heartbeat_timeout_ms == 0 || !consumer_may_be_set_;
+  }
+  /// The 0x1016:01 = 0 write of the clean stop: its progress or failure.
+  const SdoResult& consumer_clear_result() const { return clear_sdo_.result(); }
 
  private:
   friend class DriveBase<Cia402Drive>;
@@ -291,6 +337,18 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
     stop(true);
     monitoring_ = false;
     phase_ = Phase::idle;
+  }
+
+  /// A drive-side limit in drive units: 0 stays 0 (not written); else finite, > 0, and
+  /// 1..UINT32_MAX once scaled and rounded.
+  static bool drive_units(double turns, double scale, std::uint32_t* units) {
+    *units = 0;
+    if (turns == 0.0) return true;
+    if (!(std::isfinite(turns) && turns > 0.0)) return false;
+    const double u = std::round(turns * scale);
+    if (!(u >= 1.0 && u <= 4294967295.0)) return false;
+    *units = std::uint32_t(u);
+    return true;
   }
 
   static bool usable_scale(double units_per_turn) {
@@ -320,6 +378,7 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
   void on_heartbeat(const canopen::Heartbeat& hb, std::int64_t stamp_us, std::int64_t now_us) {
     on_heartbeat_at(stamp_us);
     nmt_state_ = hb.state;
+    if (closing_ == Closing::await_preop && hb.state == canopen::kNmtPreOp) start_consumer_clear(now_us);
     if (hb.state == canopen::kNmtBootUp) {
       ++boot_ups_;
       if (phase_ == Phase::configuring && sdo_.busy() && sdo_.counters().acks == acks_at_arm_) {
@@ -379,6 +438,15 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
     if (canopen::encode_nmt(canopen::kNmtPreOperational, config_.node_id, &f)) send(f);
   }
 
+  void start_consumer_clear(std::int64_t now_us) {
+    closing_ = clear_sdo_.start(config_.node_id, clear_consumer_, now_us) ? Closing::writing : Closing::none;
+  }
+  void after_consumer_clear() {
+    if (clear_sdo_.busy()) return;
+    closing_ = Closing::none;
+    if (clear_sdo_.done()) consumer_may_be_set_ = false;
+  }
+
   bool send_target(std::int32_t target_units) {
     CanFrame f;
     return canopen::encode_rpdo2(config_.node_id, 0, target_units, &f) && send(f);
@@ -400,6 +468,12 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
   std::uint64_t emcy_count_ = 0;
   std::uint64_t boot_ups_ = 0;
   std::uint64_t acks_at_arm_ = 0;
+  // The clean stop's 0x1016:01 = 0 (its own client: config_result() keeps the start-up's).
+  enum class Closing : std::uint8_t { none, await_preop, writing };
+  Closing closing_ = Closing::none;
+  bool consumer_may_be_set_ = false;  // from arm() until the clear is acknowledged
+  SdoWriteList<1> clear_consumer_;
+  SdoClient<1> clear_sdo_;
 };
 
 }  // namespace roam::port

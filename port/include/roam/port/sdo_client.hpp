@@ -201,16 +201,26 @@ struct Cia402Startup {
   std::int16_t abort_connection_option = 3;  ///< 0x6007: 3 = quick stop on connection loss
   std::uint16_t rpdo_timeout_ms = 100;       ///< 0x1401:05 RPDO2 event timer (drive-side watchdog); 0: off
   bool map_pdos = true;                      ///< write the four PDO maps (else: the drive's own)
+  /// Drive-side limits in the drive's units (velocity units, velocity units/s); 0: not
+  /// written (the drive keeps its own). 0x607F max profile velocity, 0x6083 profile
+  /// acceleration, 0x6084 profile deceleration, 0x6085 quick stop deceleration (UNSIGNED32).
+  std::uint32_t max_profile_velocity = 0;
+  std::uint32_t profile_acceleration = 0;
+  std::uint32_t profile_deceleration = 0;
+  std::uint32_t quick_stop_deceleration = 0;
 };
 
 /// The number of writes build_cia402_startup() produces with map_pdos.
 inline constexpr int kCia402StartupWrites = 33;
+/// The drive-side limit writes (0x607F, 0x6083, 0x6084, 0x6085) added when they are set.
+inline constexpr int kCia402LimitWrites = 4;
 
 /// Appends the start-up writes to *list, in this order: for each of RPDO1, RPDO2, TPDO1,
 /// TPDO2: disable (COB-ID bit 31), clear the mapping count, the entries, the count, the
 /// transmission type (RPDO 255 = act on reception; TPDO 1 = every SYNC), [RPDO2: event timer],
-/// enable; then 0x1016:01, 0x1017:00, 0x6060:00, 0x6007:00. False if the list is too small or
-/// the node IDs are invalid (the list is then incomplete: don't use it).
+/// enable; then 0x1016:01, 0x1017:00, 0x6060:00, 0x6007:00; then the drive-side limits that
+/// are set (non-zero): 0x607F, 0x6083, 0x6084, 0x6085. False if the list is too small or the
+/// node IDs are invalid (the list is then incomplete: don't use it).
 template <int kCapacity>
 bool build_cia402_startup(const Cia402Startup& s, SdoWriteList<kCapacity>* list) {
   using canopen::mapping_entry;
@@ -254,6 +264,16 @@ bool build_cia402_startup(const Cia402Startup& s, SdoWriteList<kCapacity>* list)
   ok = ok && list->add(0x1017, 0, s.producer_heartbeat_ms, 2);
   ok = ok && list->add(0x6060, 0, std::uint8_t(s.mode), 1);
   ok = ok && list->add(0x6007, 0, std::uint16_t(s.abort_connection_option), 2);
+  const struct {
+    std::uint16_t index;
+    std::uint32_t value;
+  } limits[4] = {{0x607F, s.max_profile_velocity},
+                 {0x6083, s.profile_acceleration},
+                 {0x6084, s.profile_deceleration},
+                 {0x6085, s.quick_stop_deceleration}};
+  for (const auto& l : limits) {
+    if (l.value != 0) ok = ok && list->add(l.index, 0, l.value, 4);
+  }
   return ok;
 }
 

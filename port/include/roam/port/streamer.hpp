@@ -32,7 +32,8 @@
 // run() paces step() on Clock::sleep_until_us (absolute deadlines), counts overruns and skips
 // missed cycles instead of catching up (S14), steps at once rather than sleep out a clock that
 // went back during a cycle (that step latches), stops on the flag (SIGINT/SIGTERM), the
-// duration, the goal or a fault, and always ends with the drives stopped (S9).
+// duration, the goal or a fault, and always ends with the drives stopped (S9). A flag already
+// set when run() is called arms nothing: run() returns stop_requested at once.
 // No allocation, no exceptions; one thread.
 #ifndef ROAM_PORT_STREAMER_HPP_INCLUDED
 #define ROAM_PORT_STREAMER_HPP_INCLUDED
@@ -196,6 +197,15 @@ class Streamer {
     const std::int64_t t0 = clock.now_us();
     std::int64_t next = t0;
     std::int64_t prev_start = -1;
+    if (stop_flag != nullptr && stop_flag->load(std::memory_order_relaxed) && phase_ != StreamPhase::arming &&
+        phase_ != StreamPhase::running) {
+      // Stopped before the start (a signal during the set-up): nothing is armed.
+      if (phase_ != StreamPhase::faulted) {
+        phase_ = StreamPhase::stopped;
+        reason_ = StopReason::stop_requested;
+      }
+      return reason_;
+    }
     if (!start(t0) && phase_ != StreamPhase::arming) {
       if (phase_ != StreamPhase::faulted) {
         phase_ = StreamPhase::faulted;

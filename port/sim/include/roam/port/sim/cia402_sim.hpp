@@ -11,8 +11,8 @@
 // Model (CiA 301 + 402, the subset the master of cia402_drive.hpp uses):
 //  - object dictionary of the objects used (PDO comm/mapping 0x1400/1401/1600/1601/1800/1801/
 //    1A00/1A01, 0x1000, 0x1001, 0x1016, 0x1017, 0x603F, 0x6007, 0x6040, 0x6041, 0x605A,
-//    0x6060, 0x6061, 0x6064, 0x606C, 0x607A, 0x6083, 0x6085, 0x60FF); at boot the PDOs are
-//    disabled and unmapped and 0x1017 is 0 (no heartbeat): the master must configure them.
+//    0x6060, 0x6061, 0x6064, 0x606C, 0x607A, 0x607F, 0x6083, 0x6084, 0x6085, 0x60FF); at boot
+//    the PDOs are disabled and unmapped and 0x1017 is 0 (no heartbeat): the master must configure them.
 //  - expedited SDO server: unknown object 0x06020000, unknown sub 0x06090011, read-only
 //    0x06010002, wrong size 0x06070010, mapping count > 2 0x06040042, mapping a PDO that is
 //    enabled 0x06010000 (PDO maps are written with the PDO disabled, as on real drives).
@@ -21,8 +21,9 @@
 //    is the note's layout (other layouts are not modelled: RPDOs ignored, TPDOs not sent).
 //  - TPDO1/TPDO2 on every SYNC (transmission type 1); RPDOs act on reception.
 //  - the 402 state machine of cia402.hpp; PV (3) and CSV (9): the velocity follows 0x60FF
-//    with a first-order lag and the 0x6083 acceleration limit, the position integrates it
-//    (the motor of plant.hpp);
+//    clamped to ±0x607F (max profile velocity), with a first-order lag and the 0x6083
+//    acceleration / 0x6084 deceleration limits, the position integrates it (the motor of
+//    plant.hpp);
 //    quick-stop active ramps to zero at 0x6085, then → switch-on disabled (0x605A = 2).
 //  - producer heartbeat every 0x1017 ms; consumer heartbeat of 0x1016:01 (starts with the
 //    first heartbeat seen) and the RPDO2 event timer 0x1401:05 (starts with the first RPDO2
@@ -54,6 +55,8 @@ struct Cia402SimConfig {
   double vel_time_constant_s = 0.01;
   std::uint32_t profile_accel_units = 4096u * 100u;   ///< 0x6083 default, units/s
   std::uint32_t quick_stop_decel_units = 4096u * 200u;  ///< 0x6085 default, units/s
+  std::uint32_t profile_decel_units = 0;                ///< 0x6084 default, units/s; 0: = 0x6083
+  std::uint32_t max_profile_vel_units = 0xFFFFFFFFu;    ///< 0x607F default, units
   double initial_pos_turns = 0.0;
 };
 
@@ -75,7 +78,7 @@ struct Cia402SimCounters {
 
 class Cia402Sim {
  public:
-  static constexpr int kMaxEntries = 48;
+  static constexpr int kMaxEntries = 52;
   static constexpr int kMaxFramesPerPoll = sim::kMaxFramesPerPoll;
 
   /// (Re)boots the drive with this configuration.
@@ -256,7 +259,9 @@ class Cia402Sim {
     add(0x6064, 0, 4, false, 0);
     add(0x606C, 0, 4, false, 0);
     add(0x607A, 0, 4, true, 0);
+    add(0x607F, 0, 4, true, config_.max_profile_vel_units);
     add(0x6083, 0, 4, true, config_.profile_accel_units);
+    add(0x6084, 0, 4, true, config_.profile_decel_units != 0 ? config_.profile_decel_units : config_.profile_accel_units);
     add(0x6085, 0, 4, true, config_.quick_stop_decel_units);
     add(0x60FF, 0, 4, true, 0);
     nmt_ = canopen::kNmtPreOp;
@@ -458,7 +463,12 @@ class Cia402Sim {
     in.accel = double(get(0x6083, 0));
     in.pos_per_vel = config_.counts_per_turn / config_.vel_units_per_turn_per_s;
     if (state_ == cia402::State::operation_enabled && velocity_mode) {
-      in.target = double(std::int32_t(get(0x60FF, 0)));
+      // the target clamped to ±0x607F; speeding up at 0x6083, slowing down at 0x6084
+      const double vmax = double(get(0x607F, 0));
+      const double target = double(std::int32_t(get(0x60FF, 0)));
+      in.target = target > vmax ? vmax : (target < -vmax ? -vmax : target);
+      const double v = plant_.vel();
+      if (in.target * v < 0.0 || std::fabs(in.target) < std::fabs(v)) in.accel = double(get(0x6084, 0));
       in.tau_s = config_.vel_time_constant_s;
       in.limited = true;
     } else if (state_ == cia402::State::quick_stop_active) {
