@@ -6,11 +6,13 @@
 
 #include <atomic>
 #include <cmath>
+#include <csignal>
 #include <limits>
 #include <random>
 #include <vector>
 
 #include "rig.hpp"
+#include "roam/port/linux/stop_signals.hpp"
 #include "roam/port/streamer.hpp"
 #include <roam/roam.hpp>
 
@@ -366,4 +368,15 @@ TEST_CASE("a stop requested before start() arms nothing (the flag set before run
   }
   CHECK(b.r.x.feedback(b.r.now()).state == DriveState::disarmed);
   CHECK(b.s.counters().cycles == 0);
+}
+
+TEST_CASE("stop signals: SIGINT, SIGTERM, SIGHUP and SIGQUIT each set the stop flag") {
+  REQUIRE(install_stop_signals() == 0);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) {
+    stop_flag().store(false);
+    CHECK(std::raise(sig) == 0);  // before SIGHUP/SIGQUIT were handled: the process ended here
+    CHECK(stop_flag().load());
+    CHECK(stop_signal() == sig);
+  }
+  stop_flag().store(false);
 }

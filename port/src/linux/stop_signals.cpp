@@ -23,8 +23,12 @@ int install_stop_signals() {
   sa.sa_handler = on_stop_signal;
   sigemptyset(&sa.sa_mask);
   sa.sa_flags = 0;  // no SA_RESTART: sleeps return early
-  if (sigaction(SIGINT, &sa, nullptr) != 0) return errno;
-  if (sigaction(SIGTERM, &sa, nullptr) != 0) return errno;
+  // SIGHUP (the terminal or ssh session closed) and SIGQUIT (Ctrl-\) would otherwise end the
+  // process without the stop: the drives would keep their last command until their watchdog.
+  const int signals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+  for (int sig : signals) {
+    if (sigaction(sig, &sa, nullptr) != 0) return errno;
+  }
   return 0;
 }
 

@@ -1,9 +1,9 @@
-// roam/port/linux/stop_signals.hpp — SIGINT and SIGTERM as a stop flag for a cyclic loop
-// (can-protocols.md S9): the handler only sets an atomic flag; the loop sees it within one
+// roam/port/linux/stop_signals.hpp — SIGINT, SIGTERM, SIGHUP and SIGQUIT as a stop flag for a
+// cyclic loop (can-protocols.md S9): the handler only sets an atomic flag; the loop sees it within one
 // cycle and stops the drives (zero, then idle). SIGKILL cannot be caught: the drive-side
 // watchdog covers it (S1). Linux only.
 //
-//   roam::port::install_stop_signals();               // once, before the loop
+//   if (roam::port::install_stop_signals() != 0) ...  // once, before the loop: an error
 //   streamer.run(clock, &roam::port::stop_flag(), 0);
 //
 // The handlers are installed without SA_RESTART, so a blocking sleep returns early (EINTR).
@@ -14,7 +14,8 @@
 
 namespace roam::port {
 
-/// 0 on success, else errno.
+/// Installs the handler for SIGINT, SIGTERM, SIGHUP and SIGQUIT. 0 on success, else errno:
+/// then a signal may end the process without the stop, so a caller must not start the loop.
 int install_stop_signals();
 /// The flag the handlers set (lock-free, so async-signal-safe).
 std::atomic<bool>& stop_flag();
