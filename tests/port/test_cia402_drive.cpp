@@ -629,3 +629,38 @@ TEST_CASE("a stop requested before start() arms nothing: no NMT, no SDO on the b
   }
   CHECK(r.sim[0].nmt_state() == canopen::kNmtPreOp);
 }
+
+TEST_CASE("simulated slow drive: SDO replies come set_sdo_reply_delay_us late; later than the SDO timeout fails") {
+  // What `roam drive-sim --sdo-delay-ms` uses to hold a stream in its SDO configuration
+  // (hil_cia402_stop_signals).
+  Cia402DriveConfig c = rig::cia402_drive_config(2);
+  c.sdo_timeout_us = 100'000;
+  c.arm_timeout_us = 60'000'000;
+  {
+    Rig r(c, rig::cia402_sim_config(2, 0.0));
+    r.sim[0].set_sdo_reply_delay_us(40'000);
+    REQUIRE(r.x.arm(r.now()));
+    r.run(30, 0.0);
+    CHECK(r.x.sdo().counters().acks == 0);  // the first reply is not out yet
+    CHECK(r.sim[0].counters().sdo_requests == 1);
+    r.run(20, 0.0);
+    CHECK(r.x.sdo().counters().acks == 1);
+    const int writes = int(r.x.startup_writes().size());
+    REQUIRE(writes > 10);
+    r.run(40 * (writes - 3), 0.0);  // not done: still configuring, NMT start not sent
+    CHECK(r.x.phase() == Cia402Drive::Phase::configuring);
+    CHECK_FALSE(r.x.nmt_started());
+    for (int t = 0; t < 3000 && r.x.feedback(r.now()).state == DriveState::arming; t += 2) r.run(2, 0.0);
+    CHECK(r.x.feedback(r.now()).state == DriveState::armed);
+    CHECK(r.x.nmt_started());
+  }
+  {
+    Rig r(c, rig::cia402_sim_config(2, 0.0));
+    r.sim[0].set_sdo_reply_delay_us(150'000);
+    REQUIRE(r.x.arm(r.now()));
+    r.run(300, 0.0);
+    CHECK(r.x.feedback(r.now()).state == DriveState::fault);
+    CHECK(r.x.config_result().status == SdoStatus::timed_out);
+    CHECK_FALSE(r.x.nmt_started());
+  }
+}

@@ -38,8 +38,13 @@
 //    NMT start on, target 0 (before it, while the SDO writes run: nothing). A non-finite value
 //    or one beyond max_vel_units never reaches the wire: non-finite is latched (the safe stop
 //    sends zero instead).
-//  - disarm(): RPDO2 zero, disable operation 0x07, shutdown 0x06, NMT pre-operational. The
-//    fault safe stop: RPDO2 zero, quick stop 0x02, NMT pre-operational.
+//  - disarm(): RPDO2 zero, disable operation 0x07, shutdown 0x06, NMT pre-operational; then
+//    (a clean stop: while arming or armed) the master heartbeat consumer is switched off with
+//    an SDO write 0x1016:01 = 0 once the drive's heartbeat says pre-operational (at once if
+//    stopped during the configuration: never started), so that the drive raises no
+//    heartbeat-loss EMCY when this master goes away (consumer_cleared()). The fault safe stop:
+//    RPDO2 zero, quick stop 0x02, NMT pre-operational (the consumer stays on).
+//  - drive-side limits (when set in the config): 0x607F, 0x6083/0x6084, 0x6085 start-up writes.
 //  - feedback: TPDO2 position/velocity in turns; drive_state = the statusword.
 #ifndef ROAM_PORT_CIA402_DRIVE_HPP_INCLUDED
 #define ROAM_PORT_CIA402_DRIVE_HPP_INCLUDED
@@ -271,6 +276,7 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
     closing_ = Closing::none;  // the start-up writes set 0x1016 anew
     clear_sdo_.cancel();
     consumer_may_be_set_ = true;
+    nmt_started_ = false;
     CanFrame f;
     // PDO mapping is only writable in pre-operational (the drive may still be operational).
     if (!canopen::encode_nmt(canopen::kNmtPreOperational, config_.node_id, &f) || !send(f) ||
@@ -285,7 +291,7 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
   void disarm(std::int64_t now_us) override {
     sdo_.cancel();
     const bool clean = state_ == DriveState::arming || state_ == DriveState::armed;
-    const bool started = phase_ != Phase::configuring;  // NMT start was sent
+    const bool started = nmt_started_;
     if (state_ != DriveState::disarmed) stop(false);
     monitoring_ = false;
     phase_ = Phase::idle;
@@ -316,6 +322,9 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
   bool consumer_cleared() const {
     return config_.master_heartbeat_timeout_ms == 0 || !consumer_may_be_set_;
   }
+  /// NMT start was sent since the last arm() (false: stopped during the configuration, the
+  /// drive stayed pre-operational).
+  bool nmt_started() const { return nmt_started_; }
   /// The 0x1016:01 = 0 write of the clean stop: its progress or failure.
   const SdoResult& consumer_clear_result() const { return clear_sdo_.result(); }
 
@@ -370,6 +379,7 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
     monitoring_ = true;
     heartbeat_stamp_us_ = now_us;
     CanFrame f;
+    nmt_started_ = true;
     bool ok = canopen::encode_nmt(canopen::kNmtStart, config_.node_id, &f) && send(f);
     ok = send_target(0) && ok;
     if (!ok) latch_fault(kDriveFaultTx, now_us);
@@ -472,6 +482,7 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
   enum class Closing : std::uint8_t { none, await_preop, writing };
   Closing closing_ = Closing::none;
   bool consumer_may_be_set_ = false;  // from arm() until the clear is acknowledged
+  bool nmt_started_ = false;
   SdoWriteList<1> clear_consumer_;
   SdoClient<1> clear_sdo_;
 };

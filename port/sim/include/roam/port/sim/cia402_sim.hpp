@@ -31,7 +31,7 @@
 //    operation is enabled, the 0x6007 reaction: 1 fault, 2 disable voltage, 3 quick stop.
 //    Leaving operational while operation is enabled triggers the same reaction.
 //  - fault injection: stop the heartbeat, go silent (send nothing, SDO replies included), reboot (boot-up message), an SDO abort
-//    on a chosen object, a drive fault with its EMCY.
+//    on a chosen object, a drive fault with its EMCY; slow SDO replies (set_sdo_reply_delay_us).
 #ifndef ROAM_PORT_SIM_CIA402_SIM_HPP_INCLUDED
 #define ROAM_PORT_SIM_CIA402_SIM_HPP_INCLUDED
 
@@ -106,7 +106,7 @@ class Cia402Sim {
     } else if (f.id == canopen::kCobSync) {
       if (canopen::decode_sync(f) == canopen::Decode::ok) on_sync(tx);
     } else if (f.id == canopen::kCobSdoRx + n) {
-      on_sdo(f, tx);
+      on_sdo(f, tx, now_us);
     } else if (f.id == canopen::kCobRpdo1 + n) {
       canopen::Rpdo1 p;
       if (canopen::decode_rpdo1(f, &p) != canopen::Decode::ok) {
@@ -144,6 +144,11 @@ class Cia402Sim {
   /// producer heartbeat when due.
   void step(std::int64_t now_us, Transport& tx) {
     advance(now_us);
+    if (reply_pending_ && now_us >= reply_due_us_) {
+      reply_pending_ = false;
+      std::uint64_t dummy = 0;
+      send(tx, pending_reply_, pending_is_abort_ ? &counters_.sdo_aborts : &dummy);
+    }
     if (boot_pending_) {
       boot_pending_ = false;
       if (!silent_) {
@@ -183,6 +188,9 @@ class Cia402Sim {
   // ---- fault injection ----
   void set_heartbeats(bool on) { heartbeats_ = on; }
   void set_silent(bool on) { silent_ = on; }
+  /// A slow drive: each SDO reply goes out `us` after the request (applied at once; at most one
+  /// reply waits, a newer request sends the waiting one first). 0: at once.
+  void set_sdo_reply_delay_us(std::int64_t us) { sdo_delay_us_ = us > 0 ? us : 0; }
   /// The drive resets (power glitch): defaults restored, boot-up message at the next step.
   void reboot() { boot(); }
   /// The next SDO access to index:sub is aborted with `code` (0: no injection).
@@ -269,6 +277,7 @@ class Cia402Sim {
     last_cw_ = 0;
     master_hb_seen_ = false;
     rpdo2_seen_ = false;
+    reply_pending_ = false;
     boot_pending_ = true;
   }
 
@@ -375,7 +384,23 @@ class Cia402Sim {
     }
   }
 
-  void on_sdo(const CanFrame& f, Transport& tx) {
+  void reply(Transport& tx, const CanFrame& f, bool is_abort, std::int64_t now_us) {
+    if (sdo_delay_us_ == 0) {
+      std::uint64_t dummy = 0;
+      send(tx, f, is_abort ? &counters_.sdo_aborts : &dummy);
+      return;
+    }
+    if (reply_pending_) {
+      std::uint64_t dummy = 0;
+      send(tx, pending_reply_, pending_is_abort_ ? &counters_.sdo_aborts : &dummy);
+    }
+    pending_reply_ = f;
+    pending_is_abort_ = is_abort;
+    reply_due_us_ = now_us + sdo_delay_us_;
+    reply_pending_ = true;
+  }
+
+  void on_sdo(const CanFrame& f, Transport& tx, std::int64_t now_us) {
     canopen::Sdo r;
     const std::uint8_t n = config_.node_id;
     CanFrame out;
@@ -384,7 +409,7 @@ class Cia402Sim {
       if (f.len == 8 && is_classic_standard_data(f)) {
         const std::uint16_t index = std::uint16_t(f.data[1] | (f.data[2] << 8));
         if (canopen::encode_sdo_abort(n, index, f.data[3], canopen::kSdoAbortBadCommand, false, &out)) {
-          send(tx, out, &counters_.sdo_aborts);
+          reply(tx, out, true, now_us);
         }
       }
       return;
@@ -393,7 +418,7 @@ class Cia402Sim {
     ++counters_.sdo_requests;
     const std::uint32_t code = sdo_access(r);
     if (code != 0) {
-      if (canopen::encode_sdo_abort(n, r.index, r.sub, code, false, &out)) send(tx, out, &counters_.sdo_aborts);
+      if (canopen::encode_sdo_abort(n, r.index, r.sub, code, false, &out)) reply(tx, out, true, now_us);
       return;
     }
     bool ok = false;
@@ -403,8 +428,7 @@ class Cia402Sim {
       ok = canopen::encode_sdo_upload_reply(n, r.index, r.sub, read(r.index, r.sub),
                                             find(r.index, r.sub)->size, &out);
     }
-    std::uint64_t dummy = 0;
-    if (ok) send(tx, out, &dummy);
+    if (ok) reply(tx, out, false, now_us);
   }
 
   // 0: done; else the abort code.
@@ -510,6 +534,11 @@ class Cia402Sim {
   std::uint8_t abort_sub_ = 0;
   std::uint32_t abort_code_ = 0;
   std::uint16_t last_emcy_ = 0;
+  std::int64_t sdo_delay_us_ = 0;
+  bool reply_pending_ = false;
+  bool pending_is_abort_ = false;
+  CanFrame pending_reply_;
+  std::int64_t reply_due_us_ = 0;
   Cia402SimCounters counters_;
 };
 
