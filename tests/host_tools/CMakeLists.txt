@@ -231,3 +231,93 @@ roam_cli_test(plot_model_schema_99
   EXIT_CODE 2 STDERR "roam: error: .*angle_schema_99.json: schema_version: "
   OUTPUT ${cli_out}/never_written_model.png OUTPUT_KIND absent
   FIXTURES_REQUIRED corrupt_model)
+
+# ---- roam stream / roam drive-sim: bounded options, no silent opt-out (issue 14 items 4, 5) ---
+# Refused at the command line, before any CAN interface is opened: the interface named here
+# does not exist, so a check that is missing shows as a different error (the interface's).
+if(ROAM_BUILD_PORT)
+  set(stream_2d --iface roam-none0 --axis x=0 --axis y=1 --scene ${scenes}/ellipse_2d.json
+                --turns-per-unit 0.01)
+  set(stream_402 --iface roam-none0 --protocol cia402 --axis x=2 --axis y=3
+                 --scene ${scenes}/ellipse_2d.json --turns-per-unit 0.01)
+  # Every timeout and rate has an upper bound (docs/can.md S2): no int64(ms · 1000) overflow,
+  # no check switched off by a huge value. OPTION|VALUE|the bound the message names.
+  foreach(case
+      "rate-hz|1e6|> 0 and <= 10000 Hz"
+      "duration-s|1e300|>= 0 and <= 604800 s"
+      "max-vel-turns-per-s|1e12|> 0 and <= 10000 turns/s"
+      "max-accel-turns-per-s2|inf|> 0 and <= 1e\\+06 turns/s\\^2"
+      "heartbeat-timeout-ms|1e300|> 0 and <= 10000 ms"
+      "stale-ms|1e19|> 0 and <= 10000 ms"
+      "feedback-timeout-ms|1e300|> 0 and <= 10000 ms"
+      "setpoint-timeout-ms|1e300|> 0 and <= 10000 ms"
+      "arm-timeout-ms|1e300|> 0 and <= 60000 ms")
+    string(REPLACE "|" ";" case "${case}")
+    list(GET case 0 opt)
+    list(GET case 1 value)
+    list(GET case 2 bound)
+    roam_cli_test(stream_bound_${opt}
+      ARGS stream ${stream_2d} --${opt} ${value}
+      EXIT_CODE 2 STDERR "^roam: error: --${opt}: must be a finite number ${bound} \\(got ")
+  endforeach()
+  foreach(case
+      "sdo-timeout-ms|1e300|> 0 and <= 10000 ms"
+      "drive-heartbeat-ms|6000|>= 1 and <= 5000 ms"
+      "master-heartbeat-ms|0|>= 1 and <= 5000 ms"
+      "master-heartbeat-timeout-ms|20000|>= 0 and <= 10000 ms"
+      "rpdo-timeout-ms|65535|>= 0 and <= 10000 ms")
+    string(REPLACE "|" ";" case "${case}")
+    list(GET case 0 opt)
+    list(GET case 1 value)
+    list(GET case 2 bound)
+    roam_cli_test(stream_cia402_bound_${opt}
+      ARGS stream ${stream_402} --${opt} ${value}
+      EXIT_CODE 2 STDERR "^roam: error: --${opt}: must be a finite number ${bound} \\(got ")
+  endforeach()
+  # CiA 402 with both drive-side timeouts off: refused (S1) unless explicitly accepted, and then
+  # a warning on every start (here followed by the missing interface's error).
+  roam_cli_test(stream_cia402_no_drive_side_timeout_refused
+    ARGS stream ${stream_402} --master-heartbeat-timeout-ms 0 --rpdo-timeout-ms 0
+    EXIT_CODE 2
+    STDERR "^roam: error: --master-heartbeat-timeout-ms 0 with --rpdo-timeout-ms 0: the drives would have no drive-side timeout.*--allow-no-drive-side-timeout")
+  roam_cli_test(stream_cia402_no_drive_side_timeout_accepted
+    ARGS stream ${stream_402} --master-heartbeat-timeout-ms 0 --rpdo-timeout-ms 0 --allow-no-drive-side-timeout
+    EXIT_CODE 2
+    STDERR "^roam stream: warning: --allow-no-drive-side-timeout: the drives have no drive-side timeout.*--iface roam-none0: cannot open the CAN interface")
+  roam_cli_test(stream_cia402_one_drive_side_timeout_enough
+    ARGS stream ${stream_402} --master-heartbeat-timeout-ms 0
+    EXIT_CODE 2 STDERR "^roam: error: --iface roam-none0: cannot open the CAN interface")
+  roam_cli_test(stream_odrive_no_drive_side_timeout_flag
+    ARGS stream ${stream_2d} --allow-no-drive-side-timeout
+    EXIT_CODE 2 STDERR "^roam: error: --allow-no-drive-side-timeout: only with --protocol cia402")
+  # The --log destination is checked before the interface is opened and anything armed: found
+  # only at the end, its error would replace the run's exit code (3 on a fault).
+  roam_cli_test(stream_log_directory_missing
+    ARGS stream ${stream_2d} --log ${cli_out}/no-such-directory/run.csv
+    EXIT_CODE 2 STDERR "^roam: error: --log .*/no-such-directory/run.csv: directory .* does not exist")
+  roam_cli_test(stream_log_is_a_directory
+    ARGS stream ${stream_2d} --log ${cli_out}
+    EXIT_CODE 2 STDERR "^roam: error: --log .*cli-out: is a directory")
+  foreach(case
+      "tick-ms|1e9|> 0 and <= 100 ms"
+      "heartbeat-ms|1e300|> 0 and <= 10000 ms"
+      "encoder-ms|1e300|> 0 and <= 10000 ms"
+      "watchdog-timeout-ms|1e300|>= 0 and <= 10000 ms"
+      "time-constant-ms|1e300|>= 0 and <= 10000 ms"
+      "duration-s|1e300|>= 0 and <= 604800 s"
+      "fault-after-s|1e300|>= 0 and <= 604800 s")
+    string(REPLACE "|" ";" case "${case}")
+    list(GET case 0 opt)
+    list(GET case 1 value)
+    list(GET case 2 bound)
+    roam_cli_test(drive_sim_bound_${opt}
+      ARGS drive-sim --iface roam-none0 --node 0 --${opt} ${value}
+      EXIT_CODE 2 STDERR "^roam: error: --${opt}: must be a finite number ${bound} \\(got ")
+  endforeach()
+  roam_cli_test(drive_sim_cia402_bound_sdo-delay-ms
+    ARGS drive-sim --iface roam-none0 --protocol cia402 --node 2 --sdo-delay-ms 20000
+    EXIT_CODE 2 STDERR "^roam: error: --sdo-delay-ms: must be a finite number >= 0 and <= 10000 ms \\(got ")
+  roam_cli_test(drive_sim_odrive_sdo_delay
+    ARGS drive-sim --iface roam-none0 --node 0 --sdo-delay-ms 10
+    EXIT_CODE 2 STDERR "^roam: error: --sdo-delay-ms: only with --protocol cia402")
+endif()

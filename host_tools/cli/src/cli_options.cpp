@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
 
 #include "roam_schema/errors.hpp"
 
@@ -59,6 +60,15 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
   }
   if (values.size() != names.size()) fail("too few values");
   return values;
+}
+
+void check_option_range(double value, const std::string& option, double lo, double hi,
+                        const std::string& unit, bool lo_open) {
+  if (std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi) return;
+  std::ostringstream s;
+  s << option << ": must be a finite number " << (lo_open ? "> " : ">= ") << lo << " and <= " << hi
+    << (unit.empty() ? "" : " ") << unit << " (got " << value << ")";
+  throw roam_host::InputError(s.str());
 }
 
 roam_host::PlotRange parse_range_option(const std::string& text, const std::string& option) {

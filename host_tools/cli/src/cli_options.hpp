@@ -28,6 +28,13 @@ std::optional<roam_host::AnyScene> load_scene_option(const std::string& scene,
 std::vector<double> parse_number_list(const std::string& text, const std::string& option,
                                       const std::vector<std::string>& names);
 
+/// A number option within its documented range, else an InputError naming the option and the
+/// range: "OPTION: must be a finite number > LO and <= HI UNIT (got V)" (">= LO" unless
+/// `lo_open`). Keeps timeouts and rates from overflowing (int64 µs) or switching a check off
+/// by being huge.
+void check_option_range(double value, const std::string& option, double lo, double hi,
+                        const std::string& unit, bool lo_open);
+
 /// `--range XMIN,XMAX,YMIN,YMAX`.
 roam_host::PlotRange parse_range_option(const std::string& text, const std::string& option);
 

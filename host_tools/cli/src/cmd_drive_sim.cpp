@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "cia402_options.hpp"
+#include "cli_options.hpp"
 #include "commands.hpp"
 #include "roam/port/canopen_codec.hpp"
 #include "roam/port/cia402.hpp"
@@ -72,6 +73,7 @@ struct DriveSimOptions : roam_cli::Cia402Units {  // cia402: --counts-per-turn, 
   // cia402 only
   std::string fault_object = "0x6060:0";
   std::string fault_abort_code = "0x06090030";
+  double sdo_delay_ms = 0.0;  // a slow drive: each SDO reply this late
   const CLI::App* cmd = nullptr;  // which options were given explicitly
 };
 
@@ -81,12 +83,10 @@ std::string hex(std::uint32_t v) {
   return b;
 }
 
-void require_positive(double v, const std::string& option, bool allow_zero = false) {
-  if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0)) {
-    std::ostringstream s;
-    s << option << ": must be a finite number " << (allow_zero ? ">= 0" : "> 0") << " (got " << v << ")";
-    throw roam_host::InputError(s.str());
-  }
+// Every number option has a documented range (an upper bound too: no int64(ms · 1000)
+// overflow, no huge value that switches something off).
+void require_positive(double v, const std::string& option, bool allow_zero, double hi, const char* unit) {
+  roam_cli::check_option_range(v, option, 0.0, hi, unit, !allow_zero);
 }
 
 std::uint32_t parse_error_code(const std::string& text, const std::string& option = "--fault-error",
@@ -108,7 +108,8 @@ void run_drive_sim(const DriveSimOptions& o) {
     run_cia402_sim(o);
     return;
   }
-  for (const char* opt : {"--counts-per-turn", "--vel-units-per-turn-per-s", "--fault-object", "--fault-abort-code"}) {
+  for (const char* opt : {"--counts-per-turn", "--vel-units-per-turn-per-s", "--fault-object", "--fault-abort-code",
+                          "--sdo-delay-ms"}) {
     if (o.cmd != nullptr && o.cmd->count(opt) > 0) {
       throw roam_host::InputError(std::string(opt) + ": only with --protocol cia402");
     }
@@ -122,15 +123,15 @@ void run_drive_sim(const DriveSimOptions& o) {
     throw roam_host::InputError("--node: at most " + std::to_string(kMaxAxes) + " axes");
   }
   check_node_ids(o.nodes, 0, roam::port::odrive::kMaxNodeId, "node IDs are 0..63");
-  require_positive(o.vel_limit, "--vel-limit-turns-per-s");
-  require_positive(o.accel_limit, "--accel-limit-turns-per-s2");
-  require_positive(o.time_constant_ms, "--time-constant-ms", true);
-  require_positive(o.heartbeat_ms, "--heartbeat-ms");
-  require_positive(o.encoder_ms, "--encoder-ms");
-  require_positive(o.watchdog_ms, "--watchdog-timeout-ms", true);
-  require_positive(o.duration_s, "--duration-s", true);
-  require_positive(o.tick_ms, "--tick-ms");
-  require_positive(o.fault_after_s, "--fault-after-s", true);
+  require_positive(o.vel_limit, "--vel-limit-turns-per-s", false, 10000, "turns/s");
+  require_positive(o.accel_limit, "--accel-limit-turns-per-s2", false, 1e6, "turns/s^2");
+  require_positive(o.time_constant_ms, "--time-constant-ms", true, 10000, "ms");
+  require_positive(o.heartbeat_ms, "--heartbeat-ms", false, 10000, "ms");
+  require_positive(o.encoder_ms, "--encoder-ms", false, 10000, "ms");
+  require_positive(o.watchdog_ms, "--watchdog-timeout-ms", true, 10000, "ms");
+  require_positive(o.duration_s, "--duration-s", true, 604800, "s");
+  require_positive(o.tick_ms, "--tick-ms", false, 100, "ms");
+  require_positive(o.fault_after_s, "--fault-after-s", true, 604800, "s");
 
   static roam::port::OdriveSim<kMaxAxes> sim;  // static: 16 axes are not stack material
   sim.set_axis_count(int(o.nodes.size()));
@@ -186,7 +187,9 @@ void run_drive_sim(const DriveSimOptions& o) {
   if (const int err = can.open(o.iface.c_str(), so)) {
     throw roam_host::InputError("--iface " + o.iface + ": cannot open the CAN interface: " + std::strerror(err));
   }
-  roam::port::install_stop_signals();
+  if (const int err = roam::port::install_stop_signals()) {
+    throw roam_host::InputError(std::string("roam drive-sim: cannot install the stop signal handlers: ") + std::strerror(err));
+  }
   roam::port::MonotonicClock clock;
 
   std::cerr << "roam drive-sim: " << o.nodes.size() << " ODrive axes on " << o.iface << " (nodes";
@@ -277,10 +280,11 @@ void run_cia402_sim(const DriveSimOptions& o) {
   }
   check_node_ids(o.nodes, 1, 127, "CANopen node IDs are 1..127");
   roam_cli::check_cia402_units(o);
-  require_positive(o.time_constant_ms, "--time-constant-ms", true);
-  require_positive(o.duration_s, "--duration-s", true);
-  require_positive(o.tick_ms, "--tick-ms");
-  require_positive(o.fault_after_s, "--fault-after-s", true);
+  require_positive(o.time_constant_ms, "--time-constant-ms", true, 10000, "ms");
+  require_positive(o.duration_s, "--duration-s", true, 604800, "s");
+  require_positive(o.tick_ms, "--tick-ms", false, 100, "ms");
+  require_positive(o.fault_after_s, "--fault-after-s", true, 604800, "s");
+  require_positive(o.sdo_delay_ms, "--sdo-delay-ms", true, 10000, "ms");
   if (o.fault == "estimates-stop" || o.fault == "axis-error") {
     throw roam_host::InputError("--fault " + o.fault + ": only with --protocol odrive (cia402: heartbeat-stop, "
                                 "silent, reboot, sdo-abort, drive-fault)");
@@ -298,6 +302,7 @@ void run_cia402_sim(const DriveSimOptions& o) {
     c.profile_accel_units = std::uint32_t(std::fmin(100.0 * o.vel_units_per_turn_per_s, 4e9));
     c.quick_stop_decel_units = std::uint32_t(std::fmin(200.0 * o.vel_units_per_turn_per_s, 4e9));
     sims[i].configure(c);  // boots: the boot-up message goes out at the first step
+    sims[i].set_sdo_reply_delay_us(std::int64_t(o.sdo_delay_ms * 1000.0));
   }
   for (const std::string& s : o.start_turns) {
     const std::size_t eq = s.find('=');
@@ -356,7 +361,9 @@ void run_cia402_sim(const DriveSimOptions& o) {
   if (const int err = can.open(o.iface.c_str(), so)) {
     throw roam_host::InputError("--iface " + o.iface + ": cannot open the CAN interface: " + std::strerror(err));
   }
-  install_stop_signals();
+  if (const int err = install_stop_signals()) {
+    throw roam_host::InputError(std::string("roam drive-sim: cannot install the stop signal handlers: ") + std::strerror(err));
+  }
   MonotonicClock clock;
 
   std::cerr << "roam drive-sim: " << count << " CiA 402 drives on " << o.iface << " (nodes";
@@ -369,10 +376,11 @@ void run_cia402_sim(const DriveSimOptions& o) {
     std::uint8_t nmt;
     std::uint64_t emcys;
     std::uint64_t boots;
+    std::uint64_t sdo_requests;
   };
   Seen seen[kMaxAxes];
   for (int i = 0; i < count; ++i) {
-    seen[i] = Seen{sims[i].state(), 0xFF, 0, sims[i].counters().boots};
+    seen[i] = Seen{sims[i].state(), 0xFF, 0, sims[i].counters().boots, 0};
   }
   const std::int64_t tick_us = std::int64_t(o.tick_ms * 1000.0) > 0 ? std::int64_t(o.tick_ms * 1000.0) : 1;
   const std::int64_t t0 = clock.now_us();
@@ -419,13 +427,18 @@ void run_cia402_sim(const DriveSimOptions& o) {
       d.step(now, can);
       Seen& s = seen[i];
       const Cia402SimCounters& c = d.counters();
+      if (o.sdo_delay_ms > 0 && c.sdo_requests != s.sdo_requests) {  // a slow drive: its configuration's progress
+        std::cerr << "roam drive-sim: t=" << double(now - t0) * 1e-6 << " s: node " << o.nodes[std::size_t(i)]
+                  << ": SDO requests: " << c.sdo_requests << std::endl;
+        s.sdo_requests = c.sdo_requests;
+      }
       if (d.state() == s.state && d.nmt_state() == s.nmt && c.emcys_sent == s.emcys && c.boots == s.boots) continue;
       std::cerr << "roam drive-sim: t=" << double(now - t0) * 1e-6 << " s: node " << o.nodes[std::size_t(i)] << ": ";
       if (c.boots != s.boots) std::cerr << "rebooted, ";
       if (c.emcys_sent != s.emcys) std::cerr << "EMCY " << hex(d.last_emcy()) << ", ";
       std::cerr << cia402::state_name(d.state()) << ", NMT " << nmt_state_name(d.nmt_state()) << " (statusword "
                 << hex(d.statusword()) << ", pos " << d.pos_turns() << " turns)" << std::endl;
-      s = Seen{d.state(), d.nmt_state(), c.emcys_sent, c.boots};
+      s = Seen{d.state(), d.nmt_state(), c.emcys_sent, c.boots, c.sdo_requests};
     }
     next += tick_us;
     if (next < now) next = now + tick_us;
@@ -440,7 +453,8 @@ void run_cia402_sim(const DriveSimOptions& o) {
               << c.rpdos_ignored << " ignored), " << c.syncs << " SYNCs, " << c.tpdos_sent << " TPDOs, "
               << c.sdo_requests << " SDO requests (" << c.sdo_aborts << " aborted), " << c.heartbeats_sent
               << " heartbeats, " << c.emcys_sent << " EMCYs, " << c.consumer_timeouts << " heartbeat-consumer timeouts, "
-              << c.rpdo_timeouts << " RPDO timeouts, " << c.malformed << " malformed, " << c.boots << " boots\n";
+              << c.rpdo_timeouts << " RPDO timeouts, " << c.malformed << " malformed, " << c.boots << " boots; consumer 0x1016:01 "
+              << hex(d.object(0x1016, 1)) << ", error register " << hex(d.object(0x1001, 0)) << "\n";
   }
   const TransportCounters& c = can.counters();
   std::cout << "bus: " << c.rx_frames << " frames received, " << c.tx_frames << " sent, " << c.tx_dropped
@@ -496,6 +510,9 @@ void add_drive_sim_command(CLI::App& roam) {
                   "drive-fault (default 0x2310)");
   roam_cli::add_cia402_unit_options(cmd, o.get());
   cmd->add_option("--fault-object", o->fault_object, "cia402: object INDEX:SUB of --fault sdo-abort")
+      ->capture_default_str();
+  cmd->add_option("--sdo-delay-ms", o->sdo_delay_ms,
+                  "cia402: a slow drive: each SDO reply this late (0..10000 ms; prints the requests' progress)")
       ->capture_default_str();
   cmd->add_option("--fault-abort-code", o->fault_abort_code, "cia402: SDO abort code of --fault sdo-abort")
       ->capture_default_str();

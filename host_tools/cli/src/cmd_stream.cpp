@@ -5,23 +5,30 @@
 // final error, cycles, overruns, cycle-time statistics, faults and bus counters.
 //
 // The loop is roam::port::Streamer (roam/port/streamer.hpp) on SocketCAN; the field is the one
-// `roam field` / `roam rollout` evaluate (model_field.hpp). Exit codes: 0 stopped normally
-// (goal, duration, SIGINT/SIGTERM), 3 stopped on a latched fault, 2 bad input.
+// `roam field` / `roam rollout` evaluate (model_field.hpp). Exit codes (kExitCodesHelp, decided
+// in stream_exit_code()): 0 stopped normally (goal, duration, SIGINT/SIGTERM/SIGHUP/SIGQUIT) and
+// the drives confirmed idle; 3 a latched fault, or the drives not confirmed idle after the stop;
+// 2 bad input or set-up (nothing armed), or the --log could not be written at the end.
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <variant>
 #include <vector>
+
+#include <unistd.h>
 
 #include "cia402_options.hpp"
 #include "cli_options.hpp"
@@ -47,8 +54,26 @@ namespace roam_cli {
 namespace {
 
 constexpr int kExitFault = 3;
-constexpr double kMaxLogSeconds = 600.0;  // without --duration-s the log keeps the first 10 min
-constexpr std::int64_t kSettleUs = 300'000;  // after the stop: wait for heartbeats saying IDLE
+constexpr int kExitBadInput = 2;
+constexpr double kMaxLogSeconds = 600.0;  // the log keeps at most the first 10 min
+constexpr std::int64_t kSettleUs = 1'000'000;  // after the stop: wait for heartbeats saying IDLE
+
+constexpr const char* kExitCodesHelp =
+    "Exit codes: 0 stopped (goal, --duration-s, SIGINT/SIGTERM/SIGHUP/SIGQUIT) and every drive "
+    "confirmed idle by its heartbeat (cia402: pre-operational and the 0x1016 consumer cleared; "
+    "a drive never started needs no confirmation); 2 bad input or set-up error (options, files, "
+    "the CAN interface, the --log destination, the signal handlers): nothing was armed; or, after "
+    "a clean stop, the --log could not be written; 3 a latched fault (including a refused "
+    "configuration), or the drives NOT confirmed idle after the stop (a fault wins over a log "
+    "write failure, which is still reported).\n";
+
+// The exit code of a stream that ran, in one place: a fault or an unconfirmed stop is 3, and
+// neither is ever masked by a log write failure (2).
+int stream_exit_code(roam::port::StopReason why, bool idle_confirmed, bool log_written) {
+  if (why == roam::port::StopReason::fault || !idle_confirmed) return kExitFault;
+  if (!log_written) return kExitBadInput;
+  return 0;
+}
 
 struct StreamOptions : roam_cli::Cia402Units {  // cia402: --counts-per-turn, --vel-units-per-turn-per-s
   std::string iface = "vcan0";
@@ -69,6 +94,7 @@ struct StreamOptions : roam_cli::Cia402Units {  // cia402: --counts-per-turn, --
   double current_limit_a = 0.0;
   int rt_priority = 0;
   bool mlock = false;
+  bool allow_no_drive_side_timeout = false;  // cia402: both drive-side timeouts 0 accepted
   // cia402
   std::string mode = "pv";
   int master_node = 1;
@@ -86,12 +112,80 @@ struct Axis {
   int node;
 };
 
-void require_positive(double v, const std::string& option) {
-  if (!(std::isfinite(v) && v > 0.0)) {
-    std::ostringstream s;
-    s << option << ": must be a finite number > 0 (got " << v << ")";
-    throw roam_host::InputError(s.str());
+// The documented ranges of the number options (docs/can.md §1.1, --help): every timeout and
+// rate has an upper bound, so no int64(ms · 1000) overflows and no check is off by being huge.
+struct Bound {
+  const char* option;
+  double lo, hi;
+  const char* unit;
+  bool lo_open;
+};
+constexpr Bound kBounds[] = {
+    {"--rate-hz", 0, 10000, "Hz", true},
+    {"--duration-s", 0, 604800, "s", false},
+    {"--max-vel-turns-per-s", 0, 10000, "turns/s", true},
+    {"--max-accel-turns-per-s2", 0, 1e6, "turns/s^2", true},
+    {"--tolerance", 0, 1e6, "task units", false},
+    {"--heartbeat-timeout-ms", 0, 10000, "ms", true},
+    {"--stale-ms", 0, 10000, "ms", true},
+    {"--feedback-timeout-ms", 0, 10000, "ms", true},
+    {"--setpoint-timeout-ms", 0, 10000, "ms", true},
+    {"--arm-timeout-ms", 0, 60000, "ms", true},
+    {"--sdo-timeout-ms", 0, 10000, "ms", true},
+    {"--drive-heartbeat-ms", 1, 5000, "ms", false},
+    {"--master-heartbeat-ms", 1, 5000, "ms", false},
+    {"--master-heartbeat-timeout-ms", 0, 10000, "ms", false},
+    {"--rpdo-timeout-ms", 0, 10000, "ms", false},
+};
+
+void check_bound(double v, const char* option) {
+  for (const Bound& b : kBounds) {
+    if (std::strcmp(b.option, option) == 0) {
+      roam_cli::check_option_range(v, option, b.lo, b.hi, b.unit, b.lo_open);
+      return;
+    }
   }
+  throw std::logic_error(std::string("no bound for ") + option);
+}
+
+// " (LO..HI UNIT)" for an option's --help text.
+std::string range_text(const char* option) {
+  for (const Bound& b : kBounds) {
+    if (std::strcmp(b.option, option) == 0) {
+      std::ostringstream s;
+      if (b.lo_open) {
+        s << " (> " << b.lo << ", <= " << b.hi << " " << b.unit << ")";
+      } else {
+        s << " (" << b.lo << ".." << b.hi << " " << b.unit << ")";
+      }
+      return s.str();
+    }
+  }
+  return "";
+}
+
+// --log: checked before anything is armed (a missing directory or a read-only one must not be
+// found only at the end, where its error would hide the run's exit code): a file can be
+// created next to the destination, as the final atomic write does, and the destination is no
+// directory.
+void check_log_destination(const std::string& log) {
+  if (log.empty()) return;
+  namespace fs = std::filesystem;
+  const fs::path dest(log);
+  std::error_code ec;
+  if (fs::is_directory(dest, ec)) throw roam_host::InputError("--log " + log + ": is a directory");
+  if (dest.filename().empty()) throw roam_host::InputError("--log " + log + ": not a file name");
+  const fs::path dir = dest.parent_path().empty() ? fs::path(".") : dest.parent_path();
+  if (!fs::is_directory(dir, ec)) {
+    throw roam_host::InputError("--log " + log + ": directory " + dir.string() + " does not exist");
+  }
+  const fs::path probe = dir / ("." + dest.filename().string() + ".probe." + std::to_string(::getpid()));
+  std::FILE* f = std::fopen(probe.c_str(), "wb");
+  if (f == nullptr) {
+    throw roam_host::InputError("--log " + log + ": cannot write in " + dir.string() + ": " + std::strerror(errno));
+  }
+  std::fclose(f);
+  fs::remove(probe, ec);
 }
 
 std::vector<Axis> parse_axes(const std::vector<std::string>& specs, int dimension, const StreamOptions& o) {
@@ -195,6 +289,12 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
             const std::vector<double>& attractor) {
   using namespace roam::port;
   // ---- set-up: everything allocated here, nothing in the loop ----
+  // First: from here on a signal stops (before the start: nothing is armed) instead of killing
+  // the process halfway. Without the handlers a signal could end it with the drives enabled.
+  if (const int err = install_stop_signals()) {
+    throw roam_host::InputError(std::string("roam stream: cannot install the stop signal handlers "
+                                            "(SIGINT, SIGTERM, SIGHUP, SIGQUIT): ") + std::strerror(err));
+  }
   CanFilter filters[5 * D];
   int nf = 0;
   for (int k = 0; k < D; ++k) {
@@ -239,6 +339,10 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
     c.rpdo_timeout_ms = std::uint16_t(o.rpdo_timeout_ms);
     c.sdo_timeout_us = std::int64_t(o.sdo_timeout_ms * 1000.0);
     c.arm_timeout_us = std::int64_t(o.arm_timeout_ms * 1000.0);
+    // drive-side limits (0x607F, 0x6083/0x6084, 0x6085): the stream's own, in the drive's units
+    c.max_profile_vel_turns_per_s = o.max_vel;
+    c.profile_accel_turns_per_s2 = o.max_accel;
+    c.quick_stop_decel_turns_per_s2 = o.max_accel;
     owned402.push_back(std::make_unique<Cia402Drive>(can, *master, c));
     if (!owned402.back()->configured()) {
       throw roam_host::InputError("--axis/--master-node/--counts-per-turn/--vel-units-per-turn-per-s: invalid CiA 402 "
@@ -280,7 +384,7 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
     std::size_t dropped = 0;
     std::int64_t fault_t_us = -1;
   } log;
-  const double log_s = o.duration_s > 0 ? o.duration_s + 2.0 : kMaxLogSeconds;
+  const double log_s = o.duration_s > 0 ? std::fmin(o.duration_s + 2.0, kMaxLogSeconds) : kMaxLogSeconds;
   log.rows.reserve(o.log.empty() ? 0 : std::size_t(log_s * o.rate_hz) + 64);
   const bool keep = !o.log.empty();
   if (keep) {
@@ -297,7 +401,6 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
     }, &log);
   }
 
-  install_stop_signals();
   const RealtimeResult rt = setup_realtime({o.rt_priority, o.mlock});
   MonotonicClock clock;
   const std::int64_t t0 = clock.now_us();
@@ -307,17 +410,32 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
   const std::int64_t t_stop = clock.now_us();
 
   // ---- after: confirm the drives went idle (their heartbeats), then report ----
+  // Waits twice a heartbeat timeout at least (cia402: plus an SDO reply for the consumer
+  // clear): a live drive answers well within it, also on a loaded machine; it costs time only
+  // when the stop is not confirmed (exit 3), as the wait ends at the confirmation.
+  const std::int64_t settle_us =
+      std::max(kSettleUs, 2 * (std::int64_t(o.heartbeat_timeout_ms * 1000.0) +
+                               (o.cia402() ? std::int64_t(o.sdo_timeout_ms * 1000.0) : 0)));
   bool idle_confirmed = false;
-  for (std::int64_t t = clock.now_us(); t - t_stop < kSettleUs; t = clock.now_us()) {
+  for (std::int64_t t = clock.now_us(); t - t_stop < settle_us; t = clock.now_us()) {
     streamer.step(t);
     idle_confirmed = true;
     for (int k = 0; k < D; ++k) {
       const DriveFeedback fb = drives[k]->feedback(t);
-      // odrive: the heartbeat says IDLE; cia402: the heartbeat says pre-operational (the stop's
-      // NMT command: no PDOs, so no motion command is acted on)
-      const bool idle = o.cia402() ? owned402[std::size_t(k)]->nmt_state() == canopen::kNmtPreOp
-                                   : fb.drive_state == odrive::kStateIdle;
-      idle_confirmed = idle_confirmed && idle && fb.heartbeat_age_us < t - t_stop;
+      const bool fresh = fb.heartbeat_age_us < t - t_stop;
+      bool idle = false;
+      if (o.cia402()) {
+        // the heartbeat says pre-operational (the stop's NMT command: no PDOs, so no motion
+        // command is acted on) — or the drive was never started (stopped during the
+        // configuration: it stayed pre-operational); after a clean stop also the master
+        // heartbeat consumer is off again (0x1016:01 = 0): no heartbeat-loss EMCY at our exit
+        const Cia402Drive& d = *owned402[std::size_t(k)];
+        idle = (!d.nmt_started() || (d.nmt_state() == canopen::kNmtPreOp && fresh)) &&
+               (why == StopReason::fault || d.consumer_cleared());
+      } else {
+        idle = fb.drive_state == odrive::kStateIdle && fresh;  // the heartbeat says IDLE
+      }
+      idle_confirmed = idle_confirmed && idle;
     }
     if (idle_confirmed) break;
     clock.sleep_until_us(t + 2000);
@@ -370,7 +488,13 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
     std::cout << "master node " << o.master_node << ": SYNCs " << master->counters().syncs << ", heartbeats "
               << master->counters().heartbeats << ", tx failures " << master->counters().tx_failures << "\n";
   }
-  std::cout << "drives idle after stop: " << (idle_confirmed ? "confirmed by heartbeat" : "NOT confirmed") << "\n";
+  std::cout << "drives idle after stop: " << (idle_confirmed ? "confirmed by heartbeat" : "NOT confirmed");
+  if (o.cia402() && why != StopReason::fault) {
+    bool cleared = true;
+    for (const std::unique_ptr<Cia402Drive>& d : owned402) cleared = cleared && d->consumer_cleared();
+    std::cout << "; heartbeat consumers 0x1016:01 " << (cleared ? "cleared" : "NOT cleared");
+  }
+  std::cout << "\n";
   std::string config_errors;
   for (const std::unique_ptr<Cia402Drive>& d : owned402) {
     const char name = axes[std::size_t(&d - owned402.data())].name;
@@ -378,6 +502,7 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
     if (!e.empty()) config_errors += e + "\n";
   }
 
+  std::string log_error;
   if (keep) {
     std::vector<std::string> header = {"t", "phase"};
     for (int k = 0; k < D; ++k) header.push_back(std::string(1, axes[std::size_t(k)].name));
@@ -396,12 +521,18 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
       table.values.push_back(r.max_position_age_us == kAgeNever ? -1.0 : double(r.max_position_age_us) * 1e-3);
       table.values.push_back(double(r.faults));
     }
-    roam_host::write_csv(o.log, header, table);
+    try {
+      roam_host::write_csv(o.log, header, table);
+    } catch (const std::exception& e) {  // reported; the exit code of a fault still wins
+      log_error = std::string("roam stream: error: --log: ") + e.what() + "\n";
+    }
     if (log.dropped) std::cout << "log: the last " << log.dropped << " cycles were not kept\n";
   }
   std::cout.flush();
   if (!config_errors.empty()) std::cerr << config_errors << std::flush;
-  if (why == StopReason::fault) std::exit(kExitFault);
+  if (!log_error.empty()) std::cerr << log_error << std::flush;
+  const int code = stream_exit_code(why, idle_confirmed, log_error.empty());
+  if (code != 0) std::exit(code);
 }
 
 void run_stream(const StreamOptions& o) {
@@ -413,19 +544,30 @@ void run_stream(const StreamOptions& o) {
       throw roam_host::InputError("--current-limit-a: only with --protocol odrive");
     }
     roam_cli::check_cia402_units(o);
-    require_positive(o.sdo_timeout_ms, "--sdo-timeout-ms");
+    check_bound(o.sdo_timeout_ms, "--sdo-timeout-ms");
     if (o.mode != "pv" && o.mode != "csv") throw roam_host::InputError("--mode: pv or csv (got \"" + o.mode + "\")");
     if (o.master_node < 1 || o.master_node > 127) throw roam_host::InputError("--master-node: 1..127");
-    const auto ms = [](int v, const char* option, int lo) {
-      if (v < lo || v > 65535) {
-        throw roam_host::InputError(std::string(option) + ": " + std::to_string(lo) + "..65535 ms (got " +
-                                    std::to_string(v) + ")");
+    check_bound(o.drive_heartbeat_ms, "--drive-heartbeat-ms");
+    check_bound(o.master_heartbeat_ms, "--master-heartbeat-ms");
+    check_bound(o.master_heartbeat_timeout_ms, "--master-heartbeat-timeout-ms");
+    check_bound(o.rpdo_timeout_ms, "--rpdo-timeout-ms");
+    // Both drive-side timeouts off: if this program dies the drives keep the last velocity.
+    if (o.master_heartbeat_timeout_ms == 0 && o.rpdo_timeout_ms == 0) {
+      if (!o.allow_no_drive_side_timeout) {
+        throw roam_host::InputError(
+            "--master-heartbeat-timeout-ms 0 with --rpdo-timeout-ms 0: the drives would have no drive-side "
+            "timeout (if roam stream dies or hangs they keep the last velocity); set one of them, or give "
+            "--allow-no-drive-side-timeout to accept that");
       }
-    };
-    ms(o.drive_heartbeat_ms, "--drive-heartbeat-ms", 1);
-    ms(o.master_heartbeat_ms, "--master-heartbeat-ms", 1);
-    ms(o.master_heartbeat_timeout_ms, "--master-heartbeat-timeout-ms", 0);
-    ms(o.rpdo_timeout_ms, "--rpdo-timeout-ms", 0);
+      std::cerr << "roam stream: warning: --allow-no-drive-side-timeout: the drives have no drive-side timeout "
+                   "(master heartbeat consumer and RPDO timer off): if this program dies or hangs they keep "
+                   "the last velocity\n" << std::flush;
+    }
+    // The drive-side limits must fit the drive's units (0x607F UNSIGNED32, 0x60FF INTEGER32).
+    if (o.max_vel * o.vel_units_per_turn_per_s > 2147483647.0 || o.max_accel * o.vel_units_per_turn_per_s > 4294967295.0) {
+      throw roam_host::InputError("--max-vel-turns-per-s/--max-accel-turns-per-s2: times --vel-units-per-turn-per-s "
+                                  "beyond the drive's 32-bit velocity/acceleration objects");
+    }
     if (o.master_heartbeat_timeout_ms > 0 && o.master_heartbeat_timeout_ms <= o.master_heartbeat_ms) {
       throw roam_host::InputError("--master-heartbeat-timeout-ms: must exceed --master-heartbeat-ms (or be 0: off)");
     }
@@ -435,7 +577,7 @@ void run_stream(const StreamOptions& o) {
   } else {
     for (const char* opt : {"--counts-per-turn", "--vel-units-per-turn-per-s", "--mode", "--master-node",
                             "--drive-heartbeat-ms", "--master-heartbeat-ms", "--master-heartbeat-timeout-ms",
-                            "--rpdo-timeout-ms", "--sdo-timeout-ms"}) {
+                            "--rpdo-timeout-ms", "--sdo-timeout-ms", "--allow-no-drive-side-timeout"}) {
       if (o.cmd != nullptr && o.cmd->count(opt) > 0) {
         throw roam_host::InputError(std::string(opt) + ": only with --protocol cia402");
       }
@@ -447,21 +589,21 @@ void run_stream(const StreamOptions& o) {
   if (!o.obstacles.empty() && o.model.empty()) {
     throw roam_host::InputError("--obstacles: needs --model (a --scene brings its own obstacles)");
   }
-  require_positive(o.rate_hz, "--rate-hz");
-  if (o.rate_hz > 10000.0) throw roam_host::InputError("--rate-hz: at most 10000");
-  if (!(std::isfinite(o.turns_per_unit) && o.turns_per_unit != 0.0)) {
-    throw roam_host::InputError("--turns-per-unit: required, a finite non-zero number (motor turns per task unit)");
+  check_bound(o.rate_hz, "--rate-hz");
+  if (!(std::isfinite(o.turns_per_unit) && o.turns_per_unit != 0.0 && std::fabs(o.turns_per_unit) <= 1e6)) {
+    throw roam_host::InputError("--turns-per-unit: required, a finite non-zero number, |value| <= 1e6 (motor turns per task unit)");
   }
-  if (!(std::isfinite(o.duration_s) && o.duration_s >= 0.0)) throw roam_host::InputError("--duration-s: must be >= 0");
-  require_positive(o.max_vel, "--max-vel-turns-per-s");
-  require_positive(o.max_accel, "--max-accel-turns-per-s2");
-  if (!(std::isfinite(o.tolerance) && o.tolerance >= 0.0)) throw roam_host::InputError("--tolerance: must be >= 0");
-  require_positive(o.heartbeat_timeout_ms, "--heartbeat-timeout-ms");
-  require_positive(o.stale_ms, "--stale-ms");
-  require_positive(o.feedback_timeout_ms, "--feedback-timeout-ms");
-  require_positive(o.setpoint_timeout_ms, "--setpoint-timeout-ms");
-  require_positive(o.arm_timeout_ms, "--arm-timeout-ms");
+  check_bound(o.duration_s, "--duration-s");
+  check_bound(o.max_vel, "--max-vel-turns-per-s");
+  check_bound(o.max_accel, "--max-accel-turns-per-s2");
+  check_bound(o.tolerance, "--tolerance");
+  check_bound(o.heartbeat_timeout_ms, "--heartbeat-timeout-ms");
+  check_bound(o.stale_ms, "--stale-ms");
+  check_bound(o.feedback_timeout_ms, "--feedback-timeout-ms");
+  check_bound(o.setpoint_timeout_ms, "--setpoint-timeout-ms");
+  check_bound(o.arm_timeout_ms, "--arm-timeout-ms");
   if (o.rt_priority < 0 || o.rt_priority > 99) throw roam_host::InputError("--realtime-priority: 0..99");
+  check_log_destination(o.log);
 
   if (!o.model.empty()) {
     const std::optional<roam_host::AnyScene> obstacles = load_scene_option(o.obstacles, o.method);
@@ -502,7 +644,7 @@ void add_stream_command(CLI::App& roam) {
       "field -> saturation (--max-vel-turns-per-s) and slew (--max-accel-turns-per-s2) -> "
       "Set_Input_Vel. Arms the drives first (Clear_Errors, velocity mode, closed loop, "
       "confirmed by heartbeat); stops (zero, then IDLE) within --tolerance of the attractor, "
-      "after --duration-s, on SIGINT/SIGTERM, or on a latched fault: heartbeat loss, drive "
+      "after --duration-s, on SIGINT/SIGTERM/SIGHUP/SIGQUIT, or on a latched fault: heartbeat loss, drive "
       "error, stale feedback, bus-off, a stalled loop, a non-finite value (exit code 3). "
       "Enable the ODrive watchdog: it is what stops the motors if this program dies.\n"
       "--protocol cia402: --axis x=NODE with CANopen node IDs 1..127; arming = NMT pre-op, "
@@ -510,8 +652,13 @@ void add_stream_command(CLI::App& roam) {
       "mode, 0x6007 = quick stop, RPDO2 timer), NMT start, 0x06/0x07/0x0F until TPDO1 says "
       "Operation enabled; each cycle SYNC + RPDO2 target velocity; the master heartbeat comes "
       "from the loop. Stop: target 0, 0x07, 0x06, NMT pre-op; on a fault: target 0, quick "
-      "stop 0x02, NMT pre-op. A refused configuration (SDO abort) names the object and the "
-      "abort code (exit 3).\n");
+      "stop 0x02, NMT pre-op; after a clean stop 0x1016:01 = 0 (no heartbeat-loss EMCY once "
+      "this program ends). The start-up writes also set the drive-side limits: 0x607F = "
+      "--max-vel-turns-per-s, 0x6083/0x6084/0x6085 = --max-accel-turns-per-s2, times "
+      "--vel-units-per-turn-per-s. --master-heartbeat-timeout-ms 0 with --rpdo-timeout-ms 0 "
+      "is refused unless --allow-no-drive-side-timeout. A refused configuration (SDO abort) "
+      "names the object and the abort code (exit 3).\n" +
+      std::string(kExitCodesHelp));
   cmd->add_option("--iface", o->iface, "CAN interface")->capture_default_str();
   o->cmd = cmd;
   cmd->add_option("--protocol", o->protocol, "Drive protocol: odrive (CAN Simple) or cia402 (CANopen)")
@@ -522,36 +669,39 @@ void add_stream_command(CLI::App& roam) {
   cmd->add_option("--obstacles", o->obstacles, "Scene file whose obstacles the model's motion avoids");
   cmd->add_option("--scene", o->scene, "Scene file: its own dynamics and obstacles");
   add_method_option(cmd, &o->method);
-  cmd->add_option("--rate-hz", o->rate_hz, "Cycle rate")->capture_default_str();
+  cmd->add_option("--rate-hz", o->rate_hz, "Cycle rate" + range_text("--rate-hz"))->capture_default_str();
   cmd->add_option("--turns-per-unit", o->turns_per_unit, "Motor turns per task-space unit (sign: direction)")->required();
-  cmd->add_option("--duration-s", o->duration_s, "Stop after this time, 0 = at the attractor only")->capture_default_str();
+  cmd->add_option("--duration-s", o->duration_s, "Stop after this time, 0 = at the attractor only" + range_text("--duration-s"))->capture_default_str();
   cmd->add_option("--log", o->log, "Per-cycle CSV: t,phase,x,y[,z],vx,..,cmd_x,..,feedback_age_ms,faults");
-  cmd->add_option("--max-vel-turns-per-s", o->max_vel, "Command saturation")->capture_default_str();
-  cmd->add_option("--max-accel-turns-per-s2", o->max_accel, "Command slew limit")->capture_default_str();
-  cmd->add_option("--tolerance", o->tolerance, "Stop within this distance of the attractor (task units)")->capture_default_str();
-  cmd->add_option("--heartbeat-timeout-ms", o->heartbeat_timeout_ms, "Heartbeat loss after")->capture_default_str();
-  cmd->add_option("--stale-ms", o->stale_ms, "Refuse encoder estimates older than this")->capture_default_str();
-  cmd->add_option("--feedback-timeout-ms", o->feedback_timeout_ms, "Fault after stale feedback for this long")->capture_default_str();
-  cmd->add_option("--setpoint-timeout-ms", o->setpoint_timeout_ms, "Fault when a cycle comes this late")->capture_default_str();
-  cmd->add_option("--arm-timeout-ms", o->arm_timeout_ms, "Drives must confirm closed loop within")->capture_default_str();
+  cmd->add_option("--max-vel-turns-per-s", o->max_vel, "Command saturation" + range_text("--max-vel-turns-per-s"))->capture_default_str();
+  cmd->add_option("--max-accel-turns-per-s2", o->max_accel, "Command slew limit" + range_text("--max-accel-turns-per-s2"))->capture_default_str();
+  cmd->add_option("--tolerance", o->tolerance, "Stop within this distance of the attractor (task units)" + range_text("--tolerance"))->capture_default_str();
+  cmd->add_option("--heartbeat-timeout-ms", o->heartbeat_timeout_ms, "Heartbeat loss after" + range_text("--heartbeat-timeout-ms"))->capture_default_str();
+  cmd->add_option("--stale-ms", o->stale_ms, "Refuse encoder estimates older than this" + range_text("--stale-ms"))->capture_default_str();
+  cmd->add_option("--feedback-timeout-ms", o->feedback_timeout_ms, "Fault after stale feedback for this long" + range_text("--feedback-timeout-ms"))->capture_default_str();
+  cmd->add_option("--setpoint-timeout-ms", o->setpoint_timeout_ms, "Fault when a cycle comes this late" + range_text("--setpoint-timeout-ms"))->capture_default_str();
+  cmd->add_option("--arm-timeout-ms", o->arm_timeout_ms, "Drives must confirm closed loop within" + range_text("--arm-timeout-ms"))->capture_default_str();
   cmd->add_option("--current-limit-a", o->current_limit_a, "Send Set_Limits with this current limit (0: don't)");
   cmd->add_option("--realtime-priority", o->rt_priority, "SCHED_FIFO priority 1..99 (0: off)")->capture_default_str();
   cmd->add_flag("--mlock", o->mlock, "mlockall before the loop");
+  cmd->add_flag("--allow-no-drive-side-timeout", o->allow_no_drive_side_timeout,
+                "cia402: accept --master-heartbeat-timeout-ms 0 with --rpdo-timeout-ms 0 (no drive-side "
+                "timeout: a warning on every start)");
   roam_cli::add_cia402_unit_options(cmd, o.get());
   cmd->add_option("--mode", o->mode, "cia402: pv (profile velocity, 3) or csv (cyclic sync velocity, 9)")
       ->check(CLI::IsMember({"pv", "csv"}))
       ->capture_default_str();
   cmd->add_option("--master-node", o->master_node, "cia402: the master's node ID (its heartbeat)")->capture_default_str();
-  cmd->add_option("--drive-heartbeat-ms", o->drive_heartbeat_ms, "cia402: drive heartbeat period written to 0x1017")
+  cmd->add_option("--drive-heartbeat-ms", o->drive_heartbeat_ms, "cia402: drive heartbeat period written to 0x1017" + range_text("--drive-heartbeat-ms"))
       ->capture_default_str();
-  cmd->add_option("--master-heartbeat-ms", o->master_heartbeat_ms, "cia402: the master's heartbeat period")
+  cmd->add_option("--master-heartbeat-ms", o->master_heartbeat_ms, "cia402: the master's heartbeat period" + range_text("--master-heartbeat-ms"))
       ->capture_default_str();
   cmd->add_option("--master-heartbeat-timeout-ms", o->master_heartbeat_timeout_ms,
-                  "cia402: drive-side master heartbeat consumer 0x1016 (0: off)")
+                  "cia402: drive-side master heartbeat consumer 0x1016 (0: off)" + range_text("--master-heartbeat-timeout-ms"))
       ->capture_default_str();
-  cmd->add_option("--rpdo-timeout-ms", o->rpdo_timeout_ms, "cia402: RPDO2 event timer 0x1401:05 (0: off)")
+  cmd->add_option("--rpdo-timeout-ms", o->rpdo_timeout_ms, "cia402: RPDO2 event timer 0x1401:05 (0: off)" + range_text("--rpdo-timeout-ms"))
       ->capture_default_str();
-  cmd->add_option("--sdo-timeout-ms", o->sdo_timeout_ms, "cia402: SDO reply timeout during configuration")
+  cmd->add_option("--sdo-timeout-ms", o->sdo_timeout_ms, "cia402: SDO reply timeout during configuration" + range_text("--sdo-timeout-ms"))
       ->capture_default_str();
   cmd->callback([o] { run_stream(*o); });
 }
