@@ -6,7 +6,7 @@ add_executable(roam-hil-min-gamma ${CMAKE_CURRENT_LIST_DIR}/case_min_gamma.cpp)
 target_link_libraries(roam-hil-min-gamma PRIVATE roam::schema roam_warnings)
 
 set(roam_hil_artifacts ${PROJECT_BINARY_DIR}/hil-artifacts)
-foreach(hil_case closed_loop obstacle heartbeat_loss sigkill_watchdog bus_noise)
+foreach(hil_case closed_loop obstacle heartbeat_loss sigkill_watchdog bus_noise stop_signals)
   add_test(NAME hil_${hil_case}
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout-s 120 --
                    ${CMAKE_CURRENT_LIST_DIR}/case_${hil_case}.sh $<TARGET_FILE_DIR:roam>

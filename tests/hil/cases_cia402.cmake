@@ -3,7 +3,7 @@
 # the kernel has vcan, else in the VM. Each case keeps a `candump -L` log and its outputs in
 # build/hil-artifacts/<case>.*. Included at the end of tests/hil/CMakeLists.txt.
 set(roam_hil_artifacts ${PROJECT_BINARY_DIR}/hil-artifacts)
-foreach(hil_case closed_loop obstacle heartbeat_loss reboot sdo_abort sigkill drive_fault bus_noise)
+foreach(hil_case closed_loop obstacle heartbeat_loss reboot sdo_abort sigkill drive_fault bus_noise stop_signals)
   add_test(NAME hil_cia402_${hil_case}
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout-s 120 --
                    ${CMAKE_CURRENT_LIST_DIR}/case_cia402_${hil_case}.sh $<TARGET_FILE_DIR:roam>
