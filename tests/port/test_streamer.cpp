@@ -6,11 +6,13 @@
 
 #include <atomic>
 #include <cmath>
+#include <csignal>
 #include <limits>
 #include <random>
 #include <vector>
 
 #include "rig.hpp"
+#include "roam/port/linux/stop_signals.hpp"
 #include "roam/port/streamer.hpp"
 #include <roam/roam.hpp>
 
@@ -345,4 +347,36 @@ TEST_CASE("an unconfigured streamer never arms") {
   c.max_vel_turns_per_s = std::nan("");
   Bench<LinearField> n(1.0, 1.0, c);
   CHECK_FALSE(n.s.configured());
+}
+
+TEST_CASE("a stop requested before start() arms nothing (the flag set before run())") {
+  Bench<LinearField> b(30.0, 30.0);
+  std::atomic<bool> stop{true};  // e.g. SIGTERM during the set-up
+  const std::size_t from = b.r.log.size();
+  CHECK(b.s.run(b.r.clock, &stop, 0) == StopReason::stop_requested);
+  CHECK(b.s.phase() == StreamPhase::stopped);
+  CHECK(b.s.faults() == 0);
+  b.r.tick_sim(10'000);
+  for (std::uint8_t node = 0; node < 2; ++node) {
+    CHECK(b.r.frames(odrive::make_id(node, odrive::kClearErrors), from).empty());
+    for (const CanFrame& f : b.r.frames(odrive::make_id(node, odrive::kSetAxisState), from)) {
+      std::uint32_t state = 0;
+      REQUIRE(odrive::decode_set_axis_state(f, &state) == odrive::Decode::ok);
+      CHECK(state != odrive::kStateClosedLoop);
+    }
+    CHECK(b.r.sim.axis(node).state() == odrive::kStateIdle);
+  }
+  CHECK(b.r.x.feedback(b.r.now()).state == DriveState::disarmed);
+  CHECK(b.s.counters().cycles == 0);
+}
+
+TEST_CASE("stop signals: SIGINT, SIGTERM, SIGHUP and SIGQUIT each set the stop flag") {
+  REQUIRE(install_stop_signals() == 0);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) {
+    stop_flag().store(false);
+    CHECK(std::raise(sig) == 0);  // before SIGHUP/SIGQUIT were handled: the process ended here
+    CHECK(stop_flag().load());
+    CHECK(stop_signal() == sig);
+  }
+  stop_flag().store(false);
 }

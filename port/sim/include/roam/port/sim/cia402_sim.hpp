@@ -11,8 +11,8 @@
 // Model (CiA 301 + 402, the subset the master of cia402_drive.hpp uses):
 //  - object dictionary of the objects used (PDO comm/mapping 0x1400/1401/1600/1601/1800/1801/
 //    1A00/1A01, 0x1000, 0x1001, 0x1016, 0x1017, 0x603F, 0x6007, 0x6040, 0x6041, 0x605A,
-//    0x6060, 0x6061, 0x6064, 0x606C, 0x607A, 0x6083, 0x6085, 0x60FF); at boot the PDOs are
-//    disabled and unmapped and 0x1017 is 0 (no heartbeat): the master must configure them.
+//    0x6060, 0x6061, 0x6064, 0x606C, 0x607A, 0x607F, 0x6083, 0x6084, 0x6085, 0x60FF); at boot
+//    the PDOs are disabled and unmapped and 0x1017 is 0 (no heartbeat): the master must configure them.
 //  - expedited SDO server: unknown object 0x06020000, unknown sub 0x06090011, read-only
 //    0x06010002, wrong size 0x06070010, mapping count > 2 0x06040042, mapping a PDO that is
 //    enabled 0x06010000 (PDO maps are written with the PDO disabled, as on real drives).
@@ -21,8 +21,9 @@
 //    is the note's layout (other layouts are not modelled: RPDOs ignored, TPDOs not sent).
 //  - TPDO1/TPDO2 on every SYNC (transmission type 1); RPDOs act on reception.
 //  - the 402 state machine of cia402.hpp; PV (3) and CSV (9): the velocity follows 0x60FF
-//    with a first-order lag and the 0x6083 acceleration limit, the position integrates it
-//    (the motor of plant.hpp);
+//    clamped to ±0x607F (max profile velocity), with a first-order lag and the 0x6083
+//    acceleration / 0x6084 deceleration limits, the position integrates it (the motor of
+//    plant.hpp);
 //    quick-stop active ramps to zero at 0x6085, then → switch-on disabled (0x605A = 2).
 //  - producer heartbeat every 0x1017 ms; consumer heartbeat of 0x1016:01 (starts with the
 //    first heartbeat seen) and the RPDO2 event timer 0x1401:05 (starts with the first RPDO2
@@ -30,7 +31,7 @@
 //    operation is enabled, the 0x6007 reaction: 1 fault, 2 disable voltage, 3 quick stop.
 //    Leaving operational while operation is enabled triggers the same reaction.
 //  - fault injection: stop the heartbeat, go silent (send nothing, SDO replies included), reboot (boot-up message), an SDO abort
-//    on a chosen object, a drive fault with its EMCY.
+//    on a chosen object, a drive fault with its EMCY; slow SDO replies (set_sdo_reply_delay_us).
 #ifndef ROAM_PORT_SIM_CIA402_SIM_HPP_INCLUDED
 #define ROAM_PORT_SIM_CIA402_SIM_HPP_INCLUDED
 
@@ -54,6 +55,8 @@ struct Cia402SimConfig {
   double vel_time_constant_s = 0.01;
   std::uint32_t profile_accel_units = 4096u * 100u;   ///< 0x6083 default, units/s
   std::uint32_t quick_stop_decel_units = 4096u * 200u;  ///< 0x6085 default, units/s
+  std::uint32_t profile_decel_units = 0;                ///< 0x6084 default, units/s; 0: = 0x6083
+  std::uint32_t max_profile_vel_units = 0xFFFFFFFFu;    ///< 0x607F default, units
   double initial_pos_turns = 0.0;
 };
 
@@ -75,7 +78,7 @@ struct Cia402SimCounters {
 
 class Cia402Sim {
  public:
-  static constexpr int kMaxEntries = 48;
+  static constexpr int kMaxEntries = 52;
   static constexpr int kMaxFramesPerPoll = sim::kMaxFramesPerPoll;
 
   /// (Re)boots the drive with this configuration.
@@ -103,7 +106,7 @@ class Cia402Sim {
     } else if (f.id == canopen::kCobSync) {
       if (canopen::decode_sync(f) == canopen::Decode::ok) on_sync(tx);
     } else if (f.id == canopen::kCobSdoRx + n) {
-      on_sdo(f, tx);
+      on_sdo(f, tx, now_us);
     } else if (f.id == canopen::kCobRpdo1 + n) {
       canopen::Rpdo1 p;
       if (canopen::decode_rpdo1(f, &p) != canopen::Decode::ok) {
@@ -141,6 +144,11 @@ class Cia402Sim {
   /// producer heartbeat when due.
   void step(std::int64_t now_us, Transport& tx) {
     advance(now_us);
+    if (reply_pending_ && now_us >= reply_due_us_) {
+      reply_pending_ = false;
+      std::uint64_t dummy = 0;
+      send(tx, pending_reply_, pending_is_abort_ ? &counters_.sdo_aborts : &dummy);
+    }
     if (boot_pending_) {
       boot_pending_ = false;
       if (!silent_) {
@@ -180,6 +188,9 @@ class Cia402Sim {
   // ---- fault injection ----
   void set_heartbeats(bool on) { heartbeats_ = on; }
   void set_silent(bool on) { silent_ = on; }
+  /// A slow drive: each SDO reply goes out `us` after the request (applied at once; at most one
+  /// reply waits, a newer request sends the waiting one first). 0: at once.
+  void set_sdo_reply_delay_us(std::int64_t us) { sdo_delay_us_ = us > 0 ? us : 0; }
   /// The drive resets (power glitch): defaults restored, boot-up message at the next step.
   void reboot() { boot(); }
   /// The next SDO access to index:sub is aborted with `code` (0: no injection).
@@ -256,7 +267,9 @@ class Cia402Sim {
     add(0x6064, 0, 4, false, 0);
     add(0x606C, 0, 4, false, 0);
     add(0x607A, 0, 4, true, 0);
+    add(0x607F, 0, 4, true, config_.max_profile_vel_units);
     add(0x6083, 0, 4, true, config_.profile_accel_units);
+    add(0x6084, 0, 4, true, config_.profile_decel_units != 0 ? config_.profile_decel_units : config_.profile_accel_units);
     add(0x6085, 0, 4, true, config_.quick_stop_decel_units);
     add(0x60FF, 0, 4, true, 0);
     nmt_ = canopen::kNmtPreOp;
@@ -264,6 +277,7 @@ class Cia402Sim {
     last_cw_ = 0;
     master_hb_seen_ = false;
     rpdo2_seen_ = false;
+    reply_pending_ = false;
     boot_pending_ = true;
   }
 
@@ -370,7 +384,23 @@ class Cia402Sim {
     }
   }
 
-  void on_sdo(const CanFrame& f, Transport& tx) {
+  void reply(Transport& tx, const CanFrame& f, bool is_abort, std::int64_t now_us) {
+    if (sdo_delay_us_ == 0) {
+      std::uint64_t dummy = 0;
+      send(tx, f, is_abort ? &counters_.sdo_aborts : &dummy);
+      return;
+    }
+    if (reply_pending_) {
+      std::uint64_t dummy = 0;
+      send(tx, pending_reply_, pending_is_abort_ ? &counters_.sdo_aborts : &dummy);
+    }
+    pending_reply_ = f;
+    pending_is_abort_ = is_abort;
+    reply_due_us_ = now_us + sdo_delay_us_;
+    reply_pending_ = true;
+  }
+
+  void on_sdo(const CanFrame& f, Transport& tx, std::int64_t now_us) {
     canopen::Sdo r;
     const std::uint8_t n = config_.node_id;
     CanFrame out;
@@ -379,7 +409,7 @@ class Cia402Sim {
       if (f.len == 8 && is_classic_standard_data(f)) {
         const std::uint16_t index = std::uint16_t(f.data[1] | (f.data[2] << 8));
         if (canopen::encode_sdo_abort(n, index, f.data[3], canopen::kSdoAbortBadCommand, false, &out)) {
-          send(tx, out, &counters_.sdo_aborts);
+          reply(tx, out, true, now_us);
         }
       }
       return;
@@ -388,7 +418,7 @@ class Cia402Sim {
     ++counters_.sdo_requests;
     const std::uint32_t code = sdo_access(r);
     if (code != 0) {
-      if (canopen::encode_sdo_abort(n, r.index, r.sub, code, false, &out)) send(tx, out, &counters_.sdo_aborts);
+      if (canopen::encode_sdo_abort(n, r.index, r.sub, code, false, &out)) reply(tx, out, true, now_us);
       return;
     }
     bool ok = false;
@@ -398,8 +428,7 @@ class Cia402Sim {
       ok = canopen::encode_sdo_upload_reply(n, r.index, r.sub, read(r.index, r.sub),
                                             find(r.index, r.sub)->size, &out);
     }
-    std::uint64_t dummy = 0;
-    if (ok) send(tx, out, &dummy);
+    if (ok) reply(tx, out, false, now_us);
   }
 
   // 0: done; else the abort code.
@@ -458,7 +487,12 @@ class Cia402Sim {
     in.accel = double(get(0x6083, 0));
     in.pos_per_vel = config_.counts_per_turn / config_.vel_units_per_turn_per_s;
     if (state_ == cia402::State::operation_enabled && velocity_mode) {
-      in.target = double(std::int32_t(get(0x60FF, 0)));
+      // the target clamped to ±0x607F; speeding up at 0x6083, slowing down at 0x6084
+      const double vmax = double(get(0x607F, 0));
+      const double target = double(std::int32_t(get(0x60FF, 0)));
+      in.target = target > vmax ? vmax : (target < -vmax ? -vmax : target);
+      const double v = plant_.vel();
+      if (in.target * v < 0.0 || std::fabs(in.target) < std::fabs(v)) in.accel = double(get(0x6084, 0));
       in.tau_s = config_.vel_time_constant_s;
       in.limited = true;
     } else if (state_ == cia402::State::quick_stop_active) {
@@ -500,6 +534,11 @@ class Cia402Sim {
   std::uint8_t abort_sub_ = 0;
   std::uint32_t abort_code_ = 0;
   std::uint16_t last_emcy_ = 0;
+  std::int64_t sdo_delay_us_ = 0;
+  bool reply_pending_ = false;
+  bool pending_is_abort_ = false;
+  CanFrame pending_reply_;
+  std::int64_t reply_due_us_ = 0;
   Cia402SimCounters counters_;
 };
 
