@@ -51,6 +51,7 @@ void apply_error_frame(std::uint32_t can_id, const std::uint8_t* data, std::uint
     ++c->restarts;
     *state = BusState::error_active;
   }
+  if (can_id & CAN_ERR_TX_TIMEOUT) ++c->tx_timeouts;
   if (can_id & CAN_ERR_CRTL) {
     if (ctrl & (CAN_ERR_CRTL_RX_OVERFLOW | CAN_ERR_CRTL_TX_OVERFLOW)) ++c->controller_overflows;
     if (ctrl & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) {

@@ -39,7 +39,9 @@
 //    or one beyond max_vel_units never reaches the wire: non-finite is latched (the safe stop
 //    sends zero instead).
 //  - disarm(): RPDO2 zero, disable operation 0x07, shutdown 0x06, NMT pre-operational. The
-//    fault safe stop: RPDO2 zero, quick stop 0x02, NMT pre-operational.
+//    fault safe stop: RPDO2 zero, quick stop 0x02, NMT pre-operational. Frames refused are
+//    sent again by resend_stop() (drive_base.hpp); a heartbeat in pre-operational/stopped or a
+//    TPDO1 statusword other than Operation enabled received after the stop began confirms it.
 //  - feedback: TPDO2 position/velocity in turns; drive_state = the statusword.
 #ifndef ROAM_PORT_CIA402_DRIVE_HPP_INCLUDED
 #define ROAM_PORT_CIA402_DRIVE_HPP_INCLUDED
@@ -202,7 +204,7 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
       if (canopen::decode_tpdo1(frame, &p) != canopen::Decode::ok) {
         ++counters_.malformed_frames;
       } else {
-        on_status(p, now_us);
+        on_status(p, stamp, now_us);
       }
     } else {
       canopen::Tpdo2 p;
@@ -254,8 +256,9 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
     return true;
   }
 
-  void disarm(std::int64_t /*now_us*/) override {
+  void disarm(std::int64_t now_us) override {
     sdo_.cancel();
+    begin_stop(now_us);
     if (state_ != DriveState::disarmed) stop(false);
     monitoring_ = false;
     phase_ = Phase::idle;
@@ -320,6 +323,9 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
   void on_heartbeat(const canopen::Heartbeat& hb, std::int64_t stamp_us, std::int64_t now_us) {
     on_heartbeat_at(stamp_us);
     nmt_state_ = hb.state;
+    if (hb.state == canopen::kNmtPreOp || hb.state == canopen::kNmtStopped) {
+      confirm_stop(stamp_us);  // out of operational: no PDO moves it
+    }
     if (hb.state == canopen::kNmtBootUp) {
       ++boot_ups_;
       if (phase_ == Phase::configuring && sdo_.busy() && sdo_.counters().acks == acks_at_arm_) {
@@ -338,10 +344,11 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
     }
   }
 
-  void on_status(const canopen::Tpdo1& p, std::int64_t now_us) {
+  void on_status(const canopen::Tpdo1& p, std::int64_t stamp_us, std::int64_t now_us) {
     drive_state_ = p.statusword;
     mode_display_ = p.mode_display;
     const cia402::State s = cia402::decode_state(p.statusword);
+    if (s != cia402::State::operation_enabled) confirm_stop(stamp_us);  // power stage stopping/off
     if (state_ == DriveState::armed) {
       if (s == cia402::State::fault || s == cia402::State::fault_reaction_active) {
         latch_fault(kDriveFaultDriveError, now_us);
@@ -367,16 +374,16 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
   }
 
   // Safe stop (quick) or disarm: zero first, then the 402 command, then leave operational.
-  void stop(bool quick) {
-    send_target(0);
-    if (quick) {
-      send_controlword(cia402::kCwQuickStop);
-    } else {
-      send_controlword(cia402::kCwDisableOperation);
-      send_controlword(cia402::kCwShutdown);
+  void stop(bool quick) { run_stop(quick); }
+  int stop_frame_count() const { return stop_quick_ ? 3 : 4; }
+  bool send_stop_frame(int i) {
+    if (i == 0) return send_target(0);
+    if (i == stop_frame_count() - 1) {
+      CanFrame f;
+      return canopen::encode_nmt(canopen::kNmtPreOperational, config_.node_id, &f) && send(f);
     }
-    CanFrame f;
-    if (canopen::encode_nmt(canopen::kNmtPreOperational, config_.node_id, &f)) send(f);
+    if (stop_quick_) return send_controlword(cia402::kCwQuickStop);
+    return send_controlword(i == 1 ? cia402::kCwDisableOperation : cia402::kCwShutdown);
   }
 
   bool send_target(std::int32_t target_units) {

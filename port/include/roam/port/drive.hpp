@@ -51,6 +51,15 @@ enum DriveFault : std::uint32_t {
   kDriveFaultSetpointTimeout = 1u << 7,  ///< the host did not produce a setpoint in time
   kDriveFaultTx = 1u << 8,               ///< a safety-relevant frame could not be sent
   kDriveFaultClock = 1u << 9,            ///< the host clock went backwards (its timeouts are void)
+  kDriveFaultErrorPassive = 1u << 10,    ///< the controller stayed error-passive too long
+};
+
+/// Whether a drive's last stop (disarm or fault stop) is confirmed by the drive itself.
+enum class StopStatus : std::uint8_t {
+  none,           ///< no stop of an armed or arming drive since the last arm()
+  pending,        ///< stop sent (or refused), the drive has not confirmed it yet
+  confirmed,      ///< the drive reported its stopped state after the stop began
+  not_confirmed,  ///< (the streamer's verdict) no confirmation within the stop timeout
 };
 
 inline constexpr std::int64_t kAgeNever = INT64_MAX;
@@ -74,6 +83,7 @@ struct DriveCounters {
   std::uint64_t commands_sent = 0;
   std::uint64_t tx_failures = 0;
   std::uint64_t faults_latched = 0;
+  std::uint64_t stop_frames_resent = 0;  ///< stop frames sent again after a refusal or unconfirmed
 };
 
 class VelocityDrive {
@@ -89,10 +99,29 @@ class VelocityDrive {
   virtual void latch_fault(std::uint32_t fault, std::int64_t now_us) = 0;
   virtual DriveFeedback feedback(std::int64_t now_us) const = 0;
   virtual const DriveCounters& counters() const = 0;
+  /// The first half of a stop, for stopping several drives: the zero setpoint alone, so every
+  /// drive's zero goes out before any disable; the disarm()/latch_fault() that follows at the
+  /// same time sends the rest of the stop sequence.
+  virtual void stop_zero(std::int64_t now_us) = 0;
+  /// After a stop, each cycle until the drive confirms it: the frames of the stop sequence not
+  /// yet accepted by the transport, zero_part (the zero) or the rest; `restart` sends the
+  /// whole sequence again (accepted, but not confirmed).
+  virtual void resend_stop(bool zero_part, bool restart) = 0;
+  virtual StopStatus stop_status() const = 0;
 
  protected:
   ~VelocityDrive() = default;
 };
+
+inline const char* stop_status_name(StopStatus s) {
+  switch (s) {
+    case StopStatus::none: return "none";
+    case StopStatus::pending: return "pending";
+    case StopStatus::confirmed: return "confirmed";
+    case StopStatus::not_confirmed: return "NOT confirmed";
+  }
+  return "?";
+}
 
 inline const char* drive_state_name(DriveState s) {
   switch (s) {
@@ -109,11 +138,11 @@ inline const char* drive_fault_names(std::uint32_t faults, char* buf, int size) 
   static constexpr const char* kNames[] = {"heartbeat-lost", "drive-error",   "unexpected-state",
                                            "arm-timeout",    "stale-feedback", "bus-off",
                                            "non-finite",     "setpoint-timeout", "tx-failure",
-                                           "clock-backwards"};
+                                           "clock-backwards", "error-passive"};
   int n = 0;
   if (size <= 0) return buf;
   buf[0] = '\0';
-  for (int bit = 0; bit < 10; ++bit) {
+  for (int bit = 0; bit < 11; ++bit) {
     if (!(faults & (1u << bit))) continue;
     for (const char* p = n ? " " : ""; *p && n < size - 1; ++p) buf[n++] = *p;
     for (const char* p = kNames[bit]; *p && n < size - 1; ++p) buf[n++] = *p;

@@ -9,8 +9,19 @@
 //     bool can_carry(double vel) const;        // finite and within what the protocol carries
 //     bool send_velocity(double vel);          // encode the setpoint and send() it
 //     void safe_stop(std::int64_t now_us);     // once, on entering the fault state
+//     int stop_frame_count() const;            // the stop sequence: frame 0 the zero, then
+//     bool send_stop_frame(int i);             //   the disable frames (idle, 402 commands, NMT)
 //     ...on_frame, poll, arm, disarm (VelocityDrive)
 //   };
+//
+// The stop (disarm() or a fault's safe stop) is a sequence of frames sent through
+// run_stop(quick): frame 0 is the zero setpoint, the rest disable the drive. A frame the
+// transport refuses is not forgotten: resend_stop() sends it in a later cycle (the streamer
+// calls it each cycle after a stop, the zeros of every drive first), and the whole sequence
+// again while the drive has not confirmed; the drive
+// confirms the stop from its own state (ODrive heartbeat IDLE, CiA 402 NMT pre-operational or
+// a statusword other than Operation enabled), received after the stop began: stop_status().
+// A stop of a drive that was never armed or arming is sent once and not tracked.
 //
 // Static polymorphism (CRTP): no virtual call beyond the VelocityDrive interface itself, no
 // heap, no exceptions; errors are the latched fault bits and the counters.
@@ -55,10 +66,29 @@ class DriveBase : public VelocityDrive {
     faults_ |= fault;
     if (state_ != DriveState::fault) {
       ++counters_.faults_latched;
+      begin_stop(now_us);
       state_ = DriveState::fault;
       self().safe_stop(now_us);
     }
   }
+
+  void stop_zero(std::int64_t now_us) override {
+    begin_stop(now_us);
+    if (stop_status_ != StopStatus::pending) return;  // untracked: disarm() sends it as before
+    stop_quick_ = false;
+    send_stop_frames(true, false);
+  }
+
+  void resend_stop(bool zero_part, bool restart) override {
+    if (stop_status_ != StopStatus::pending) return;
+    if (restart) stop_unsent_ = all_stop_frames();
+    const std::uint32_t before = stop_unsent_;
+    send_stop_frames(zero_part, !zero_part);
+    if ((before & 1u) && !(stop_unsent_ & 1u)) stop_unsent_ |= ~1u;  // a zero again: its disable follows
+    counters_.stop_frames_resent += std::uint64_t(popcount(before & ~stop_unsent_));
+  }
+
+  StopStatus stop_status() const override { return stop_status_; }
 
   DriveFeedback feedback(std::int64_t now_us) const override {
     DriveFeedback fb;
@@ -83,6 +113,35 @@ class DriveBase : public VelocityDrive {
     faults_ = kDriveFaultNone;
     state_ = DriveState::arming;
     arm_started_us_ = now_us;
+    stop_status_ = StopStatus::none;
+    stop_unsent_ = 0;
+    stop_begun_us_ = INT64_MIN;
+  }
+  /// A stop begins (before the state changes): tracked if the drive was arming or armed; a
+  /// stop already begun at this time (stop_zero() sent its zero) continues where it is.
+  void begin_stop(std::int64_t now_us) {
+    if (stop_begun_us_ == now_us) return;
+    const bool active = state_ == DriveState::arming || state_ == DriveState::armed;
+    if (active || stop_status_ == StopStatus::pending) {
+      if (stop_status_ != StopStatus::pending) stop_started_us_ = now_us;
+      stop_status_ = StopStatus::pending;
+    }
+    stop_unsent_ = all_stop_frames();
+    stop_begun_us_ = now_us;
+  }
+  /// Sends the frames of the stop sequence not sent yet (frame 0, the zero, unless
+  /// stop_zero() sent it), in order; refused ones stay for resend_stop() when the stop is
+  /// tracked. quick: the fault variant.
+  void run_stop(bool quick) {
+    stop_quick_ = quick;
+    send_stop_frames(true, true);
+    if (stop_status_ != StopStatus::pending) stop_unsent_ = 0;  // untracked: sent once
+  }
+  /// The drive reports its stopped state, in a frame received at stamp_us.
+  void confirm_stop(std::int64_t stamp_us) {
+    if (stop_status_ == StopStatus::pending && stamp_us >= stop_started_us_) {
+      stop_status_ = StopStatus::confirmed;
+    }
   }
   /// After the adapter's disarm frames: disarmed, unless a fault stays latched.
   void end_disarm() {
@@ -117,8 +176,27 @@ class DriveBase : public VelocityDrive {
   bool heartbeat_ever_ = false;
   std::uint32_t drive_error_ = 0;        ///< DriveFeedback::drive_error
   std::uint32_t drive_state_ = 0;        ///< DriveFeedback::drive_state
+  StopStatus stop_status_ = StopStatus::none;
+  bool stop_quick_ = false;              ///< the stop sequence in progress is the fault variant
+  std::uint32_t stop_unsent_ = 0;        ///< bit i: frame i of the stop sequence not sent yet
+  std::int64_t stop_started_us_ = 0;     ///< the tracked stop began
+  std::int64_t stop_begun_us_ = INT64_MIN;  ///< the last begin_stop()
 
  private:
+  static constexpr std::uint32_t all_stop_frames() { return ~0u; }  // (the count may change with quick)
+  void send_stop_frames(bool zero, bool rest) {
+    const int n = self().stop_frame_count();
+    for (int i = zero ? 0 : 1; i < (rest ? n : 1); ++i) {
+      if ((stop_unsent_ & (1u << i)) && self().send_stop_frame(i)) stop_unsent_ &= ~(1u << i);
+    }
+  }
+
+  static int popcount(std::uint32_t v) {
+    int n = 0;
+    for (; v != 0; v &= v - 1) ++n;
+    return n;
+  }
+
   Adapter& self() { return static_cast<Adapter&>(*this); }
   const Adapter& self() const { return static_cast<const Adapter&>(*this); }
 

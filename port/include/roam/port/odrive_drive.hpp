@@ -17,7 +17,9 @@
 //    heartbeat-lost (counted in heartbeat_misses). Monitoring starts at arm().
 //  - command(): Set_Input_Vel(v, 0); while arming Set_Input_Vel(0, 0). A non-finite value or
 //    one beyond a float's range never reaches the wire: non-finite is latched.
-//  - the safe stop is Set_Input_Vel(0, 0) then Set_Axis_State(IDLE).
+//  - the safe stop is Set_Input_Vel(0, 0) then Set_Axis_State(IDLE) (drive_base.hpp: frames
+//    refused are sent again by resend_stop()); a heartbeat in IDLE received after the stop
+//    began confirms it (stop_status()).
 //  - encoder estimates are accepted from any state; their age comes from the frame's
 //    timestamp (kernel time) when it has one.
 //  - frames for this node with the wrong length, RTR/FD flags or non-finite floats are
@@ -119,7 +121,8 @@ class OdriveDrive final : public DriveBase<OdriveDrive> {
   }
 
   void disarm(std::int64_t now_us) override {
-    safe_stop(now_us);
+    begin_stop(now_us);
+    run_stop(false);
     end_disarm();
   }
 
@@ -140,10 +143,13 @@ class OdriveDrive final : public DriveBase<OdriveDrive> {
     return odrive::encode_set_input_vel(config_.node_id, float(vel_turns_per_s), 0.f, &f) && send(f);
   }
   /// Set_Input_Vel(0, 0), then Set_Axis_State(IDLE); also the disarm sequence.
-  void safe_stop(std::int64_t /*now_us*/) {
+  void safe_stop(std::int64_t /*now_us*/) { run_stop(true); }
+  int stop_frame_count() const { return 2; }
+  bool send_stop_frame(int i) {
     CanFrame f;
-    if (odrive::encode_set_input_vel(config_.node_id, 0.f, 0.f, &f)) send(f);
-    if (odrive::encode_set_axis_state(config_.node_id, odrive::kStateIdle, &f)) send(f);
+    const bool encoded = i == 0 ? odrive::encode_set_input_vel(config_.node_id, 0.f, 0.f, &f)
+                                : odrive::encode_set_axis_state(config_.node_id, odrive::kStateIdle, &f);
+    return encoded && send(f);
   }
 
   void on_heartbeat(const odrive::Heartbeat& hb, std::int64_t stamp_us, std::int64_t now_us) {
@@ -155,6 +161,7 @@ class OdriveDrive final : public DriveBase<OdriveDrive> {
     on_heartbeat_at(stamp_us);
     drive_error_ = hb.axis_error;
     drive_state_ = hb.axis_state;
+    if (hb.axis_state == odrive::kStateIdle) confirm_stop(stamp_us);  // the stop took effect
     if (state_ == DriveState::arming) {
       if (since_arm && hb.axis_error == 0 && hb.axis_state == odrive::kStateClosedLoop) {
         state_ = DriveState::armed;

@@ -61,6 +61,14 @@ struct StreamerConfig {
   std::int64_t stale_feedback_us = 50'000;
   std::int64_t feedback_timeout_us = 250'000;
   std::int64_t setpoint_timeout_us = 100'000;
+  /// Sustained send refusal (S12): this many refused sends in a row (cycles without one
+  /// accepted frame), or setpoint_timeout_us since the last accepted one, latches tx-failure.
+  std::uint32_t tx_failure_limit = 64;
+  /// After a stop, the drives must confirm it (drive.hpp StopStatus) within this time; until
+  /// then refused stop frames are sent again each cycle, and the whole stop every
+  /// stop_resend_us.
+  std::int64_t stop_timeout_us = 750'000;
+  std::int64_t stop_resend_us = 250'000;  ///< > a heartbeat period: a confirming drive gets none
 };
 
 enum class StreamPhase : std::uint8_t { idle, arming, running, stopped, faulted };
@@ -76,6 +84,7 @@ struct StreamerCounters {
   std::uint64_t frames = 0;
   std::uint64_t drain_limit_hits = 0;  ///< cycles that stopped draining at kMaxFramesPerCycle
   std::uint64_t commands_refused = 0;  ///< command() returned false while running
+  std::uint64_t stop_cycles = 0;       ///< cycles spent waiting for the drives to confirm a stop
 };
 
 template <int kAxes>
@@ -132,9 +141,12 @@ class Streamer {
     faults_ = kDriveFaultNone;
     return arm_all(now_us);
   }
-  /// Zero, then idle, on every drive (S9).
+  /// Zero, then idle, on every drive (S9): every drive's zero first, then the disables; the
+  /// drives then confirm (stop_status()), refused frames are sent again by the next steps.
   void stop(std::int64_t now_us, StopReason reason) {
+    for (VelocityDrive* d : drives_) d->stop_zero(now_us);
     for (VelocityDrive* d : drives_) d->disarm(now_us);
+    begin_settle(now_us);
     if (phase_ != StreamPhase::faulted) {
       phase_ = StreamPhase::stopped;
       reason_ = reason;
@@ -158,8 +170,12 @@ class Streamer {
       // A clock going backwards voids every timeout (heartbeat, stale feedback, this
       // watchdog): they would wait out the jump before acting. Latch instead.
       if (have_last_step_ && now_us < last_step_us_) latch(kDriveFaultClock, true, now_us);
+      check_tx(tc, bs, now_us);
     }
     bus_off_seen_ = tc.bus_off_events;
+    tx_ok_seen_ = tc.tx_frames;
+    tx_dropped_seen_ = tc.tx_dropped;
+    if (settling_ && !active) resend_stops(now_us);
     for (VelocityDrive* d : drives_) d->poll(now_us);
     if (phase_ == StreamPhase::arming || phase_ == StreamPhase::running) {
       for (VelocityDrive* d : drives_) {
@@ -238,6 +254,47 @@ class Streamer {
     return reason_;
   }
 
+  /// After run() (or a stop/fault under step()): paces settle() every period_us until every
+  /// stopped drive confirms its stop or stop_timeout_us passes; refused stop frames go out
+  /// again meanwhile. Returns stop_status(): confirmed, not_confirmed or none.
+  StopStatus await_stop(Clock& clock) {
+    for (std::int64_t t = clock.now_us(); settle(t); t = clock.now_us()) {
+      clock.sleep_until_us(t + config_.period_us);
+    }
+    return stop_status();
+  }
+
+  /// One cycle of waiting for the stop's confirmation (what step() does once stopped or
+  /// faulted, without the cycle record): drain, resend what is unconfirmed, poll. False when
+  /// nothing is left to wait for.
+  bool settle(std::int64_t now_us) {
+    if (!settling_) return false;
+    drain(now_us);
+    resend_stops(now_us);
+    for (VelocityDrive* d : drives_) d->poll(now_us);
+    return settling_;
+  }
+
+  /// The last stop as the drives confirmed it: none (no armed drive was stopped), pending,
+  /// confirmed (every stopped drive reported its stopped state), or not_confirmed (the stop
+  /// timeout passed first). The value behind "drives idle after stop".
+  StopStatus stop_status() const {
+    if (stop_verdict_ == StopStatus::not_confirmed) return StopStatus::not_confirmed;
+    bool any = false;
+    for (const VelocityDrive* d : drives_) {
+      const StopStatus st = d->stop_status();
+      if (st == StopStatus::pending) return settling_ ? StopStatus::pending : StopStatus::not_confirmed;
+      any = any || st != StopStatus::none;
+    }
+    return any ? StopStatus::confirmed : StopStatus::none;
+  }
+  /// How many drives confirmed the last stop.
+  int stops_confirmed() const {
+    int n = 0;
+    for (const VelocityDrive* d : drives_) n += d->stop_status() == StopStatus::confirmed ? 1 : 0;
+    return n;
+  }
+
   StreamPhase phase() const { return phase_; }
   StopReason reason() const { return reason_; }
   /// Latched fault bits (DriveFault) of the streamer and its drives.
@@ -259,6 +316,13 @@ class Streamer {
     phase_ = StreamPhase::arming;
     reason_ = StopReason::none;
     have_last_step_ = false;
+    settling_ = false;
+    stop_verdict_ = StopStatus::none;
+    tx_refused_run_ = 0;
+    tx_ok_us_ = now_us;
+    passive_since_us_ = -1;
+    tx_ok_seen_ = transport_.counters().tx_frames;
+    tx_dropped_seen_ = transport_.counters().tx_dropped;
     bool ok = true;
     for (VelocityDrive* d : drives_) ok = d->arm(now_us) && ok;
     return ok;
@@ -281,6 +345,9 @@ class Streamer {
   // is already latched there, and the other drives are stopped (zero, then idle).
   void latch(std::uint32_t fault, bool host_cause, std::int64_t now_us) {
     faults_ |= fault;
+    for (VelocityDrive* d : drives_) {  // every drive's zero first, the disables after
+      if (d->feedback(now_us).state != DriveState::fault) d->stop_zero(now_us);
+    }
     for (VelocityDrive* d : drives_) {
       const DriveFeedback fb = d->feedback(now_us);
       if (fb.state == DriveState::fault) {
@@ -293,6 +360,58 @@ class Streamer {
     }
     phase_ = StreamPhase::faulted;
     reason_ = StopReason::fault;
+    begin_settle(now_us);
+  }
+
+  // Sustained send refusal and error-passive (S12, S16). The refusals counted are the
+  // transport's (tx_dropped) in the cycles since one frame was last accepted (tx_frames).
+  void check_tx(const TransportCounters& tc, BusState bs, std::int64_t now_us) {
+    if (tc.tx_frames != tx_ok_seen_) {
+      tx_refused_run_ = 0;
+      tx_ok_us_ = now_us;
+    } else {
+      tx_refused_run_ += tc.tx_dropped - tx_dropped_seen_;
+    }
+    if (tx_refused_run_ > 0 && (tx_refused_run_ >= config_.tx_failure_limit ||
+                                now_us - tx_ok_us_ > config_.setpoint_timeout_us)) {
+      latch(kDriveFaultTx, true, now_us);
+    }
+    if (bs != BusState::error_passive) {
+      passive_since_us_ = -1;
+    } else if (passive_since_us_ < 0) {
+      passive_since_us_ = now_us;
+    } else if (now_us - passive_since_us_ > config_.setpoint_timeout_us) {
+      latch(kDriveFaultErrorPassive, true, now_us);
+    }
+  }
+
+  void begin_settle(std::int64_t now_us) {
+    if (settling_) return;
+    settling_ = true;
+    settle_started_us_ = now_us;
+    last_resend_us_ = now_us;
+    settle_cycles_ = 0;
+  }
+  // Refused stop frames again (every drive's zero first), the whole stop every
+  // stop_resend_us; ends with the drives' confirmation or the stop timeout (in time, or in
+  // cycles: a clock going back cannot extend it).
+  void resend_stops(std::int64_t now_us) {
+    if (stop_status() != StopStatus::pending) {
+      settling_ = false;
+      return;
+    }
+    ++counters_.stop_cycles;
+    ++settle_cycles_;
+    const std::int64_t max_cycles = config_.stop_timeout_us / config_.period_us + 1;
+    if (now_us - settle_started_us_ > config_.stop_timeout_us || settle_cycles_ > max_cycles) {
+      settling_ = false;
+      stop_verdict_ = StopStatus::not_confirmed;
+      return;
+    }
+    const bool restart = now_us - last_resend_us_ >= config_.stop_resend_us || now_us < last_resend_us_;
+    if (restart) last_resend_us_ = now_us;
+    for (VelocityDrive* d : drives_) d->resend_stop(true, restart);
+    for (VelocityDrive* d : drives_) d->resend_stop(false, false);
   }
 
   void run_cycle(std::int64_t now_us, CycleRecord<kAxes>* rec) {
@@ -368,6 +487,16 @@ class Streamer {
   std::uint32_t faults_ = kDriveFaultNone;
   StreamerCounters counters_;
   std::uint64_t bus_off_seen_ = 0;
+  std::uint64_t tx_ok_seen_ = 0;
+  std::uint64_t tx_dropped_seen_ = 0;
+  std::uint64_t tx_refused_run_ = 0;   // refused sends since a cycle with an accepted one
+  std::int64_t tx_ok_us_ = 0;          // the step that saw the last accepted send
+  std::int64_t passive_since_us_ = -1;
+  bool settling_ = false;              // a stop is waiting for the drives' confirmation
+  StopStatus stop_verdict_ = StopStatus::none;
+  std::int64_t settle_started_us_ = 0;
+  std::int64_t last_resend_us_ = 0;
+  std::int64_t settle_cycles_ = 0;
   std::int64_t last_step_us_ = 0;
   bool have_last_step_ = false;
   std::int64_t stale_since_us_ = -1;

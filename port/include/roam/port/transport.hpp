@@ -62,6 +62,7 @@ struct TransportCounters {
   std::uint64_t controller_warnings = 0;  ///< entries into error-warning
   std::uint64_t controller_passive = 0;   ///< entries into error-passive
   std::uint64_t controller_overflows = 0; ///< controller RX/TX buffer overflows
+  std::uint64_t tx_timeouts = 0;          ///< TX-timeout error frames (a frame never went out)
   std::uint64_t restarts = 0;             ///< controller restarted after bus-off
 };
 
