@@ -21,6 +21,11 @@
 //     setpoint_timeout_us after the previous one latches setpoint-timeout;
 //  P6 step() returns, run() terminates (ManualClock, and a hostile clock), and every counter
 //     of the streamer, the drives and the transport only grows.
+//  P7 on the wire (the drive side): whenever the streamer's stop_status() becomes confirmed,
+//     every drive whose stop it counts as confirmed is stopped in its simulator (ODrive IDLE;
+//     CiA 402 not operational or not Operation enabled) — the confirmation is what the drives
+//     did with the frames that reached them, not what was sent (runs without spoofed status
+//     frames: a forged heartbeat can fake any state).
 // Disturbances (random per run, some runs calm): a field that sometimes returns NaN, ±Inf,
 // huge values or false; injected feedback for the real node IDs (ODrive Encoder_Estimates
 // with NaN, ±Inf, 1e30, −0, FLT_MAX, denormals, random bits, wrong lengths, RTR/FD; CiA 402
@@ -220,6 +225,7 @@ struct OdriveBench {
   }
   void sim_poll(std::int64_t t) { sim.poll(bus.endpoint(1), t); }
   static bool is_feedback(const CanFrame& f) { return odrive::command_of(f.id) == odrive::kEncoderEstimates; }
+  bool drive_stopped(int k) const { return sim.axis(k).state() == odrive::kStateIdle; }
 
   static Wire classify(const CanFrame& f) {
     Wire w;
@@ -318,6 +324,9 @@ struct Cia402Bench {
     return f.id == canopen::kCobTpdo2 + 2 || f.id == canopen::kCobTpdo2 + 3;
   }
   void sim_poll(std::int64_t t) { sim::poll_nodes(bus.endpoint(1), sim, 2, t); }
+  bool drive_stopped(int k) const {
+    return sim[k].nmt_state() != canopen::kNmtOperational || sim[k].state() != cia402::State::operation_enabled;
+  }
 
   Wire classify(const CanFrame& f) const {
     Wire w;
@@ -425,13 +434,14 @@ struct Stats {
   std::uint64_t safe_stop_jumps = 0, backwards = 0, fault_bits = 0;
   std::uint64_t poisoned = 0, limited = 0;  // commands at the velocity limit
   std::uint64_t violations = 0;
+  std::uint64_t confirmed_stops = 0;  // P7 checks
   std::string first;
   void add(const Stats& o) {
     runs += o.runs; steps += o.steps; frames += o.frames; velocity_frames += o.velocity_frames;
     nonzero += o.nonzero; running_steps += o.running_steps; faults += o.faults; stops += o.stops;
     rearms += o.rearms; starts += o.starts; safe_stop_jumps += o.safe_stop_jumps;
     backwards += o.backwards; fault_bits |= o.fault_bits; poisoned += o.poisoned;
-    limited += o.limited; violations += o.violations;
+    limited += o.limited; violations += o.violations; confirmed_stops += o.confirmed_stops;
     if (first.empty()) first = o.first;
   }
 };
@@ -490,6 +500,19 @@ class Checker {
     have_step_ = true;
   }
   void armed_again() { have_step_ = false; }
+  /// P7, after every call.
+  void wire_stop(const S& s, bool spoofed_status) {
+    const StopStatus now = s.stop_status();
+    if (now == StopStatus::confirmed && last_stop_ != StopStatus::confirmed && !spoofed_status) {
+      for (int k = 0; k < 2; ++k) {
+        if (b_.drives[k]->stop_status() == StopStatus::confirmed && !b_.drive_stopped(k)) {
+          fail("axis %d: stop confirmed, but the drive is not stopped", k);
+        }
+      }
+      ++st_->confirmed_stops;
+    }
+    last_stop_ = now;
+  }
 
  private:
   template <typename... A>
@@ -589,6 +612,7 @@ class Checker {
   bool have_step_ = false;
   bool expect_fault_ = false;
   std::int64_t last_step_t_ = 0;
+  StopStatus last_stop_ = StopStatus::none;
   StreamerCounters sc_;
   DriveCounters dc_[2];
   TransportCounters tc_;
@@ -674,6 +698,7 @@ Stats random_run(std::uint32_t seed, int cycles) {
       case Call::stop: s->stop(hc.t, StopReason::stop_requested); break;
     }
     chk.call(kind, entry, *s, b->host.sent, returned);
+    chk.wire_stop(*s, sc.hostile_status);
     b->host.sent.clear();
     if (kind != Call::step && s->phase() == StreamPhase::arming) chk.armed_again();
   };
@@ -735,7 +760,7 @@ std::string summary(const char* name, const Stats& t) {
   std::snprintf(buf, sizeof buf,
                 "%s: %llu runs, %llu steps (%llu running), %llu frames, %llu setpoints (%llu non-zero, "
                 "%llu at the limit), %llu faults, %llu stops, %llu rearms, %llu starts, %llu safe-stop "
-                "jumps, %llu backward steps, %llu poisoned field values, fault bits 0x%llx",
+                "jumps, %llu backward steps, %llu poisoned field values, fault bits 0x%llx, %llu confirmed stops",
                 name, static_cast<unsigned long long>(t.runs), static_cast<unsigned long long>(t.steps),
                 static_cast<unsigned long long>(t.running_steps), static_cast<unsigned long long>(t.frames),
                 static_cast<unsigned long long>(t.velocity_frames), static_cast<unsigned long long>(t.nonzero),
@@ -743,7 +768,8 @@ std::string summary(const char* name, const Stats& t) {
                 static_cast<unsigned long long>(t.stops), static_cast<unsigned long long>(t.rearms),
                 static_cast<unsigned long long>(t.starts), static_cast<unsigned long long>(t.safe_stop_jumps),
                 static_cast<unsigned long long>(t.backwards), static_cast<unsigned long long>(t.poisoned),
-                static_cast<unsigned long long>(t.fault_bits));
+                static_cast<unsigned long long>(t.fault_bits),
+                static_cast<unsigned long long>(t.confirmed_stops));
   return buf;
 }
 std::string report(const char* name, const Stats& t) {
@@ -770,6 +796,7 @@ void property_runs(std::uint32_t first_seed, int runs, int cycles) {
   CHECK(total.safe_stop_jumps > 0);
   CHECK(total.backwards > 0);
   CHECK(total.poisoned > 0);
+  CHECK(total.confirmed_stops > std::uint64_t(runs) / 4);  // P7 is not vacuous
   for (std::uint32_t bit : {kDriveFaultHeartbeatLost, kDriveFaultStaleFeedback, kDriveFaultNonFinite,
                             kDriveFaultSetpointTimeout}) {
     CHECK((total.fault_bits & bit) != 0);

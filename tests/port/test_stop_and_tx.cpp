@@ -10,12 +10,16 @@
 //    setpoint_timeout_us without an accepted frame, whichever first, and holds when sends
 //    are accepted again; occasional refusals (congestion) do not latch;
 //  - error-passive for longer than setpoint_timeout_us latches error-passive;
-//  - a stop the drives never confirm ends as not_confirmed after stop_timeout_us.
+//  - a stop the drives never confirm ends as not_confirmed after stop_timeout_us;
+//  - the burst constants roam stream sizes the socket's send buffer from
+//    (OdriveDrive/Cia402Drive/CanopenMaster::kMaxBurstFrames) bound what one cycle sends:
+//    arming, streaming, a stop, a fault, a re-arm.
 #include <doctest/doctest.h>
 
 #include <linux/can.h>
 #include <linux/can/error.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -57,6 +61,7 @@ class BudgetTransport final : public Transport {
     return merged_;
   }
   void new_cycle() { used_ = 0; }
+  int used() const { return used_; }  ///< frames accepted this cycle
 
   int budget = -1;  ///< frames accepted per cycle; -1: no limit
   bool refuse_all = false;
@@ -115,10 +120,16 @@ struct OdriveRun {
   PullField<K> field;
   std::unique_ptr<Streamer<K, PullField<K>>> s;
 
-  explicit OdriveRun(const StreamerConfig<K>& c = stream_config<K>()) {
+  /// current_limit_a > 0: arm() sends Set_Limits too (the largest arm burst).
+  explicit OdriveRun(const StreamerConfig<K>& c = stream_config<K>(), float current_limit_a = 0.f) {
     for (int k = 0; k < K; ++k) {
       sim.axis(k).configure(rig::sim_config(std::uint8_t(k), 0.0));
-      owned.push_back(std::make_unique<OdriveDrive>(host, rig::drive_config(std::uint8_t(k))));
+      OdriveDriveConfig dc = rig::drive_config(std::uint8_t(k));
+      if (current_limit_a > 0.f) {
+        dc.current_limit_a = current_limit_a;
+        dc.vel_limit_turns_per_s = 3.f;
+      }
+      owned.push_back(std::make_unique<OdriveDrive>(host, dc));
       drives[k] = owned.back().get();
     }
     s = std::make_unique<Streamer<K, PullField<K>>>(host, drives, field, c);
@@ -513,4 +524,56 @@ TEST_CASE("Linux error frames: TX timeout counted") {
   apply_error_frame(CAN_ERR_CRTL, data, 8, &st, &c);
   CHECK(c.controller_overflows == 1);
   CHECK(st == BusState::error_active);
+}
+
+namespace {
+/// Frames the host sent in each cycle (between two sim ticks), through start() with its first
+/// step() (as run() does), streaming, a stop in the cycle of a step, its settling, a re-arm
+/// and a fault; the largest.
+template <class R>
+int max_frames_per_cycle(R& r) {
+  int worst = 0;
+  const auto cycle = [&](bool start, bool stop) {
+    r.sim_tick(2000);
+    if (start) REQUIRE(r.s->start(r.b.now()));
+    r.s->step(r.b.now());
+    if (stop) r.s->stop(r.b.now(), StopReason::stop_requested);
+    r.b.sniff();
+    worst = std::max(worst, r.host.used());
+  };
+  for (int round = 0; round < 2; ++round) {
+    cycle(true, false);
+    for (int i = 0; i < 2000 && r.s->phase() != StreamPhase::running; ++i) cycle(false, false);
+    REQUIRE(r.s->phase() == StreamPhase::running);
+    for (int i = 0; i < 50; ++i) cycle(false, false);
+    if (round == 0) {
+      cycle(false, true);
+    } else {
+      r.field.nan = true;  // the fault stop
+      cycle(false, false);
+      REQUIRE(r.s->phase() == StreamPhase::faulted);
+    }
+    for (int i = 0; i < 500 && r.s->stop_status() == StopStatus::pending; ++i) cycle(false, false);
+    REQUIRE(r.s->stop_status() == StopStatus::confirmed);
+    for (int i = 0; i < 20; ++i) cycle(false, false);
+  }
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("the burst constants bound what one cycle sends (send-buffer sizing, both protocols)") {
+  {
+    OdriveRun<3> r(stream_config<3>(), 10.f);
+    const int worst = max_frames_per_cycle(r);
+    MESSAGE("odrive, 3 axes: at most " << worst << " frames in a cycle");
+    CHECK(worst <= 3 * OdriveDrive::kMaxBurstFrames);
+    CHECK(worst > 3 * (OdriveDrive::kMaxBurstFrames - 1));  // not slack: arming is the burst
+  }
+  {
+    Cia402Run<3> r;
+    const int worst = max_frames_per_cycle(r);
+    MESSAGE("cia402, 3 drives: at most " << worst << " frames in a cycle");
+    CHECK(worst <= 3 * Cia402Drive::kMaxBurstFrames + CanopenMaster::kMaxBurstFrames);
+    CHECK(worst > 3 * (Cia402Drive::kMaxBurstFrames - 1) + CanopenMaster::kMaxBurstFrames);
+  }
 }

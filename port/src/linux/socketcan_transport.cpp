@@ -118,11 +118,21 @@ int SocketCanTransport::open(const char* iface, const SocketCanOptions& opt) {
       setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &opt.rcvbuf_bytes, sizeof opt.rcvbuf_bytes) != 0) {
     return fail(errno);
   }
-  if (opt.sndbuf_bytes != 0) {
+  if (opt.sndbuf_frames < 0 || opt.sndbuf_frames > 1 << 16) return fail(EINVAL);
+  const int needed = opt.sndbuf_frames * kSndbufBytesPerFrame;
+  if (opt.sndbuf_frames > 0) {
+    // The kernel doubles the value (its bookkeeping overhead) and caps it at wmem_max.
+    const int ask = (needed + 1) / 2;
+    if (setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &ask, sizeof ask) != 0) return fail(errno);
+  } else if (opt.sndbuf_bytes != 0) {
     // The kernel rounds up to its minimum: a couple of frames in flight per socket.
     const int bytes = opt.sndbuf_bytes < 0 ? 0 : opt.sndbuf_bytes;
     if (setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &bytes, sizeof bytes) != 0) return fail(errno);
   }
+  int granted = 0;
+  socklen_t granted_len = sizeof granted;
+  if (getsockopt(fd, SOL_SOCKET, SO_SNDBUF, &granted, &granted_len) != 0) return fail(errno);
+  if (granted < needed) return fail(ENOBUFS);  // cannot hold the burst: never silently
   ifreq ifr{};
   std::strncpy(ifr.ifr_name, iface, IFNAMSIZ - 1);
   if (ioctl(fd, SIOCGIFINDEX, &ifr) != 0) return fail(errno);
@@ -132,6 +142,7 @@ int SocketCanTransport::open(const char* iface, const SocketCanOptions& opt) {
   if (bind(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) return fail(errno);
   fd_ = fd;
   fd_frames_ = opt.fd_frames;
+  sndbuf_granted_ = granted;
   state_ = BusState::error_active;
   have_kernel_drops_ = false;
   return 0;

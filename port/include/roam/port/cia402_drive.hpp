@@ -77,6 +77,7 @@ struct CanopenMasterCounters {
 /// at most one SYNC and one heartbeat per due time.
 class CanopenMaster {
  public:
+  static constexpr int kMaxBurstFrames = 2;  ///< per cycle: SYNC and the heartbeat
   CanopenMaster(Transport& transport, const CanopenMasterConfig& config)
       : transport_(transport), config_(config) {}
 
@@ -142,6 +143,9 @@ struct Cia402DriveConfig {
 
 class Cia402Drive final : public DriveBase<Cia402Drive> {
  public:
+  /// The most frames one cycle sends to one drive: its RPDO2, then a stop (RPDO2 zero, 0x07,
+  /// 0x06, NMT pre-operational); arming sends fewer (send-buffer sizing).
+  static constexpr int kMaxBurstFrames = 5;
   static constexpr int kMaxWrites = 40;
   enum class Phase : std::uint8_t { idle, configuring, enabling, running };
 

@@ -50,6 +50,9 @@ struct OdriveDriveConfig {
 
 class OdriveDrive final : public DriveBase<OdriveDrive> {
  public:
+  /// The most frames one cycle sends to one axis: arm() (Clear_Errors, mode, Set_Limits,
+  /// Set_Input_Vel, Set_Axis_State) and the cycle's zero; a stop is 2 (send-buffer sizing).
+  static constexpr int kMaxBurstFrames = 6;
   OdriveDrive(Transport& transport, const OdriveDriveConfig& config)
       : DriveBase(transport), config_(config) {}
 

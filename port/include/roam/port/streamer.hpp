@@ -13,6 +13,9 @@
 //  1. drain the transport (at most kMaxFramesPerCycle frames: a flood cannot stall the loop)
 //     and hand every frame to the drives; frames no drive claims are counted (unknown IDs);
 //  2. act on the bus (S7): a bus-off event, or the bus being off or down, latches bus-off;
+//     tx_failure_limit refused sends in a row, or setpoint_timeout_us since the transport last
+//     accepted a frame, latches tx-failure; error-passive for longer than setpoint_timeout_us
+//     latches error-passive (S6, S12);
 //  3. the host watchdog (S2): more than setpoint_timeout_us since the previous cycle means the
 //     setpoints are not fresh: latch setpoint-timeout; a time before the previous cycle's (the
 //     clock went backwards: every timeout would wait out the jump) latches clock-backwards;
@@ -33,6 +36,9 @@
 // missed cycles instead of catching up (S14), steps at once rather than sleep out a clock that
 // went back during a cycle (that step latches), stops on the flag (SIGINT/SIGTERM), the
 // duration, the goal or a fault, and always ends with the drives stopped (S9).
+// A stop (or fault) sends every drive's zero first and the disables after; stop frames the
+// transport refused go out again in the following step()s (or settle(), await_stop() after
+// run()) until each drive confirms its stop or stop_timeout_us passes: stop_status().
 // No allocation, no exceptions; one thread.
 #ifndef ROAM_PORT_STREAMER_HPP_INCLUDED
 #define ROAM_PORT_STREAMER_HPP_INCLUDED

@@ -16,9 +16,15 @@
 //  - SO_RXQ_OVFL: the kernel's drop count arrives with each frame (rx_overflow_drops);
 //  - SO_TIMESTAMPNS: each frame's kernel reception time, converted to CLOCK_MONOTONIC µs
 //    (CanFrame::timestamp_us), so feedback age is measured from arrival, not from reading;
-//  - the smallest SO_SNDBUF (unless sndbuf_bytes says otherwise): a full queue makes write()
-//    fail at once (EAGAIN/ENOBUFS), the frame is dropped and counted, never retried — no
-//    ENOBUFS storm and no backlog of stale setpoints (S3, S12);
+//  - SO_SNDBUF: sized for sndbuf_frames frames in flight when given (the worst burst the
+//    configuration can send in one cycle: arming, a stop of every drive; the kernel doubles
+//    the value asked and charges each frame's whole buffer, its truesize: 768 bytes on
+//    x86-64 Linux 6.1, so kSndbufBytesPerFrame = 1024 leaves a margin; open() fails
+//    with ENOBUFS when the kernel grants less: raise net.core.wmem_max), else the smallest
+//    (unless sndbuf_bytes says otherwise: 4608 bytes, 6 classic frames). A full queue makes
+//    write() fail at once (EAGAIN/ENOBUFS), the frame is dropped and counted, never retried —
+//    no ENOBUFS storm, and the backlog is at most one burst (S3, S12). On a real interface the
+//    driver queue (txqueuelen, 10 by default for CAN) must hold the burst too;
 //  - optionally CAN FD (fd_frames): reads accept both CAN_MTU and CANFD_MTU sizes.
 // The class owns the socket (closed by close() or the destructor); no allocation after open().
 #ifndef ROAM_PORT_LINUX_SOCKETCAN_TRANSPORT_HPP_INCLUDED
@@ -38,7 +44,11 @@ struct SocketCanOptions {
   bool receive_own = false;      // CAN_RAW_RECV_OWN_MSGS (TX confirmation)
   int rcvbuf_bytes = 0;          // 0: the kernel default
   int sndbuf_bytes = -1;         // -1: the minimum (fail fast); 0: the kernel default
+  int sndbuf_frames = 0;         // > 0: room for this many frames in flight (overrides sndbuf_bytes)
 };
+
+/// What the kernel charges the send buffer per frame, with margin (see above).
+inline constexpr int kSndbufBytesPerFrame = 1024;
 
 class SocketCanTransport final : public Transport {
  public:
@@ -54,6 +64,10 @@ class SocketCanTransport final : public Transport {
   int fd() const { return fd_; }
   /// errno of the last failed send/receive (0: none yet).
   int last_errno() const { return last_errno_; }
+  /// The send buffer the kernel granted (bytes, SO_SNDBUF as read back), and the frames in
+  /// flight it holds (granted / kSndbufBytesPerFrame).
+  int sndbuf_bytes() const { return sndbuf_granted_; }
+  int sndbuf_frames() const { return sndbuf_granted_ / kSndbufBytesPerFrame; }
 
   TxStatus send(const CanFrame& frame) override;
   RxStatus receive(CanFrame* out, std::int32_t timeout_us) override;
@@ -64,6 +78,7 @@ class SocketCanTransport final : public Transport {
   int fd_ = -1;
   bool fd_frames_ = false;
   int last_errno_ = 0;
+  int sndbuf_granted_ = 0;
   std::uint32_t kernel_drops_ = 0;  // the last SO_RXQ_OVFL value (cumulative, wraps)
   bool have_kernel_drops_ = false;
   BusState state_ = BusState::error_active;
