@@ -12,3 +12,14 @@ foreach(hil_case closed_loop obstacle heartbeat_loss reboot sdo_abort sigkill dr
   set_tests_properties(hil_cia402_${hil_case} PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 300
                        ENVIRONMENT "${ROAM_HIL_CASE_ENV}")
 endforeach()
+
+# The interface going down mid-stream (bus-off, exit 3 within the setpoint timeout), and every
+# send refused for 1 s (tx-failure; the send buffer's size): case_link_down.sh, case_tx_refusal.sh.
+foreach(hil_case link_down tx_refusal)
+  add_test(NAME hil_cia402_${hil_case}
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout-s 120 --
+                   ${CMAKE_CURRENT_LIST_DIR}/case_cia402_${hil_case}.sh $<TARGET_FILE_DIR:roam>
+                   ${roam_hil_artifacts} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(hil_cia402_${hil_case} PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 300
+                       ENVIRONMENT "${ROAM_HIL_CASE_ENV}")
+endforeach()

@@ -65,6 +65,7 @@ struct StreamOptions : roam_cli::Cia402Units {  // cia402: --counts-per-turn, --
   double stale_ms = 50.0;
   double feedback_timeout_ms = 250.0;
   double setpoint_timeout_ms = 100.0;
+  int tx_failure_limit = 64;  // refused sends in a row that latch tx-failure
   double arm_timeout_ms = 1000.0;
   double current_limit_a = 0.0;
   int rt_priority = 0;
@@ -212,9 +213,17 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
   SocketCanOptions so;
   so.filters = filters;
   so.filter_count = nf;
+  // Room for the worst burst of one cycle (arming, a stop of every drive), twice: the previous
+  // cycle's frames may still be in flight on a slow bus.
+  const int burst = D * (o.cia402() ? Cia402Drive::kMaxBurstFrames : OdriveDrive::kMaxBurstFrames) +
+                    (o.cia402() ? CanopenMaster::kMaxBurstFrames : 0);
+  so.sndbuf_frames = 2 * burst;
   SocketCanTransport can;
   if (const int err = can.open(o.iface.c_str(), so)) {
-    throw roam_host::InputError("--iface " + o.iface + ": cannot open the CAN interface: " + std::strerror(err));
+    throw roam_host::InputError("--iface " + o.iface + ": cannot open the CAN interface: " + std::strerror(err) +
+                                (err == ENOBUFS ? " (the send buffer for " + std::to_string(so.sndbuf_frames) +
+                                                      " frames was not granted: raise net.core.wmem_max)"
+                                                : std::string()));
   }
   std::vector<std::unique_ptr<OdriveDrive>> owned;
   std::vector<std::unique_ptr<Cia402Drive>> owned402;
@@ -270,6 +279,8 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
   cfg.stale_feedback_us = std::int64_t(o.stale_ms * 1000.0);
   cfg.feedback_timeout_us = std::int64_t(o.feedback_timeout_ms * 1000.0);
   cfg.setpoint_timeout_us = std::int64_t(o.setpoint_timeout_ms * 1000.0);
+  cfg.tx_failure_limit = std::uint32_t(o.tx_failure_limit);
+  cfg.stop_timeout_us = kSettleUs;  // the wait for the drives' confirmation below
   Streamer<D, Field> streamer(can, drives, field, cfg);
   if (!streamer.configured()) {
     throw roam_host::InputError("--max-vel-turns-per-s/--max-accel-turns-per-s2/--turns-per-unit: out of range");
@@ -322,6 +333,8 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
     if (idle_confirmed) break;
     clock.sleep_until_us(t + 2000);
   }
+  // The streamer's own verdict (stop_status()): at most the stop timeout, resending meanwhile.
+  const StopStatus stop_verdict = streamer.await_stop(clock);
 
   double x[D];
   streamer.position(clock.now_us(), x);
@@ -366,6 +379,14 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
             << tc.tx_dropped << " (ENOBUFS/EAGAIN " << tc.tx_enobufs << "), rx " << tc.rx_frames
             << ", kernel rx drops " << tc.rx_overflow_drops << ", error frames " << tc.error_frames
             << ", bus-off events " << tc.bus_off_events << "\n";
+  std::cout << "bus errors: error-passive entries " << tc.controller_passive << ", error-warning entries "
+            << tc.controller_warnings << ", TX timeouts " << tc.tx_timeouts << ", controller overflows "
+            << tc.controller_overflows << "; send buffer " << can.sndbuf_frames() << " frames (" << can.sndbuf_bytes()
+            << " bytes, worst burst " << burst << ")\n";
+  std::uint64_t resent = 0;
+  for (int k = 0; k < D; ++k) resent += drives[k]->counters().stop_frames_resent;
+  std::cout << "stop: " << stop_status_name(streamer.stop_status()) << " (" << streamer.stops_confirmed() << " of " << D
+            << " drives confirmed), stop frames resent " << resent << ", waited " << sc.stop_cycles << " cycles\n";
   if (master) {
     std::cout << "master node " << o.master_node << ": SYNCs " << master->counters().syncs << ", heartbeats "
               << master->counters().heartbeats << ", tx failures " << master->counters().tx_failures << "\n";
@@ -401,7 +422,10 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
   }
   std::cout.flush();
   if (!config_errors.empty()) std::cerr << config_errors << std::flush;
-  if (why == StopReason::fault) std::exit(kExitFault);
+  if (stop_verdict == StopStatus::not_confirmed) {  // a drive may still be enabled (S12)
+    std::cerr << "roam stream: error: the drives did not confirm the stop (see \"stop:\" above)\n";
+  }
+  if (why == StopReason::fault || stop_verdict == StopStatus::not_confirmed) std::exit(kExitFault);
 }
 
 void run_stream(const StreamOptions& o) {
@@ -460,6 +484,7 @@ void run_stream(const StreamOptions& o) {
   require_positive(o.stale_ms, "--stale-ms");
   require_positive(o.feedback_timeout_ms, "--feedback-timeout-ms");
   require_positive(o.setpoint_timeout_ms, "--setpoint-timeout-ms");
+  if (o.tx_failure_limit < 1 || o.tx_failure_limit > 1'000'000) throw roam_host::InputError("--tx-failure-limit: 1..1000000");
   require_positive(o.arm_timeout_ms, "--arm-timeout-ms");
   if (o.rt_priority < 0 || o.rt_priority > 99) throw roam_host::InputError("--realtime-priority: 0..99");
 
@@ -503,7 +528,8 @@ void add_stream_command(CLI::App& roam) {
       "Set_Input_Vel. Arms the drives first (Clear_Errors, velocity mode, closed loop, "
       "confirmed by heartbeat); stops (zero, then IDLE) within --tolerance of the attractor, "
       "after --duration-s, on SIGINT/SIGTERM, or on a latched fault: heartbeat loss, drive "
-      "error, stale feedback, bus-off, a stalled loop, a non-finite value (exit code 3). "
+      "error, stale feedback, bus-off, a stalled loop, a non-finite value, sends refused too "
+      "long (exit code 3; also when the drives do not confirm the stop). "
       "Enable the ODrive watchdog: it is what stops the motors if this program dies.\n"
       "--protocol cia402: --axis x=NODE with CANopen node IDs 1..127; arming = NMT pre-op, "
       "SDO start-up writes (PDO maps, 0x1016 consumer of the master heartbeat, 0x1017, 0x6060 "
@@ -533,6 +559,9 @@ void add_stream_command(CLI::App& roam) {
   cmd->add_option("--stale-ms", o->stale_ms, "Refuse encoder estimates older than this")->capture_default_str();
   cmd->add_option("--feedback-timeout-ms", o->feedback_timeout_ms, "Fault after stale feedback for this long")->capture_default_str();
   cmd->add_option("--setpoint-timeout-ms", o->setpoint_timeout_ms, "Fault when a cycle comes this late")->capture_default_str();
+  cmd->add_option("--tx-failure-limit", o->tx_failure_limit,
+                  "Latch tx-failure after this many refused sends in a row (or --setpoint-timeout-ms without an accepted one)")
+      ->capture_default_str();
   cmd->add_option("--arm-timeout-ms", o->arm_timeout_ms, "Drives must confirm closed loop within")->capture_default_str();
   cmd->add_option("--current-limit-a", o->current_limit_a, "Send Set_Limits with this current limit (0: don't)");
   cmd->add_option("--realtime-priority", o->rt_priority, "SCHED_FIFO priority 1..99 (0: off)")->capture_default_str();
