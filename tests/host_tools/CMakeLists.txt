@@ -330,7 +330,7 @@ roam_cli_test(plot_model_schema_99
 # does not exist, so a check that is missing shows as a different error (the interface's).
 if(ROAM_BUILD_PORT)
   set(stream_2d --iface roam-none0 --axis x=0 --axis y=1 --scene ${scenes}/ellipse_2d.json
-                --turns-per-unit 0.01)
+                --turns-per-unit 0.01 --current-limit-a 10)
   set(stream_402 --iface roam-none0 --protocol cia402 --axis x=2 --axis y=3
                  --scene ${scenes}/ellipse_2d.json --turns-per-unit 0.01)
   # Every timeout and rate has an upper bound (docs/can.md S2): no int64(ms · 1000) overflow,
@@ -344,7 +344,9 @@ if(ROAM_BUILD_PORT)
       "stale-ms|1e19|> 0 and <= 10000 ms"
       "feedback-timeout-ms|1e300|> 0 and <= 10000 ms"
       "setpoint-timeout-ms|1e300|> 0 and <= 10000 ms"
-      "arm-timeout-ms|1e300|> 0 and <= 60000 ms")
+      "arm-timeout-ms|1e300|> 0 and <= 60000 ms"
+      "drive-watchdog-ms|0|>= 1 and <= 10000 ms"
+      "tx-failure-limit|2000000|>= 1 and <= 1e\\+06 refused sends")
     string(REPLACE "|" ";" case "${case}")
     list(GET case 0 opt)
     list(GET case 1 value)
@@ -380,6 +382,14 @@ if(ROAM_BUILD_PORT)
   roam_cli_test(stream_cia402_one_drive_side_timeout_enough
     ARGS stream ${stream_402} --master-heartbeat-timeout-ms 0
     EXIT_CODE 2 STDERR "^roam: error: --iface roam-none0: cannot open the CAN interface")
+  # ODrive: Set_Limits carries the current limit with the velocity limit, so it must be given.
+  roam_cli_test(stream_odrive_current_limit_required
+    ARGS stream --iface roam-none0 --axis x=0 --axis y=1 --scene ${scenes}/ellipse_2d.json --turns-per-unit 0.01
+    EXIT_CODE 2 STDERR "^roam: error: --current-limit-a: required with --protocol odrive, 0 < A <= 1000")
+  roam_cli_test(stream_odrive_current_limit_bound
+    ARGS stream --iface roam-none0 --axis x=0 --axis y=1 --scene ${scenes}/ellipse_2d.json --turns-per-unit 0.01
+         --current-limit-a 1e9
+    EXIT_CODE 2 STDERR "^roam: error: --current-limit-a: required with --protocol odrive, 0 < A <= 1000")
   roam_cli_test(stream_odrive_no_drive_side_timeout_flag
     ARGS stream ${stream_2d} --allow-no-drive-side-timeout
     EXIT_CODE 2 STDERR "^roam: error: --allow-no-drive-side-timeout: only with --protocol cia402")

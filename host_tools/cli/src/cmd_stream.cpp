@@ -56,7 +56,7 @@ namespace {
 constexpr int kExitFault = 3;
 constexpr int kExitBadInput = 2;
 constexpr double kMaxLogSeconds = 600.0;  // the log keeps at most the first 10 min
-constexpr std::int64_t kSettleUs = 1'000'000;  // after the stop: wait for heartbeats saying IDLE
+constexpr std::int64_t kSettleUs = 1'000'000;  // after the stop: the least wait for its confirmation
 
 constexpr const char* kExitCodesHelp =
     "Exit codes: 0 stopped (goal, --duration-s, SIGINT/SIGTERM/SIGHUP/SIGQUIT) and every drive "
@@ -90,6 +90,7 @@ struct StreamOptions : roam_cli::Cia402Units {  // cia402: --counts-per-turn, --
   double stale_ms = 50.0;
   double feedback_timeout_ms = 250.0;
   double setpoint_timeout_ms = 100.0;
+  int tx_failure_limit = 64;  // refused sends in a row that latch tx-failure
   double arm_timeout_ms = 1000.0;
   double current_limit_a = 0.0;
   double drive_watchdog_ms = 200.0;     // odrive: the drives' axis.config.watchdog_timeout
@@ -140,6 +141,7 @@ constexpr Bound kBounds[] = {
     {"--rpdo-timeout-ms", 0, 10000, "ms", false},
     {"--current-limit-a", 0, 1000, "A", true},
     {"--drive-watchdog-ms", 1, 10000, "ms", false},
+    {"--tx-failure-limit", 1, 1000000, "refused sends", false},
 };
 
 void check_bound(double v, const char* option) {
@@ -349,9 +351,17 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
   SocketCanOptions so;
   so.filters = filters;
   so.filter_count = nf;
+  // Room for the worst burst of one cycle (arming, a stop of every drive), twice: the previous
+  // cycle's frames may still be in flight on a slow bus.
+  const int burst = D * (o.cia402() ? Cia402Drive::kMaxBurstFrames : OdriveDrive::kMaxBurstFrames) +
+                    (o.cia402() ? CanopenMaster::kMaxBurstFrames : 0);
+  so.sndbuf_frames = 2 * burst;
   SocketCanTransport can;
   if (const int err = can.open(o.iface.c_str(), so)) {
-    throw roam_host::InputError("--iface " + o.iface + ": cannot open the CAN interface: " + std::strerror(err));
+    throw roam_host::InputError("--iface " + o.iface + ": cannot open the CAN interface: " + std::strerror(err) +
+                                (err == ENOBUFS ? " (the send buffer for " + std::to_string(so.sndbuf_frames) +
+                                                      " frames was not granted: raise net.core.wmem_max)"
+                                                : std::string()));
   }
   std::vector<std::unique_ptr<OdriveDrive>> owned;
   std::vector<std::unique_ptr<Cia402Drive>> owned402;
@@ -412,6 +422,13 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
   cfg.stale_feedback_us = std::int64_t(o.stale_ms * 1000.0);
   cfg.feedback_timeout_us = std::int64_t(o.feedback_timeout_ms * 1000.0);
   cfg.setpoint_timeout_us = std::int64_t(o.setpoint_timeout_ms * 1000.0);
+  cfg.tx_failure_limit = std::uint32_t(o.tx_failure_limit);
+  // The wait for the drives' confirmation after the stop (below): a heartbeat timeout twice
+  // (cia402: plus an SDO reply, the consumer clear), at least kSettleUs.
+  const std::int64_t settle_us =
+      std::max(kSettleUs, 2 * (std::int64_t(o.heartbeat_timeout_ms * 1000.0) +
+                               (o.cia402() ? std::int64_t(o.sdo_timeout_ms * 1000.0) : 0)));
+  cfg.stop_timeout_us = settle_us;
   Streamer<D, Field> streamer(can, drives, field, cfg);
   if (!streamer.configured()) {
     throw roam_host::InputError("--max-vel-turns-per-s/--max-accel-turns-per-s2/--turns-per-unit: out of range");
@@ -452,15 +469,16 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
   const StopReason why = streamer.run(clock, &stop_flag(), std::int64_t(o.duration_s * 1e6));
   const std::int64_t t_stop = clock.now_us();
 
-  // ---- after: confirm the drives went idle (their heartbeats), then report ----
-  // Waits twice a heartbeat timeout at least (cia402: plus an SDO reply for the consumer
-  // clear): a live drive answers well within it, also on a loaded machine; it costs time only
-  // when the stop is not confirmed (exit 3), as the wait ends at the confirmation.
-  const std::int64_t settle_us =
-      std::max(kSettleUs, 2 * (std::int64_t(o.heartbeat_timeout_ms * 1000.0) +
-                               (o.cia402() ? std::int64_t(o.sdo_timeout_ms * 1000.0) : 0)));
+  // ---- after: confirm the stop, then report ----
+  // One wait, at most settle_us from the stop (twice a heartbeat timeout at least; cia402: plus
+  // an SDO reply for the consumer clear): a live drive answers well within it, also on a loaded
+  // machine, and the wait ends at the confirmation, so it costs time only when the stop is not
+  // confirmed (exit 3). First the streamer's own verdict (await_stop: resends refused stop
+  // frames, ends at once when the interface is down, as nothing can then reach a drive), then
+  // the drives' reported states.
+  const StopStatus stop_verdict = streamer.await_stop(clock);
   bool idle_confirmed = false;
-  for (std::int64_t t = clock.now_us(); t - t_stop < settle_us; t = clock.now_us()) {
+  for (std::int64_t t = clock.now_us(); stop_verdict != StopStatus::not_confirmed; t = clock.now_us()) {
     streamer.step(t);
     idle_confirmed = true;
     for (int k = 0; k < D; ++k) {
@@ -480,9 +498,10 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
       }
       idle_confirmed = idle_confirmed && idle;
     }
-    if (idle_confirmed) break;
+    if (idle_confirmed || t - t_stop >= settle_us) break;
     clock.sleep_until_us(t + 2000);
   }
+  const bool stop_confirmed = stop_verdict != StopStatus::not_confirmed && idle_confirmed;
 
   double x[D];
   streamer.position(clock.now_us(), x);
@@ -527,6 +546,14 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
             << tc.tx_dropped << " (ENOBUFS/EAGAIN " << tc.tx_enobufs << "), rx " << tc.rx_frames
             << ", kernel rx drops " << tc.rx_overflow_drops << ", error frames " << tc.error_frames
             << ", bus-off events " << tc.bus_off_events << "\n";
+  std::cout << "bus errors: error-passive entries " << tc.controller_passive << ", error-warning entries "
+            << tc.controller_warnings << ", TX timeouts " << tc.tx_timeouts << ", controller overflows "
+            << tc.controller_overflows << "; send buffer " << can.sndbuf_frames() << " frames (" << can.sndbuf_bytes()
+            << " bytes, worst burst " << burst << ")\n";
+  std::uint64_t resent = 0;
+  for (int k = 0; k < D; ++k) resent += drives[k]->counters().stop_frames_resent;
+  std::cout << "stop: " << stop_status_name(streamer.stop_status()) << " (" << streamer.stops_confirmed() << " of " << D
+            << " drives confirmed), stop frames resent " << resent << ", waited " << sc.stop_cycles << " cycles\n";
   if (master) {
     std::cout << "master node " << o.master_node << ": SYNCs " << master->counters().syncs << ", heartbeats "
               << master->counters().heartbeats << ", tx failures " << master->counters().tx_failures << "\n";
@@ -579,7 +606,10 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
   std::cout.flush();
   if (!config_errors.empty()) std::cerr << config_errors << std::flush;
   if (!log_error.empty()) std::cerr << log_error << std::flush;
-  const int code = stream_exit_code(why, idle_confirmed, log_error.empty());
+  if (!stop_confirmed) {  // a drive may still be enabled (S12)
+    std::cerr << "roam stream: error: the drives did not confirm the stop (see \"stop:\" above)\n" << std::flush;
+  }
+  const int code = stream_exit_code(why, stop_confirmed, log_error.empty());
   if (code != 0) std::exit(code);
 }
 
@@ -658,6 +688,7 @@ void run_stream(const StreamOptions& o) {
   check_bound(o.stale_ms, "--stale-ms");
   check_bound(o.feedback_timeout_ms, "--feedback-timeout-ms");
   check_bound(o.setpoint_timeout_ms, "--setpoint-timeout-ms");
+  check_bound(o.tx_failure_limit, "--tx-failure-limit");
   check_bound(o.arm_timeout_ms, "--arm-timeout-ms");
   if (o.rt_priority < 0 || o.rt_priority > 99) throw roam_host::InputError("--realtime-priority: 0..99");
   check_log_destination(o.log);
@@ -705,7 +736,8 @@ void add_stream_command(CLI::App& roam) {
       "+ the heartbeat timeout, until the heartbeat says WATCHDOG_TIMER_EXPIRED and IDLE (else "
       "exit 3: set axis.config.enable_watchdog and axis.config.watchdog_timeout); stops (zero, then IDLE) within --tolerance of the attractor, "
       "after --duration-s, on SIGINT/SIGTERM/SIGHUP/SIGQUIT, or on a latched fault: heartbeat loss, drive "
-      "error, stale feedback, bus-off, a stalled loop, a non-finite value (exit code 3). "
+      "error, stale feedback, bus-off, a stalled loop, a non-finite value, sends refused too "
+      "long (exit code 3; also when the drives do not confirm the stop). "
       "Enable the ODrive watchdog: it is what stops the motors if this program dies.\n"
       "--protocol cia402: --axis x=NODE with CANopen node IDs 1..127; arming = NMT pre-op, "
       "SDO start-up writes (PDO maps, 0x1016 consumer of the master heartbeat, 0x1017, 0x6060 "
@@ -740,6 +772,10 @@ void add_stream_command(CLI::App& roam) {
   cmd->add_option("--stale-ms", o->stale_ms, "Refuse encoder estimates older than this" + range_text("--stale-ms"))->capture_default_str();
   cmd->add_option("--feedback-timeout-ms", o->feedback_timeout_ms, "Fault after stale feedback for this long" + range_text("--feedback-timeout-ms"))->capture_default_str();
   cmd->add_option("--setpoint-timeout-ms", o->setpoint_timeout_ms, "Fault when a cycle comes this late" + range_text("--setpoint-timeout-ms"))->capture_default_str();
+  cmd->add_option("--tx-failure-limit", o->tx_failure_limit,
+                  "Latch tx-failure after this many refused sends in a row (or --setpoint-timeout-ms without "
+                  "an accepted one)" + range_text("--tx-failure-limit"))
+      ->capture_default_str();
   cmd->add_option("--arm-timeout-ms", o->arm_timeout_ms, "Drives must confirm closed loop within" + range_text("--arm-timeout-ms"))->capture_default_str();
   cmd->add_option("--current-limit-a", o->current_limit_a,
                   "odrive (required): the current limit Set_Limits sends with the velocity limit on every arm" +

@@ -43,7 +43,10 @@
 //    an SDO write 0x1016:01 = 0 once the drive's heartbeat says pre-operational (at once if
 //    stopped during the configuration: never started), so that the drive raises no
 //    heartbeat-loss EMCY when this master goes away (consumer_cleared()). The fault safe stop:
-//    RPDO2 zero, quick stop 0x02, NMT pre-operational (the consumer stays on).
+//    RPDO2 zero, quick stop 0x02, NMT pre-operational (the consumer stays on). Frames of
+//    either stop that the transport refuses are sent again by resend_stop() (drive_base.hpp);
+//    a heartbeat in pre-operational/stopped or a TPDO1 statusword other than Operation
+//    enabled received after the stop began confirms it.
 //  - drive-side limits (when set in the config): 0x607F, 0x6083/0x6084, 0x6085 start-up writes.
 //  - feedback: TPDO2 position/velocity in turns; drive_state = the statusword.
 #ifndef ROAM_PORT_CIA402_DRIVE_HPP_INCLUDED
@@ -80,6 +83,7 @@ struct CanopenMasterCounters {
 /// at most one SYNC and one heartbeat per due time.
 class CanopenMaster {
  public:
+  static constexpr int kMaxBurstFrames = 2;  ///< per cycle: SYNC and the heartbeat
   CanopenMaster(Transport& transport, const CanopenMasterConfig& config)
       : transport_(transport), config_(config) {}
 
@@ -151,6 +155,9 @@ struct Cia402DriveConfig {
 
 class Cia402Drive final : public DriveBase<Cia402Drive> {
  public:
+  /// The most frames one cycle sends to one drive: its RPDO2, then a stop (RPDO2 zero, 0x07,
+  /// 0x06, NMT pre-operational); arming sends fewer (send-buffer sizing).
+  static constexpr int kMaxBurstFrames = 5;
   static constexpr int kMaxWrites = 40;
   enum class Phase : std::uint8_t { idle, configuring, enabling, running };
 
@@ -228,7 +235,7 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
       if (canopen::decode_tpdo1(frame, &p) != canopen::Decode::ok) {
         ++counters_.malformed_frames;
       } else {
-        on_status(p, now_us);
+        on_status(p, stamp, now_us);
       }
     } else {
       canopen::Tpdo2 p;
@@ -292,6 +299,7 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
     sdo_.cancel();
     const bool clean = state_ == DriveState::arming || state_ == DriveState::armed;
     const bool started = nmt_started_;
+    begin_stop(now_us);
     if (state_ != DriveState::disarmed) stop(false);
     monitoring_ = false;
     phase_ = Phase::idle;
@@ -388,6 +396,9 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
   void on_heartbeat(const canopen::Heartbeat& hb, std::int64_t stamp_us, std::int64_t now_us) {
     on_heartbeat_at(stamp_us);
     nmt_state_ = hb.state;
+    if (hb.state == canopen::kNmtPreOp || hb.state == canopen::kNmtStopped) {
+      confirm_stop(stamp_us);  // out of operational: no PDO moves it
+    }
     if (closing_ == Closing::await_preop && hb.state == canopen::kNmtPreOp) start_consumer_clear(now_us);
     if (hb.state == canopen::kNmtBootUp) {
       ++boot_ups_;
@@ -407,10 +418,11 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
     }
   }
 
-  void on_status(const canopen::Tpdo1& p, std::int64_t now_us) {
+  void on_status(const canopen::Tpdo1& p, std::int64_t stamp_us, std::int64_t now_us) {
     drive_state_ = p.statusword;
     mode_display_ = p.mode_display;
     const cia402::State s = cia402::decode_state(p.statusword);
+    if (s != cia402::State::operation_enabled) confirm_stop(stamp_us);  // power stage stopping/off
     if (state_ == DriveState::armed) {
       if (s == cia402::State::fault || s == cia402::State::fault_reaction_active) {
         latch_fault(kDriveFaultDriveError, now_us);
@@ -436,16 +448,16 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
   }
 
   // Safe stop (quick) or disarm: zero first, then the 402 command, then leave operational.
-  void stop(bool quick) {
-    send_target(0);
-    if (quick) {
-      send_controlword(cia402::kCwQuickStop);
-    } else {
-      send_controlword(cia402::kCwDisableOperation);
-      send_controlword(cia402::kCwShutdown);
+  void stop(bool quick) { run_stop(quick); }
+  int stop_frame_count() const { return stop_quick_ ? 3 : 4; }
+  bool send_stop_frame(int i) {
+    if (i == 0) return send_target(0);
+    if (i == stop_frame_count() - 1) {
+      CanFrame f;
+      return canopen::encode_nmt(canopen::kNmtPreOperational, config_.node_id, &f) && send(f);
     }
-    CanFrame f;
-    if (canopen::encode_nmt(canopen::kNmtPreOperational, config_.node_id, &f)) send(f);
+    if (stop_quick_) return send_controlword(cia402::kCwQuickStop);
+    return send_controlword(i == 1 ? cia402::kCwDisableOperation : cia402::kCwShutdown);
   }
 
   void start_consumer_clear(std::int64_t now_us) {

@@ -95,7 +95,8 @@ class LoopbackBus {
 
   Endpoint& endpoint(int i) { return endpoints_[i]; }
 
-  /// Fault injection: endpoint `i` goes bus-off (counted as an event) / recovers.
+  /// Fault injection: endpoint `i` goes bus-off (counted as an event) / recovers (from bus-off
+  /// or from set_down()).
   void set_bus_off(int i) {
     Endpoint& e = endpoints_[i];
     if (e.state_ != BusState::bus_off) ++e.counters_.bus_off_events;
@@ -106,6 +107,9 @@ class LoopbackBus {
     if (e.state_ == BusState::bus_off) ++e.counters_.restarts;
     e.state_ = BusState::error_active;
   }
+  /// Fault injection: endpoint `i`'s interface goes down (`ip link set … down`): sends fail,
+  /// state stopped, until recover(i).
+  void set_down(int i) { endpoints_[i].state_ = BusState::stopped; }
   /// Puts a frame on the bus as if a third party had sent it (malformed ones included: this is
   /// how tests feed garbage to a receiver).
   void inject(const CanFrame& frame, int except_endpoint = -1) { deliver(except_endpoint, frame); }

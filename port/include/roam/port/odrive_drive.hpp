@@ -34,7 +34,9 @@
 //  - command(): Set_Input_Vel(v, 0); while arming (after the proof) Set_Input_Vel(0, 0). A
 //    non-finite value or one beyond a float's range never reaches the wire: non-finite is
 //    latched.
-//  - the safe stop is Set_Input_Vel(0, 0) then Set_Axis_State(IDLE).
+//  - the safe stop is Set_Input_Vel(0, 0) then Set_Axis_State(IDLE) (drive_base.hpp: frames
+//    refused are sent again by resend_stop()); a heartbeat in IDLE received after the stop
+//    began confirms it (stop_status()).
 //  - encoder estimates are accepted from any state; their age comes from the frame's
 //    timestamp (kernel time) when it has one.
 //  - frames for this node with the wrong length, RTR/FD flags or non-finite floats are
@@ -97,6 +99,9 @@ inline const char* watchdog_proof_name(WatchdogProof p) {
 
 class OdriveDrive final : public DriveBase<OdriveDrive> {
  public:
+  /// The most frames one cycle sends to one axis: arm() (Clear_Errors, mode, Set_Limits,
+  /// Set_Input_Vel, Set_Axis_State) and the cycle's zero; a stop is 2 (send-buffer sizing).
+  static constexpr int kMaxBurstFrames = 6;
   OdriveDrive(Transport& transport, const OdriveDriveConfig& config)
       : DriveBase(transport), config_(config) {}
 
@@ -186,7 +191,8 @@ class OdriveDrive final : public DriveBase<OdriveDrive> {
   }
 
   void disarm(std::int64_t now_us) override {
-    safe_stop(now_us);
+    begin_stop(now_us);
+    run_stop(false);
     end_disarm();
   }
 
@@ -218,9 +224,14 @@ class OdriveDrive final : public DriveBase<OdriveDrive> {
       probing_ = false;
       if (proof_ == WatchdogProof::running || proof_ == WatchdogProof::proven) proof_ = WatchdogProof::aborted;
     }
+    run_stop(true);
+  }
+  int stop_frame_count() const { return 2; }
+  bool send_stop_frame(int i) {
     CanFrame f;
-    if (odrive::encode_set_input_vel(config_.node_id, 0.f, 0.f, &f)) send(f);
-    if (odrive::encode_set_axis_state(config_.node_id, odrive::kStateIdle, &f)) send(f);
+    const bool encoded = i == 0 ? odrive::encode_set_input_vel(config_.node_id, 0.f, 0.f, &f)
+                                : odrive::encode_set_axis_state(config_.node_id, odrive::kStateIdle, &f);
+    return encoded && send(f);
   }
 
   void on_heartbeat(const odrive::Heartbeat& hb, std::int64_t stamp_us, std::int64_t now_us) {
@@ -232,6 +243,7 @@ class OdriveDrive final : public DriveBase<OdriveDrive> {
     on_heartbeat_at(stamp_us);
     drive_error_ = hb.axis_error;
     drive_state_ = hb.axis_state;
+    if (hb.axis_state == odrive::kStateIdle) confirm_stop(stamp_us);  // the stop took effect
     if (state_ == DriveState::arming && probing_) {
       if (since_arm) on_probe_heartbeat(hb, now_us);
     } else if (state_ == DriveState::arming) {
