@@ -140,7 +140,11 @@ int main(int argc, char** argv) {
   SceneField field;
   Streamer<2, SceneField> streamer(*transport, drives, field, cfg);
 
-  install_stop_signals();
+  // Without the handlers a signal would end the process with the drives enabled: no loop then.
+  if (const int err = install_stop_signals()) {
+    std::fprintf(stderr, "host_controller: cannot install the stop signal handlers: %s\n", std::strerror(err));
+    return 2;
+  }
   const RealtimeResult r = setup_realtime({rt, lock});
   SimulatingClock sclock;
   sclock.sim = &sim;

@@ -2,11 +2,10 @@
 # HIL: the transport refuses every send for 1 s (a pfifo qdisc of length 0 on vcan0: write()
 # fails with ENOBUFS, as a full queue on a real interface; checked in the VM's kernel) →
 # tx-failure latches (--tx-failure-limit refused sends in a row, 64 by default: 2 drives, 32
-# cycles, well before the 250 ms heartbeat timeout) and `roam stream` exits 3. The stop cannot
-# go out while every send is refused: an ODrive stops by its own watchdog (fed by nothing now),
-# and its IDLE heartbeat is what confirms the stop ("stop: confirmed", the drive's word); a
-# CiA 402 drive's RPDO timer stops its power stage, but with no SYNC it sends no TPDO and its
-# NMT heartbeat stays operational: "stop: NOT confirmed". Also the send buffer (S12): the
+# cycles, well before the 250 ms heartbeat timeout) and `roam stream` exits 3, the stop NOT
+# confirmed: it cannot go out while every send is refused, and the simulated drives share the
+# interface, so their answers cannot come back either. The ODrives stop by their own watchdog
+# meanwhile (fed by nothing now). Also the send buffer (S12): the
 # summary shows room for twice the worst burst, and with net.core.wmem_max too small for it
 # `roam stream` refuses to start (exit 2) instead of running on a smaller buffer.
 # PROTOCOL=cia402 (case_cia402_tx_refusal.sh) runs the same on CiA 402 drives.
@@ -45,12 +44,9 @@ stop_sim
 cat "$OUT.stream.out" >&2
 [ $rc -eq 3 ] || fail "roam stream exited $rc, expected 3 (latched fault)"
 grep -q "faults: tx-failure" "$OUT.stream.out" || fail "tx-failure was not the (first) fault latched"
-if [ "$PROTOCOL" = cia402 ]; then
-  grep -q "^stop: NOT confirmed" "$OUT.stream.out" || fail "the summary does not say the stop is NOT confirmed"
-  grep -q "did not confirm the stop" "$OUT.stream.out" || fail "no error naming the unconfirmed stop"
-else
-  # the drives' own watchdog stopped them: IDLE after WATCHDOG_TIMER_EXPIRED, while refused
-  grep -q "^stop: confirmed" "$OUT.stream.out" || fail "the ODrives' watchdog trip did not confirm the stop"
+grep -q "^stop: NOT confirmed" "$OUT.stream.out" || fail "the summary does not say the stop is NOT confirmed"
+grep -q "did not confirm the stop" "$OUT.stream.out" || fail "no error naming the unconfirmed stop"
+if [ "$PROTOCOL" != cia402 ]; then  # the last line of defence did its job: the drives' watchdog
   for n in 0 1; do
     grep -q "node $n: WATCHDOG_TIMER_EXPIRED, IDLE" "$OUT.sim.err" || fail "node $n: its watchdog did not trip"
   done
@@ -59,8 +55,8 @@ fi
 awk '/^bus vcan0: / { for (i = 1; i <= NF; i++) if ($i == "(ENOBUFS/EAGAIN") n = $(i + 1) + 0 } END { exit !(n >= 64) }' \
   "$OUT.stream.out" || fail "fewer than 64 sends refused with ENOBUFS"
 # the latch within the 0.5 s setpoint timeout (the later of the two criteria; the count takes
-# 64 ms) + at most 1 s waiting for the confirmation (it ends with the ODrives' IDLE heartbeat)
-# + 0.4 s for the VM's stalls and for starting tc
+# 64 ms) + 1 s waiting for the confirmation that cannot come + 0.4 s for the VM's stalls and
+# for starting tc
 awk -v a="$t_refused" -v b="$t_summary" -v c="$t_refuse" 'BEGIN { d = b - a; printf "refusal -> summary: %.3f s (tc took %.3f s)\n", d, a - c > "/dev/stderr"; exit !(d <= 1.9) }' \
   || fail "roam stream took longer than 1.9 s to stop after the sends were refused"
 frames | awk -v t="$t_refused" "\$1 > t && ($VEL_IDS) && \$3 !~ /^0+\$/ {bad=1} END {exit bad}" \

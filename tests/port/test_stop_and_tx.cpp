@@ -542,6 +542,27 @@ TEST_CASE("interface down: await_stop() ends at once, not_confirmed; after a bus
   }
 }
 
+TEST_CASE("CiA 402: a stop during the first SDO configuration (never started) is confirmed at once") {
+  Cia402Run<2> r;
+  REQUIRE(r.s->start(r.b.now()));
+  for (int i = 0; i < 3; ++i) {  // a few writes acknowledged, far from all of them
+    r.sim_tick(2000);
+    r.s->step(r.b.now());
+    r.b.sniff();
+  }
+  for (int k = 0; k < 2; ++k) {
+    REQUIRE(r.owned[std::size_t(k)]->feedback(r.b.now()).state == DriveState::arming);
+    REQUIRE_FALSE(r.owned[std::size_t(k)]->nmt_started());
+  }
+  r.s->stop(r.b.now(), StopReason::stop_requested);
+  // The drives stayed pre-operational (no PDO acted on) and produce no heartbeat yet: nothing
+  // could confirm later, and nothing is left to confirm.
+  CHECK(r.s->stop_status() == StopStatus::confirmed);
+  CHECK(r.s->await_stop(r.b.clock) == StopStatus::confirmed);
+  CHECK(r.s->stops_confirmed() == 2);
+  for (int k = 0; k < 2; ++k) CHECK(r.sim[k].nmt_state() != canopen::kNmtOperational);
+}
+
 TEST_CASE("run() then await_stop(): a clean stop is confirmed by every drive's heartbeat") {
   OdriveRun<2> r;
   run_until_moving(r);

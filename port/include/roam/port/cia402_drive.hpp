@@ -46,7 +46,8 @@
 //    RPDO2 zero, quick stop 0x02, NMT pre-operational (the consumer stays on). Frames of
 //    either stop that the transport refuses are sent again by resend_stop() (drive_base.hpp);
 //    a heartbeat in pre-operational/stopped or a TPDO1 statusword other than Operation
-//    enabled received after the stop began confirms it.
+//    enabled received after the stop began confirms it; a stop during the first configuration
+//    (this master never started the drive) of a drive not heard operational is confirmed at once.
 //  - drive-side limits (when set in the config): 0x607F, 0x6083/0x6084, 0x6085 start-up writes.
 //  - feedback: TPDO2 position/velocity in turns; drive_state = the statusword.
 #ifndef ROAM_PORT_CIA402_DRIVE_HPP_INCLUDED
@@ -300,7 +301,7 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
     const bool clean = state_ == DriveState::arming || state_ == DriveState::armed;
     const bool started = nmt_started_;
     begin_stop(now_us);
-    if (state_ != DriveState::disarmed) stop(false);
+    if (state_ != DriveState::disarmed) stop(false, now_us);
     monitoring_ = false;
     phase_ = Phase::idle;
     end_disarm();
@@ -349,9 +350,9 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
   bool send_velocity(double vel_turns_per_s) {
     return send_target(std::int32_t(std::lround(vel_turns_per_s * config_.vel_units_per_turn_per_s)));
   }
-  void safe_stop(std::int64_t /*now_us*/) {
+  void safe_stop(std::int64_t now_us) {
     sdo_.cancel();
-    stop(true);
+    stop(true, now_us);
     monitoring_ = false;
     phase_ = Phase::idle;
   }
@@ -388,6 +389,7 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
     heartbeat_stamp_us_ = now_us;
     CanFrame f;
     nmt_started_ = true;
+    ever_started_ = true;
     bool ok = canopen::encode_nmt(canopen::kNmtStart, config_.node_id, &f) && send(f);
     ok = send_target(0) && ok;
     if (!ok) latch_fault(kDriveFaultTx, now_us);
@@ -448,7 +450,16 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
   }
 
   // Safe stop (quick) or disarm: zero first, then the 402 command, then leave operational.
-  void stop(bool quick) { run_stop(quick); }
+  void stop(bool quick, std::int64_t now_us) {
+    run_stop(quick);
+    // Stopped during the first configuration, before this master ever started the drive, and
+    // not heard operational: it is still pre-operational, where it acts on no PDO, and it may
+    // not produce a heartbeat yet (0x1017 is among the writes), so nothing more would confirm
+    // it. A drive this master started before (a re-arm: its NMT pre-operational may have been
+    // lost, and a heartbeat saying pre-operational may be older than that start) must confirm
+    // with a fresh heartbeat, as any other.
+    if (!ever_started_ && nmt_state_ != canopen::kNmtOperational) confirm_stop(now_us);
+  }
   int stop_frame_count() const { return stop_quick_ ? 3 : 4; }
   bool send_stop_frame(int i) {
     if (i == 0) return send_target(0);
@@ -495,6 +506,7 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
   Closing closing_ = Closing::none;
   bool consumer_may_be_set_ = false;  // from arm() until the clear is acknowledged
   bool nmt_started_ = false;
+  bool ever_started_ = false;  // NMT start sent since construction (never cleared)
   SdoWriteList<1> clear_consumer_;
   SdoClient<1> clear_sdo_;
 };
