@@ -21,7 +21,12 @@ endif()
 
 # roam installs and exports: a downstream project finds roam::core (and, with the port,
 # roam::port, roam::port_linux, roam::port_sim) with find_package(roam).
+# A sanitized build installs sanitized static libraries: its consumers are built the same way.
+set(roam_consumer_flags "")
+if(ROAM_SANITIZE)
+  set(roam_consumer_flags "-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer")
+endif()
 add_test(NAME install_find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-                 -DWITH_PORT=$<TARGET_EXISTS:roam_port_linux>
+                 -DWITH_PORT=$<TARGET_EXISTS:roam_port_linux> "-DCONSUMER_FLAGS=${roam_consumer_flags}"
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)

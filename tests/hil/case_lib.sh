@@ -96,6 +96,17 @@ start_sim() {
   wait_for 20 grep -q "^roam drive-sim: " "$OUT.sim.err" || fail "roam drive-sim did not start: $(head -c 300 "$OUT.sim.err")"
   sleep 0.3
 }
+# start_two_drives PROTOCOL: two simulated drives at 1 turn (odrive: nodes 0, 1 with a 200 ms
+# watchdog; cia402: nodes 2, 3) and AXES, the matching `roam stream` options
+start_two_drives() {
+  if [ "$1" = cia402 ]; then
+    start_sim --protocol cia402 --node 2 --node 3 --start-turns 2=1 --start-turns 3=1
+    AXES=(--protocol cia402 "${CIA_VM_OPTS[@]}" --axis x=2 --axis y=3)
+  else
+    start_sim --node 0 --node 1 --start-turns 0=1 --start-turns 1=1 --watchdog-timeout-ms 200
+    AXES=(--axis x=0 --axis y=1)
+  fi
+}
 stop_sim() {
   kill -TERM "$SIM" 2>/dev/null
   wait "$SIM" 2>/dev/null

@@ -8,13 +8,7 @@ CASE=${CASE:-link_down}
 . "$(dirname "$0")/case_lib.sh"
 PROTOCOL=${PROTOCOL:-odrive}
 start_candump
-if [ "$PROTOCOL" = cia402 ]; then
-  start_sim --protocol cia402 --node 2 --node 3 --start-turns 2=1 --start-turns 3=1
-  AXES=(--protocol cia402 "${CIA_VM_OPTS[@]}" --axis x=2 --axis y=3)
-else
-  start_sim --node 0 --node 1 --start-turns 0=1 --start-turns 1=1 --watchdog-timeout-ms 200
-  AXES=(--axis x=0 --axis y=1)
-fi
+start_two_drives "$PROTOCOL"
 "$BIN/roam" stream "${STREAM_VM_OPTS[@]}" "${AXES[@]}" --iface vcan0 --scene "$SRC/examples/scenes/ellipse_2d.json" \
   --rate-hz "$RATE_HZ" --turns-per-unit 0.01 --max-vel-turns-per-s 0.02 --duration-s 15 > "$OUT.stream.out" 2>&1 &
 RP=$!

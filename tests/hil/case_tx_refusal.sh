@@ -13,15 +13,8 @@ CASE=${CASE:-tx_refusal}
 . "$(dirname "$0")/case_lib.sh"
 PROTOCOL=${PROTOCOL:-odrive}
 start_candump
-if [ "$PROTOCOL" = cia402 ]; then
-  start_sim --protocol cia402 --node 2 --node 3 --start-turns 2=1 --start-turns 3=1
-  AXES=(--protocol cia402 "${CIA_VM_OPTS[@]}" --axis x=2 --axis y=3)
-  VEL_IDS='$2=="302" || $2=="303"'
-else
-  start_sim --node 0 --node 1 --start-turns 0=1 --start-turns 1=1 --watchdog-timeout-ms 200
-  AXES=(--axis x=0 --axis y=1)
-  VEL_IDS='$2=="00D" || $2=="02D"'
-fi
+start_two_drives "$PROTOCOL"
+if [ "$PROTOCOL" = cia402 ]; then VEL_IDS='$2=="302" || $2=="303"'; else VEL_IDS='$2=="00D" || $2=="02D"'; fi
 STREAM=("$BIN/roam" stream "${STREAM_VM_OPTS[@]}" "${AXES[@]}" --iface vcan0 --scene "$SRC/examples/scenes/ellipse_2d.json"
         --rate-hz "$RATE_HZ" --turns-per-unit 0.01 --max-vel-turns-per-s 0.02)
 "${STREAM[@]}" --duration-s 15 > "$OUT.stream.out" 2>&1 &

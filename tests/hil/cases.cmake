@@ -1,29 +1,28 @@
 # HIL cases of the SocketCAN port (label hil): `roam drive-sim` and `roam stream` on a real
 # (virtual) CAN bus through scripts/vcan-run.sh — natively where the kernel has vcan, else in
 # the VM. Each case keeps a `candump -L` log and its outputs in build/hil-artifacts/<case>.*.
-# Included at the end of tests/hil/CMakeLists.txt.
+# Included at the end of tests/hil/CMakeLists.txt, before cases_cia402.cmake.
 add_executable(roam-hil-min-gamma ${CMAKE_CURRENT_LIST_DIR}/case_min_gamma.cpp)
 target_link_libraries(roam-hil-min-gamma PRIVATE roam::schema roam_warnings)
 
 set(roam_hil_artifacts ${PROJECT_BINARY_DIR}/hil-artifacts)
-foreach(hil_case closed_loop obstacle heartbeat_loss sigkill_watchdog bus_noise odrive_no_watchdog
-                 odrive_watchdog_proof stop_signals)
-  add_test(NAME hil_${hil_case}
-           COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout-s 120 --
-                   ${CMAKE_CURRENT_LIST_DIR}/case_${hil_case}.sh $<TARGET_FILE_DIR:roam>
-                   ${roam_hil_artifacts} ${PROJECT_SOURCE_DIR})
-  # Serial: the cases measure timing (heartbeat loss within 300 ms, the watchdog) on 2 cores.
-  set_tests_properties(hil_${hil_case} PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 300
-                       ENVIRONMENT "${ROAM_HIL_CASE_ENV}")
-endforeach()
 
-# The interface going down mid-stream (bus-off, exit 3 within the setpoint timeout), and every
-# send refused for 1 s (tx-failure; the send buffer's size).
-foreach(hil_case link_down tx_refusal)
-  add_test(NAME hil_${hil_case}
+# roam_add_hil_case(<name>): the test hil_<name>, running tests/hil/case_<name>.sh in
+# scripts/vcan-run.sh. Serial: the cases measure timing (heartbeat loss within 300 ms, the
+# watchdogs, exits within the setpoint timeout) on 2 cores.
+function(roam_add_hil_case name)
+  add_test(NAME hil_${name}
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout-s 120 --
-                   ${CMAKE_CURRENT_LIST_DIR}/case_${hil_case}.sh $<TARGET_FILE_DIR:roam>
+                   ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/case_${name}.sh $<TARGET_FILE_DIR:roam>
                    ${roam_hil_artifacts} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(hil_${hil_case} PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 300
+  set_tests_properties(hil_${name} PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 300
                        ENVIRONMENT "${ROAM_HIL_CASE_ENV}")
+endfunction()
+
+# ODrive CAN Simple. link_down: the interface going down mid-stream (bus-off, exit 3 within
+# the setpoint timeout); tx_refusal: every send refused for 1 s (tx-failure; the send buffer's
+# size).
+foreach(hil_case closed_loop obstacle heartbeat_loss sigkill_watchdog bus_noise odrive_no_watchdog
+                 odrive_watchdog_proof stop_signals link_down tx_refusal)
+  roam_add_hil_case(${hil_case})
 endforeach()

@@ -1,6 +1,7 @@
 # ctest -P script: install roam from the build tree into a fresh prefix, then configure, build
 # and run consumer projects that use find_package(roam) from that prefix only. WITH_PORT
-# (true when the build has the Linux port): also examples/host_controller.
+# (true when the build has the Linux port): also examples/host_controller. CONSUMER_FLAGS: the
+# consumers' compile and link flags (a sanitized roam's, so that they link its libraries).
 foreach(var BUILD_DIR SOURCE_DIR WORK_DIR)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "${var} not set")
@@ -25,6 +26,7 @@ function(consumer project expect)
   set(dir "${WORK_DIR}/${name}")
   execute_process(COMMAND ${CMAKE_COMMAND} -S "${SOURCE_DIR}/${project}" -B "${dir}"
                           -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release ${arg_CONFIGURE}
+                          "-DCMAKE_CXX_FLAGS=${CONSUMER_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CONSUMER_FLAGS}"
                   RESULT_VARIABLE rc)
   if(rc)
     message(FATAL_ERROR "${project}: configure failed: ${rc}")

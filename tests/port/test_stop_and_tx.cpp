@@ -320,24 +320,30 @@ TEST_CASE("a transport taking N frames per cycle: every drive's stop reaches the
   budget_cases<Cia402Run>({1, 2, 3, 5});
 }
 
+/// Every drive's zero reached the wire before any drive's disable, since log index `from`.
+template <typename R>
+void check_zeros_before_disables(const R& r, std::size_t from, int drives) {
+  std::int64_t last_zero = -1, first_disable = INT64_MAX;
+  for (int k = 0; k < drives; ++k) {
+    const WireStop w = r.wire(k, from);
+    REQUIRE(w.zero);
+    REQUIRE(w.disable);
+    last_zero = std::max(last_zero, w.first_zero);
+    first_disable = std::min(first_disable, w.first_disable);
+  }
+  CHECK(last_zero < first_disable);
+}
+
 TEST_CASE("a stop sends every drive's zero before any drive's disable (both protocols)") {
-  {
+  {  // a requested stop
     OdriveRun<3> r;
     run_until_moving(r);
     const std::size_t from = r.b.log.size();
     r.s->stop(r.b.now(), StopReason::stop_requested);
     r.b.sniff();
-    std::int64_t last_zero = -1, first_disable = INT64_MAX;
-    for (int k = 0; k < 3; ++k) {
-      const WireStop w = r.wire(k, from);
-      REQUIRE(w.zero);
-      REQUIRE(w.disable);
-      last_zero = std::max(last_zero, w.first_zero);
-      first_disable = std::min(first_disable, w.first_disable);
-    }
-    CHECK(last_zero < first_disable);
+    check_zeros_before_disables(r, from, 3);
   }
-  {
+  {  // a fault (a non-finite field value)
     Cia402Run<3> r;
     run_until_moving(r);
     const std::size_t from = r.b.log.size();
@@ -345,15 +351,7 @@ TEST_CASE("a stop sends every drive's zero before any drive's disable (both prot
     r.field.nan = true;
     r.s->step(r.b.now());
     r.b.sniff();
-    std::int64_t last_zero = -1, first_disable = INT64_MAX;
-    for (int k = 0; k < 3; ++k) {
-      const WireStop w = r.wire(k, from);
-      REQUIRE(w.zero);
-      REQUIRE(w.disable);
-      last_zero = std::max(last_zero, w.first_zero);
-      first_disable = std::min(first_disable, w.first_disable);
-    }
-    CHECK(last_zero < first_disable);
+    check_zeros_before_disables(r, from, 3);
   }
 }
 
