@@ -19,7 +19,8 @@
 //    only from switched on, and otherwise a controlword that moves the state forward;
 //  * every frame the adapter and master send is valid and one of: NMT pre-op/start of its
 //    node, SYNC and the master heartbeat (from poll only, at most one each), expedited SDO
-//    downloads equal to the start-up write outstanding, the client's time-out abort, RPDO1
+//    downloads equal to the start-up write outstanding, after a clean stop (disarm() while
+//    arming or armed) the consumer clear 0x1016:01 = 0, a client's time-out abort, RPDO1
 //    with the configured mode, RPDO2 with a target within max_vel_units that is non-zero only
 //    as command(v) while armed (then round(v·scale)); enable operation only in answer to a
 //    TPDO1 saying switched on while enabling; fault reset only to a TPDO1 saying fault;
@@ -537,7 +538,7 @@ void run(ByteReader& in) {
     const bool tx_ok = tx_faults.works();
 
     // What went out.
-    int syncs = 0, master_hbs = 0, downloads = 0;
+    int syncs = 0, master_hbs = 0, downloads = 0, clears = 0;
     for (const CanFrame& g : tx) {
       const auto where = [&] { return ctx() + ": sent " + hex(g); };
       ROAM_FUZZ_CHECK(is_valid(g) && is_classic_standard_data(g), where() + ": invalid frame");
@@ -559,16 +560,27 @@ void run(ByteReader& in) {
         co::Sdo s;
         ROAM_FUZZ_CHECK(co::decode_sdo_request(g, &s) == co::Decode::ok, where() + ": undecodable SDO request");
         const SdoResult& r = drive.config_result();
-        if (s.kind == co::SdoKind::download) {
+        const SdoResult& cr = drive.consumer_clear_result();
+        const bool clear = s.index == 0x1016 && s.sub == 1;  // the clean stop's consumer clear
+        if (s.kind == co::SdoKind::download && clear && after.state == DriveState::disarmed) {
+          ++clears;
+          ROAM_FUZZ_CHECK(s.size == 4 && s.value == 0 && c.master_heartbeat_timeout_ms != 0,
+                          where() + ": the consumer clear is not 0x1016:01 = 0");
+          ROAM_FUZZ_CHECK(before.state == DriveState::arming || before.state == DriveState::armed ||
+                              before.state == DriveState::disarmed,
+                          where() + ": the consumer cleared after a fault's stop");
+        } else if (s.kind == co::SdoKind::download) {
           ++downloads;
           ROAM_FUZZ_CHECK(r.step >= 0 && r.step < drive.startup_writes().size(), where() + ": SDO step out of range");
           const SdoWrite& w = drive.startup_writes()[r.step];
           ROAM_FUZZ_CHECK(s.index == w.index && s.sub == w.sub && s.size == w.size && s.value == w.value,
                           where() + ": SDO download is not the outstanding start-up write");
         } else {
+          const bool config_timeout = r.status == SdoStatus::timed_out && s.index == r.index && s.sub == r.sub;
+          const bool clear_timeout = cr.status == SdoStatus::timed_out && clear;
           ROAM_FUZZ_CHECK(s.kind == co::SdoKind::abort && s.value == co::kSdoAbortTimeout && op == Op::poll &&
-                              r.status == SdoStatus::timed_out && s.index == r.index && s.sub == r.sub,
-                          where() + ": an SDO abort other than the client's time-out");
+                              (config_timeout || clear_timeout),
+                          where() + ": an SDO abort other than a client's time-out");
         }
       } else if (g.id == co::kCobRpdo1 + n) {
         ROAM_FUZZ_CHECK(g.len == 3 && std::int8_t(g.data[2]) == c.mode, where() + ": RPDO1 mode");
@@ -602,7 +614,7 @@ void run(ByteReader& in) {
       }
     }
     ROAM_FUZZ_CHECK(syncs <= 1 && master_hbs <= 1, ctx() + ": more than one SYNC or master heartbeat");
-    ROAM_FUZZ_CHECK(downloads <= 1, ctx() + ": more than one SDO request at a time");
+    ROAM_FUZZ_CHECK(downloads <= 1 && clears <= 1, ctx() + ": more than one SDO request at a time");
     if (downloads == 1) sdo_sent_time = now;
 
     // States and phases.

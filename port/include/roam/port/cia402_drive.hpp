@@ -352,6 +352,12 @@ class Cia402Drive final : public DriveBase<Cia402Drive> {
   }
   void safe_stop(std::int64_t now_us) {
     sdo_.cancel();
+    // A fault keeps the master heartbeat consumer on (the drive then sees this master go):
+    // a consumer clear still pending from an earlier clean stop is dropped.
+    if (closing_ != Closing::none) {
+      closing_ = Closing::none;
+      clear_sdo_.cancel();
+    }
     stop(true, now_us);
     monitoring_ = false;
     phase_ = Phase::idle;

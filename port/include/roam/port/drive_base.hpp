@@ -77,6 +77,7 @@ class DriveBase : public VelocityDrive {
     if (stop_status_ != StopStatus::pending) return;  // untracked: disarm() sends it as before
     stop_quick_ = false;
     send_stop_frames(true, false);
+    zero_sent_us_ = now_us;  // the disarm()/latch_fault() that follows now sends the rest
   }
 
   void resend_stop(bool zero_part, bool restart) override {
@@ -115,19 +116,22 @@ class DriveBase : public VelocityDrive {
     arm_started_us_ = now_us;
     stop_status_ = StopStatus::none;
     stop_unsent_ = 0;
-    stop_begun_us_ = INT64_MIN;
+    zero_sent_us_ = INT64_MIN;
   }
-  /// A stop begins (before the state changes): tracked if the drive was arming or armed; a
-  /// stop already begun at this time (stop_zero() sent its zero) continues where it is.
+  /// A stop begins (before the state changes): tracked if the drive was arming or armed. Right
+  /// after stop_zero() at the same time it continues that stop (its zero is not sent again);
+  /// any other stop sends its whole sequence, even at the instant of an earlier one.
   void begin_stop(std::int64_t now_us) {
-    if (stop_begun_us_ == now_us) return;
+    if (zero_sent_us_ == now_us) {
+      zero_sent_us_ = INT64_MIN;
+      return;
+    }
     const bool active = state_ == DriveState::arming || state_ == DriveState::armed;
     if (active || stop_status_ == StopStatus::pending) {
       if (stop_status_ != StopStatus::pending) stop_started_us_ = now_us;
       stop_status_ = StopStatus::pending;
     }
     stop_unsent_ = all_stop_frames();
-    stop_begun_us_ = now_us;
   }
   /// Sends the frames of the stop sequence not sent yet (frame 0, the zero, unless
   /// stop_zero() sent it), in order; refused ones stay for resend_stop() when the stop is
@@ -180,7 +184,7 @@ class DriveBase : public VelocityDrive {
   bool stop_quick_ = false;              ///< the stop sequence in progress is the fault variant
   std::uint32_t stop_unsent_ = 0;        ///< bit i: frame i of the stop sequence not sent yet
   std::int64_t stop_started_us_ = 0;     ///< the tracked stop began
-  std::int64_t stop_begun_us_ = INT64_MIN;  ///< the last begin_stop()
+  std::int64_t zero_sent_us_ = INT64_MIN;  ///< stop_zero() sent the zero of the stop at this time
 
  private:
   static constexpr std::uint32_t all_stop_frames() { return ~0u; }  // (the count may change with quick)
