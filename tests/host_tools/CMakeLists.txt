@@ -31,8 +31,9 @@ file(MAKE_DIRECTORY ${cli_out})
 function(roam_cli_test name)
   cmake_parse_arguments(PARSE_ARGV 1 arg ""
     "EXIT_CODE;STDERR;OUTPUT;OUTPUT_FIRST_LINE;OUTPUT_LINES;OUTPUT_KIND;DIFFERS_FROM;FIXTURES_SETUP;MEMORY_LIMIT_MB"
-    "ARGS;FIXTURES_REQUIRED")
+    "ARGS;FIXTURES_REQUIRED;WRAPPER")
   list(JOIN arg_ARGS "|" joined)
+  list(JOIN arg_WRAPPER "|" wrapper)
   add_test(NAME cli_${name}
            COMMAND ${CMAKE_COMMAND}
                    -DROAM=$<TARGET_FILE:roam>
@@ -45,6 +46,7 @@ function(roam_cli_test name)
                    -DOUTPUT_KIND=${arg_OUTPUT_KIND}
                    -DDIFFERS_FROM=${arg_DIFFERS_FROM}
                    -DMEMORY_LIMIT_MB=${arg_MEMORY_LIMIT_MB}
+                   "-DWRAPPER=${wrapper}"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
   if(arg_FIXTURES_SETUP)
     set_tests_properties(cli_${name} PROPERTIES FIXTURES_SETUP ${arg_FIXTURES_SETUP})
@@ -395,6 +397,16 @@ if(ROAM_BUILD_PORT)
     EXIT_CODE 2 STDERR "^roam: error: --allow-no-drive-side-timeout: only with --protocol cia402")
   # The --log destination is checked before the interface is opened and anything armed: found
   # only at the end, its error would replace the run's exit code (3 on a fault).
+  # Stop signals that cannot be caught: a signal would end the process with the drives enabled,
+  # so roam stream refuses to start (exit 2) before it opens the interface. The handlers'
+  # installation is made to fail for real, by a seccomp filter on sigaction(SIGHUP).
+  add_executable(deny_sigaction deny_sigaction.cpp)
+  target_link_libraries(deny_sigaction PRIVATE roam_warnings)
+  roam_cli_test(stream_stop_signals_not_installed
+    WRAPPER $<TARGET_FILE:deny_sigaction> 1
+    ARGS stream ${stream_2d}
+    EXIT_CODE 2
+    STDERR "^roam: error: roam stream: cannot install the stop signal handlers \\(SIGINT, SIGTERM, SIGHUP, SIGQUIT\\): Operation not permitted")
   roam_cli_test(stream_log_directory_missing
     ARGS stream ${stream_2d} --log ${cli_out}/no-such-directory/run.csv
     EXIT_CODE 2 STDERR "^roam: error: --log .*/no-such-directory/run.csv: directory .* does not exist")

@@ -13,6 +13,8 @@
 #   MEMORY_LIMIT_MB    (optional) the address space roam may use (ulimit -v), for the tests
 #                      that an input is read in bounded memory (not under ASan, which reserves
 #                      terabytes of shadow memory)
+#   WRAPPER            (optional) a program and its arguments, separated by "|", that runs
+#                      roam (e.g. deny_sigaction, which makes installing a signal handler fail)
 string(REPLACE "|" ";" args "${ARGS}")
 if(OUTPUT)
   file(REMOVE "${OUTPUT}")  # a file left by an earlier run must not pass the test
@@ -23,7 +25,8 @@ if(MEMORY_LIMIT_MB)
   math(EXPR limit_kb "${MEMORY_LIMIT_MB} * 1024")
   set(limit sh -c "ulimit -v ${limit_kb} && exec \"$0\" \"$@\"")
 endif()
-execute_process(COMMAND ${limit} "${ROAM}" ${args}
+string(REPLACE "|" ";" wrapper "${WRAPPER}")
+execute_process(COMMAND ${limit} ${wrapper} "${ROAM}" ${args}
                 RESULT_VARIABLE exit_code
                 OUTPUT_VARIABLE out
                 ERROR_VARIABLE err)
