@@ -31,6 +31,21 @@ std::string error_of(const std::string& text, int dimension) {
   return roam_test::error_of([&] { (void)parse(text, dimension); });
 }
 
+// What a directory holds (names, space-separated, for the failure message): a failed atomic
+// write must leave nothing behind.
+struct Entries {
+  int count = 0;
+  std::string names;
+};
+Entries entries_in(const fs::path& dir) {
+  Entries e;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    ++e.count;
+    e.names += entry.path().filename().string() + " ";
+  }
+  return e;
+}
+
 }  // namespace
 
 TEST_CASE("points are read row by row") {
@@ -101,12 +116,11 @@ TEST_CASE("outputs are written whole or not at all") {
                                                    }),
                   InputError);
   CHECK(roam_host::read_text_file(out) == "x,y\n1,2\n");
-  int files = 0;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    CAPTURE(entry.path().string());
-    ++files;
+  {
+    const Entries left = entries_in(dir);
+    CAPTURE(left.names);
+    CHECK(left.count == 1);
   }
-  CHECK(files == 1);
 
   CHECK_THROWS_WITH_AS(roam_host::write_csv(dir / "missing" / "out.csv", {"x", "y"}, t),
                        doctest::Contains("does not exist"), InputError);
@@ -157,22 +171,20 @@ TEST_CASE("atomic writes: synced, and no temporary left when the rename or the f
   const std::string expected = taken.string() + ": cannot write";
   CHECK_THROWS_WITH_AS(roam_host::write_text_file_atomically(taken, "x,y\n"),
                        doctest::Contains(expected.c_str()), InputError);
-  int files = 0;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    CAPTURE(entry.path().string());
-    ++files;
+  {
+    const Entries left = entries_in(dir);
+    CAPTURE(left.names);
+    CHECK(left.count == 1);
   }
-  CHECK(files == 1);
   // A written file is complete, on disk, with nothing else left.
   const fs::path out = dir / "out.csv";
   roam_host::write_text_file_atomically(out, "x,y\n1,2\n");
   CHECK(roam_host::read_text_file(out) == "x,y\n1,2\n");
-  files = 0;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    CAPTURE(entry.path().string());
-    ++files;
+  {
+    const Entries left = entries_in(dir);
+    CAPTURE(left.names);
+    CHECK(left.count == 2);
   }
-  CHECK(files == 2);
   // The temporary is synced before the rename, and a failed fsync is an error: here the writer
   // leaves a link to /dev/null, which fsync refuses (EINVAL); without the check the destination
   // became that link.
@@ -184,11 +196,10 @@ TEST_CASE("atomic writes: synced, and no temporary left when the rename or the f
                        doctest::Contains(failed_sync.c_str()), InputError);
   CHECK(fs::is_regular_file(fs::symlink_status(out)));
   CHECK(roam_host::read_text_file(out) == "x,y\n1,2\n");
-  files = 0;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    CAPTURE(entry.path().string());
-    ++files;
+  {
+    const Entries left = entries_in(dir);
+    CAPTURE(left.names);
+    CHECK(left.count == 2);
   }
-  CHECK(files == 2);
   fs::remove_all(dir);
 }
