@@ -63,7 +63,7 @@ class Writer {
   /// `element`, if given, names it in that message instead of `what` (an index into a vector
   /// that range errors name as a whole).
   std::string positive(double v, const std::string& what, const std::string& element = "") const {
-    check_range(v, what);
+    std::string text = number(v, what);  // range-checked, as every value
     const bool zero = type_ == ScalarType::float32 ? float(v) == 0.0f
                       : type_ == ScalarType::q16_16 ? std::llround(v * 65536.0) == 0
                                                     : false;
@@ -79,7 +79,7 @@ class Writer {
                                   (type_ == ScalarType::q16_16 ? "float or double" : "double") +
                                   " or rescale the " + (is_scene_ ? "scene" : "model"));
     }
-    return number(v, what);
+    return text;
   }
 
   /// `constexpr Scalar name[n] = {...};` with `per_line` values a line.
