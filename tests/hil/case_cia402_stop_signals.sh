@@ -14,7 +14,6 @@
 CASE=cia402_stop_signals
 . "$(dirname "$0")/case_lib.sh"
 use_shm
-run_frames() { awk '{gsub(/[()]/,"",$1); split($3,a,"#"); print $1, a[1], a[2]}' "$OUT.$1.log"; }
 # count PATTERN: lines of the simulator's stderr matching PATTERN
 count() { grep -c "$1" "$OUT.sim.err"; }
 # last_sdo N: the simulator's last "SDO requests: K" for node N (0 before any)
@@ -67,7 +66,7 @@ stream_run() {
 on_wire() {
   local tag=$1 moved=$2 n
   for n in 2 3; do
-    run_frames "$tag" | awk -v n=$n -v ts="$T_SIG" -v moved=$moved -v tag="$tag" \
+    frames "$tag" | awk -v n=$n -v ts="$T_SIG" -v moved=$moved -v tag="$tag" \
       -v rpdo1="$(cob $n 0x200)" -v rpdo2="$(cob $n 0x300)" -v sdo_rx="$(cob $n 0x600)" -v sdo_tx="$(cob $n 0x580)" \
       -v preop="80$(printf '%02X' $n)" -v start="01$(printf '%02X' $n)" '
       $2 == rpdo2 && $3 != "0000000000000000" { if ($1 < ts) nonzero_before = 1; else if (zero) bad = "a non-zero target after the stop began" }

@@ -117,8 +117,13 @@ learn_angle() {
   "$BIN/roam" learn --lasa "$LASA/Angle.mat" --demos 1,2,3,4 --subsample 2 --out "$OUT.model.json" \
     > /dev/null 2>&1 || fail "roam learn failed"
 }
-# candump -L lines: (secs.usecs) vcan0 ID#DATA → "secs ID DATA"
-frames() { awk '{gsub(/[()]/,"",$1); split($3,a,"#"); print $1, a[1], a[2]}' "$OUT.log"; }
+# frames [TAG]: the candump -L lines of $OUT.log (or of run TAG's $OUT.TAG.log),
+# (secs.usecs) vcan0 ID#DATA → "secs ID DATA"
+frames() {
+  local log=$OUT.log
+  [ -n "${1:-}" ] && log=$OUT.$1.log
+  awk '{gsub(/[()]/,"",$1); split($3,a,"#"); print $1, a[1], a[2]}' "$log"
+}
 # ---- CiA 402 (case_cia402_*.sh) ----
 # h2d for awk programs (mawk has no strtonum): awk "$AWK_H2D"' ... h2d("1A") ...'
 AWK_H2D='function h2d(h,  i, v) { v = 0; h = toupper(h); for (i = 1; i <= length(h); i++) v = v * 16 + index("0123456789ABCDEF", substr(h, i, 1)) - 1; return v }'

@@ -10,8 +10,6 @@ CASE=stop_signals
 . "$(dirname "$0")/case_lib.sh"
 use_shm
 start_sim --node 0 --node 1 --start-turns 0=0.4 --start-turns 1=0.4 --watchdog-timeout-ms 200
-# The frames of one run: "secs ID DATA" from $OUT.$1.log
-run_frames() { awk '{gsub(/[()]/,"",$1); split($3,a,"#"); print $1, a[1], a[2]}' "$OUT.$1.log"; }
 # stream_run TAG SIGNAL [stream options]: a stream until the drives are in closed loop and it has
 # streamed for 1 s, then SIGNAL; sets RC (its exit status) and T_SIG (when the signal was sent)
 stream_run() {
@@ -52,7 +50,7 @@ stop_on_wire() {
   for n in 0 1; do
     vel=$(printf '%03X' $((n * 32 + 0x0D)))
     state=$(printf '%03X' $((n * 32 + 0x07)))
-    run_frames "$tag" | awk -v vel="$vel" -v st="$state" -v ts="$T_SIG" -v tag="$tag" -v n=$n '
+    frames "$tag" | awk -v vel="$vel" -v st="$state" -v ts="$T_SIG" -v tag="$tag" -v n=$n '
       function zero(d) { return substr(d, 1, 8) == "00000000" || substr(d, 1, 8) == "00000080" }
       $2 == vel && !zero($3) { if (idle) bad = "a non-zero setpoint after the IDLE request"; if ($1 < ts) moving = 1 }
       $2 == vel && zero($3) && $1 >= ts && !idle { z = $1 }
@@ -77,7 +75,7 @@ for sig in TERM INT HUP; do
   # the drives' own word: a heartbeat (0x001 / 0x021) with no error and state IDLE after the signal
   for n in 0 1; do
     hb=$(printf '%03X' $((n * 32 + 0x01)))
-    run_frames "sig$sig" | awk -v id="$hb" -v ts="$T_SIG" '$2 == id && $1 > ts && $3 ~ /^0000000001/ {f = 1} END {exit !f}' \
+    frames "sig$sig" | awk -v id="$hb" -v ts="$T_SIG" '$2 == id && $1 > ts && $3 ~ /^0000000001/ {f = 1} END {exit !f}' \
       || fail "SIG$sig: node $n: no IDLE heartbeat after the stop"
   done
 done
