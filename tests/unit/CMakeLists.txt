@@ -9,7 +9,8 @@ add_executable(roam-core-tests
   test_reference.cpp
   test_edge_cases.cpp
   test_learned_model.cpp
-  test_fixed_point.cpp)
+  test_fixed_point.cpp
+  test_kinematics.cpp)
 target_link_libraries(roam-core-tests PRIVATE roam::core roam_example_scenes doctest::doctest roam_warnings)
 target_compile_definitions(roam-core-tests PRIVATE ROAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME core COMMAND roam-core-tests)

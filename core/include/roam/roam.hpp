@@ -14,11 +14,14 @@
 // Headers, one concept each: math (scalar functions), pose, obstacle (Γ, normal, reference),
 // obstacle_set, linear_dynamics, directional_space, rotational_avoider (ROAM),
 // modulation_avoider (baseline), scene (a whole problem), learned_model (K-Means cluster
-// models from tables), status (errors as values).
+// models from tables), status (errors as values), kinematic_chain (serial arms: FK, Jacobian),
+// joint_velocity_solver (task velocity → joint velocities, IK, link clearance).
 #ifndef ROAM_ROAM_HPP_INCLUDED
 #define ROAM_ROAM_HPP_INCLUDED
 
 #include "roam/directional_space.hpp"
+#include "roam/joint_velocity_solver.hpp"
+#include "roam/kinematic_chain.hpp"
 #include "roam/learned_model.hpp"
 #include "roam/linear_dynamics.hpp"
 #include "roam/math.hpp"

@@ -1,0 +1,285 @@
+// roam/joint_velocity_solver.hpp — task-space velocity → joint velocities for a chain of
+// kinematic_chain.hpp, by damped least squares; plus iterative inverse kinematics and the
+// clearance of the arm's links from a scene's obstacles.
+//
+//   roam::DlsConfig<float> cfg;                         // λ_max, w0, limit margin, horizon
+//   roam::Vector<float, 3> qdot;
+//   roam::DlsInfo<float> info = roam::joint_velocities(arm, q, v_task, cfg, &qdot);
+//   if (info.ok()) command(qdot);                        // else qdot is zero, see info.status
+//
+// joint_velocities (docs/kinematics.md §3):
+//  1. q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ v with the manipulability w = √det(J Jᵀ) (Yoshikawa) setting the
+//     damping (Nakamura–Hanafusa): λ² = λ_max² (1 − (w/w0)²) below w0, 0 above. Away from
+//     singularities this is the exact pseudo-inverse; at one, λ = λ_max bounds every joint
+//     speed by ‖v‖ / (2 λ_max) per unit of Jacobian norm: finite, bounded, never a division by 0.
+//  2. Joint-position limits: a joint at a limit (within limit_margin) whose solution would drive
+//     it further out is frozen — its Jacobian column is removed and the system solved again
+//     with the others, which take over the task velocity as far as they can (the active-set
+//     "joint clamping" scheme; at most N passes). A joint beyond its limit may only move back.
+//  3. Joint-velocity limits by one uniform scale s ≤ 1 of every q̇_k (s = min qdot_max_k/|q̇_k|),
+//     so the task-space direction is kept and only the speed drops. With horizon_s > 0 the same
+//     scale also keeps every joint inside its limits for that long (no overshoot in one cycle).
+// Always finite; non-finite inputs give zeros and kFaultNonFiniteInput, a breakdown (overflow)
+// zeros and kFaultNonFiniteResult. Float, double, and Q16.16 for arms within a few metres
+// (det(J Jᵀ) ~ l^(2D) must stay in range; for Q16.16, w0 ≥ 0.01 keeps w/w0 resolved).
+#ifndef ROAM_JOINT_VELOCITY_SOLVER_HPP_INCLUDED
+#define ROAM_JOINT_VELOCITY_SOLVER_HPP_INCLUDED
+
+#include "roam/kinematic_chain.hpp"
+#include "roam/obstacle.hpp"
+#include "roam/obstacle_set.hpp"
+#include "roam/status.hpp"
+
+namespace roam {
+
+template <typename S>
+struct DlsConfig {
+  /// λ_max, m: the damping at manipulability 0; > 0.
+  S damping_max = S(0.05);
+  /// w0 (m^D for D task dimensions): below it the damping rises; > 0.
+  S manipulability_threshold = S(0.01);
+  /// A joint within this of a position limit counts as at it (rad or m), ≥ 0.
+  S limit_margin = S(0);
+  /// > 0: q̇ is also scaled so no joint crosses a limit within this time (s); 0: off.
+  S horizon_s = S(0);
+};
+
+template <typename S>
+struct DlsInfo {
+  S manipulability = S(0);  ///< w of the Jacobian actually inverted (frozen joints removed)
+  S damping = S(0);         ///< λ used
+  S scale = S(1);           ///< uniform velocity scale applied (1: no limit was reached)
+  std::uint32_t frozen = 0;  ///< bit k: joint k was at a position limit and held still
+  std::uint32_t status = kStatusOk;
+  bool ok() const { return (status & kFaultMask) == 0; }
+};
+
+namespace detail {
+
+// Cholesky solve of the symmetric positive definite D×D system a y = b (D ≤ 3 here); false on
+// a non-positive pivot (not positive definite in the scalar's precision).
+template <typename S, int D>
+inline bool spd_solve(const Matrix<S, D>& a, const Vector<S, D>& b, Vector<S, D>* y) {
+  Matrix<S, D> l = Matrix<S, D>::Zero();
+  for (int j = 0; j < D; ++j) {
+    S s = a(j, j);
+    for (int k = 0; k < j; ++k) s -= l(j, k) * l(j, k);
+    if (!(s > S(0))) return false;
+    l(j, j) = math::sqrt(s);
+    for (int i = j + 1; i < D; ++i) {
+      S t = a(i, j);
+      for (int k = 0; k < j; ++k) t -= l(i, k) * l(j, k);
+      l(i, j) = t / l(j, j);
+    }
+  }
+  Vector<S, D> z;
+  for (int i = 0; i < D; ++i) {
+    S t = b[i];
+    for (int k = 0; k < i; ++k) t -= l(i, k) * z[k];
+    z[i] = t / l(i, i);
+  }
+  for (int i = D - 1; i >= 0; --i) {
+    S t = z[i];
+    for (int k = i + 1; k < D; ++k) t -= l(k, i) * (*y)[k];
+    (*y)[i] = t / l(i, i);
+  }
+  return true;
+}
+
+template <typename S, int D>
+inline S determinant(const Matrix<S, D>& a) {
+  if constexpr (D == 1) {
+    return a(0, 0);
+  } else if constexpr (D == 2) {
+    return a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0);
+  } else {
+    static_assert(D == 3, "task dimension 1, 2 or 3");
+    return a(0, 0) * (a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1)) - a(0, 1) * (a(1, 0) * a(2, 2) - a(1, 2) * a(2, 0)) +
+           a(0, 2) * (a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0));
+  }
+}
+
+// One damped least-squares solve with the columns of `frozen` joints removed.
+template <typename S, int D, int N>
+inline bool dls_solve(const Eigen::Matrix<S, D, N>& jac, const Vector<S, D>& v, std::uint32_t frozen,
+                      const DlsConfig<S>& cfg, Vector<S, N>* qdot, DlsInfo<S>* info) {
+  Eigen::Matrix<S, D, N> j = jac;
+  for (int k = 0; k < N; ++k) {
+    if ((frozen >> k) & 1u) j.col(k).setZero();
+  }
+  const Matrix<S, D> a = j * j.transpose();
+  const S det = determinant(a);
+  const S w = det > S(0) ? math::sqrt(det) : S(0);
+  S lambda2 = S(0);
+  if (w < cfg.manipulability_threshold) {
+    const S r = w / cfg.manipulability_threshold;
+    lambda2 = cfg.damping_max * cfg.damping_max * (S(1) - r * r);
+  }
+  info->manipulability = w;
+  info->damping = lambda2 > S(0) ? math::sqrt(lambda2) : S(0);
+  Matrix<S, D> damped = a;
+  for (int i = 0; i < D; ++i) damped(i, i) += lambda2;
+  Vector<S, D> y;
+  if (!spd_solve(damped, v, &y)) {
+    // Only rounding can get here (λ > 0 wherever w is small): damp fully and try once more.
+    for (int i = 0; i < D; ++i) damped(i, i) = a(i, i) + cfg.damping_max * cfg.damping_max;
+    info->damping = cfg.damping_max;
+    if (!spd_solve(damped, v, &y)) return false;
+  }
+  *qdot = j.transpose() * y;
+  return true;
+}
+
+template <typename S, int N>
+inline bool config_valid(const JointLimits<S, N>& lim, const DlsConfig<S>& cfg) {
+  if (!(cfg.damping_max > S(0)) || !(cfg.manipulability_threshold > S(0)) || !(cfg.limit_margin >= S(0)) ||
+      !(cfg.horizon_s >= S(0))) {
+    return false;
+  }
+  for (int k = 0; k < N; ++k) {
+    if (!(lim.q_min[k] < lim.q_max[k]) || !(lim.qdot_max[k] > S(0))) return false;
+  }
+  return true;
+}
+
+template <typename S, int D>
+inline bool all_finite(const Vector<S, D>& v) {
+  for (int i = 0; i < D; ++i) {
+    if (!math::isfinite(v[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace detail
+
+/// Joint velocities realising the task velocity `v` at joint coordinates `q` (header comment).
+/// A configuration that is not valid (λ_max, w0 ≤ 0, limits empty) is a kFaultNonFiniteInput.
+template <typename Chain>
+inline DlsInfo<typename Chain::Scalar> joint_velocities(
+    const Chain& chain, const Vector<typename Chain::Scalar, Chain::kJoints>& q,
+    const Vector<typename Chain::Scalar, Chain::kTaskDim>& v, const DlsConfig<typename Chain::Scalar>& cfg,
+    Vector<typename Chain::Scalar, Chain::kJoints>* qdot) {
+  using S = typename Chain::Scalar;
+  constexpr int N = Chain::kJoints;
+  DlsInfo<S> info;
+  qdot->setZero();
+  if (!detail::all_finite(q) || !detail::all_finite(v) || !detail::config_valid(chain.limits, cfg)) {
+    info.status = kFaultNonFiniteInput;
+    return info;
+  }
+  const Eigen::Matrix<S, Chain::kTaskDim, N> jac = position_jacobian(chain, q);
+  const JointLimits<S, N>& lim = chain.limits;
+  std::uint32_t frozen = 0;
+  Vector<S, N> sol = Vector<S, N>::Zero();
+  for (int pass = 0; pass <= N; ++pass) {
+    if (!detail::dls_solve(jac, v, frozen, cfg, &sol, &info)) {
+      info.status = kFaultNonFiniteResult;
+      return info;
+    }
+    std::uint32_t more = 0;
+    for (int k = 0; k < N; ++k) {
+      if ((frozen >> k) & 1u) continue;
+      const bool at_max = !(q[k] < lim.q_max[k] - cfg.limit_margin) && sol[k] > S(0);
+      const bool at_min = !(q[k] > lim.q_min[k] + cfg.limit_margin) && sol[k] < S(0);
+      if (at_max || at_min) more |= 1u << k;
+    }
+    if (more == 0) break;
+    frozen |= more;
+  }
+  for (int k = 0; k < N; ++k) {
+    if ((frozen >> k) & 1u) sol[k] = S(0);
+  }
+  // One uniform scale: the velocity limits, and (horizon) the room left to each limit.
+  S scale = S(1);
+  for (int k = 0; k < N; ++k) {
+    const S mag = math::abs(sol[k]);
+    if (mag > lim.qdot_max[k]) scale = math::min(scale, lim.qdot_max[k] / mag);
+    if (cfg.horizon_s > S(0) && mag > S(0)) {
+      const S room = sol[k] > S(0) ? lim.q_max[k] - q[k] : q[k] - lim.q_min[k];
+      const S reach = mag * cfg.horizon_s;
+      if (reach > room) scale = math::min(scale, room > S(0) ? room / reach : S(0));
+    }
+  }
+  sol *= scale;
+  if (!detail::all_finite(sol)) {
+    info.status = kFaultNonFiniteResult;
+    return info;
+  }
+  info.scale = scale;
+  info.frozen = frozen;
+  *qdot = sol;
+  return info;
+}
+
+/// Inverse kinematics by damped least-squares steps from `q_init` (each step at most
+/// `max_step` in joint coordinates, every iterate clamped into the limits). Returns the final
+/// tool position error (m); `*q` is the last iterate. For simulators and planning, not the
+/// control loop.
+template <typename Chain>
+inline typename Chain::Scalar inverse_kinematics(
+    const Chain& chain, const Vector<typename Chain::Scalar, Chain::kTaskDim>& x_target,
+    const Vector<typename Chain::Scalar, Chain::kJoints>& q_init, const DlsConfig<typename Chain::Scalar>& cfg,
+    int iterations, Vector<typename Chain::Scalar, Chain::kJoints>* q,
+    typename Chain::Scalar max_step = typename Chain::Scalar(0.2)) {
+  using S = typename Chain::Scalar;
+  constexpr int N = Chain::kJoints;
+  const JointLimits<S, N>& lim = chain.limits;
+  *q = q_init;
+  for (int k = 0; k < N; ++k) (*q)[k] = math::clamp((*q)[k], lim.q_min[k], lim.q_max[k]);
+  S err = math::norm(x_target - tool_position(chain, *q));
+  for (int it = 0; it < iterations && math::isfinite(err); ++it) {
+    const Vector<S, Chain::kTaskDim> e = x_target - tool_position(chain, *q);
+    Vector<S, N> dq;
+    DlsInfo<S> info;
+    if (!detail::all_finite(e) ||
+        !detail::dls_solve(position_jacobian(chain, *q), e, 0u, cfg, &dq, &info)) {
+      break;
+    }
+    S big = S(0);
+    for (int k = 0; k < N; ++k) big = math::max(big, math::abs(dq[k]));
+    if (big > max_step) dq *= max_step / big;
+    for (int k = 0; k < N; ++k) (*q)[k] = math::clamp((*q)[k] + dq[k], lim.q_min[k], lim.q_max[k]);
+    err = math::norm(x_target - tool_position(chain, *q));
+  }
+  return err;
+}
+
+/// Samples per link for link_clearance (the ends included).
+constexpr int kLinkSamples = 9;
+
+/// Clearance of the arm's links from the obstacles: the least (Γ − 1) − radius − h/2 over
+/// kLinkSamples points along every link (h: their spacing) and every obstacle that is not a
+/// boundary (the tool's avoidance keeps the arm inside hulls). Γ − 1 is the distance outside an
+/// obstacle (box: exact; ellipse: along the ray to its centre, exact for a circle or sphere),
+/// and h/2 covers the points between samples, so < 0 means a link may touch an obstacle.
+/// +∞-like (the scalar's max) without obstacles; a non-finite input gives a non-finite value.
+template <typename Chain>
+inline typename Chain::Scalar link_clearance(const Chain& chain,
+                                             const Vector<typename Chain::Scalar, Chain::kJoints>& q,
+                                             ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles) {
+  using S = typename Chain::Scalar;
+  constexpr int D = Chain::kTaskDim;
+  Vector<S, D> origins[Chain::kOrigins];
+  const int n = joint_origins(chain, q, origins);
+  S least = std::numeric_limits<S>::max();
+  for (int k = 0; k + 1 < n; ++k) {
+    const Vector<S, D> a = origins[k];
+    const Vector<S, D> step = (origins[k + 1] - a) / S(kLinkSamples - 1);
+    const S half_spacing = math::norm(step) / S(2);
+    const S radius = link_radius(chain, k);
+    for (int s = 0; s < kLinkSamples; ++s) {
+      const Vector<S, D> p = a + S(s) * step;
+      for (int i = 0; i < obstacles.size(); ++i) {
+        if (obstacles[i].boundary) continue;
+        const S c = gamma_at(obstacles[i], p) - S(1) - radius - half_spacing;
+        if (!math::isfinite(c)) return c;
+        least = math::min(least, c);
+      }
+    }
+  }
+  return least;
+}
+
+}  // namespace roam
+
+#endif  // ROAM_JOINT_VELOCITY_SOLVER_HPP_INCLUDED
