@@ -464,3 +464,117 @@ TEST_CASE("kinematics: float and Q16.16 agree with double") {
   CHECK(fk_uq < 2e-4);
   CHECK(dls_uq < 2e-2);
 }
+
+namespace {
+
+// A planar 3-link arm driven by a scene (linear DS + one circle) through arm_step, integrated
+// with Euler steps of dt; returns the number of steps to the goal (−1: none), and the least Γ
+// of the tool and the least link clearance seen.
+struct ArmRun {
+  int steps = -1;
+  double least_tool_gamma = 1e9;
+  double least_clearance = 1e9;
+  std::uint32_t status = 0;
+};
+
+ArmRun run_arm(const roam::PlanarChain<double, 3>& arm, const roam::Scene<double, 2, 4>& scene,
+               roam::Vector<double, 3> q, double dt, int max_steps) {
+  roam::ArmConfig<double, 2> cfg;
+  cfg.attractor = scene.dynamics.attractor;
+  cfg.goal_tolerance = 0.005;
+  cfg.dls.horizon_s = dt;
+  auto field = [&](const V2& x) { return roam::evaluate(scene, x); };
+  ArmRun r;
+  for (int i = 0; i < max_steps; ++i) {
+    const auto s = roam::arm_step(arm, cfg, scene.obstacles.view(), field, q);
+    r.status |= s.status;
+    if (s.goal) {
+      r.steps = i;
+      return r;
+    }
+    if (!s.ok()) return r;
+    for (const auto& o : scene.obstacles) r.least_tool_gamma = std::fmin(r.least_tool_gamma, roam::gamma_at(o, s.tool));
+    r.least_clearance = std::fmin(r.least_clearance, s.clearance);
+    for (int k = 0; k < 3; ++k) {
+      CHECK(q[k] <= arm.limits.q_max[k] + 1e-12);
+      CHECK(q[k] >= arm.limits.q_min[k] - 1e-12);
+    }
+    q += s.qdot * dt;
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("arm_step: a planar arm reaches the attractor around an obstacle, links clear") {
+  auto arm = planar3<double>();
+  arm.limits.qdot_max = roam::Vector<double, 3>::Constant(1.5);
+  for (double& r : arm.link_radius) r = 0.02;
+  roam::Scene<double, 2, 4> scene;
+  scene.dynamics.attractor = V2(-0.3, 0.5);
+  scene.dynamics.max_speed = 0.3;
+  roam::Obstacle<double, 2> circle;
+  circle.center = V2(0.1, 0.56);
+  circle.semi_axes = V2(0.06, 0.06);
+  scene.obstacles.push_back(circle);
+  const roam::Vector<double, 3> q0(0.2, 0.9, 0.6);  // tool at about (0.50, 0.55): right of the obstacle
+ // The straight line from the tool's start to the attractor crosses the obstacle.
+  const V2 x0 = roam::tool_position(arm, q0);
+  double straight = 1e9;
+  for (int i = 0; i <= 100; ++i) straight = std::fmin(straight, roam::gamma_at(circle, V2(x0 + 0.01 * i * (scene.dynamics.attractor - x0))));
+  REQUIRE(straight < 1.0);
+  const ArmRun r = run_arm(arm, scene, q0, 0.01, 3000);
+  MESSAGE("steps " << r.steps << ", least tool Γ " << r.least_tool_gamma << ", least link clearance "
+                   << r.least_clearance << " m, status " << r.status);
+  CHECK(r.steps > 0);
+  CHECK(r.least_tool_gamma > 1.0);
+  CHECK(r.least_clearance >= 0.0);
+  CHECK((r.status & roam::kFaultMask) == 0);
+}
+
+TEST_CASE("arm_step: the arm is stopped before a link enters an obstacle") {
+  // The obstacle sits on the elbow's way, away from the tool's path: the tool's avoidance does
+  // not see it, the link check must.
+  auto arm = planar3<double>();
+  for (double& r : arm.link_radius) r = 0.02;
+  roam::Scene<double, 2, 4> scene;
+  scene.dynamics.attractor = V2(-0.5, 0.3);
+  roam::Obstacle<double, 2> post;
+  post.center = V2(0.0, 0.42);
+  post.semi_axes = V2(0.03, 0.03);
+  scene.obstacles.push_back(post);
+  const roam::Vector<double, 3> q0(0.3, 0.6, 0.4);
+  const ArmRun r = run_arm(arm, scene, q0, 0.01, 3000);
+  CHECK(r.steps < 0);
+  CHECK((r.status & roam::kFaultLinkCollision) != 0);
+  CHECK(r.least_clearance >= 0.0);  // stopped while every link was still clear
+}
+
+TEST_CASE("arm_step: faults and the goal") {
+  auto arm = planar3<double>();
+  roam::Scene<double, 2, 4> scene;
+  scene.dynamics.attractor = roam::tool_position(arm, roam::Vector<double, 3>(0.1, 0.2, 0.3));
+  roam::ArmConfig<double, 2> cfg;
+  cfg.attractor = scene.dynamics.attractor;
+  cfg.goal_tolerance = 0.01;
+  auto field = [&](const V2& x) { return roam::evaluate(scene, x); };
+  auto s = roam::arm_step(arm, cfg, scene.obstacles.view(), field, roam::Vector<double, 3>(0.1, 0.2, 0.3));
+  CHECK(s.goal);
+  CHECK(s.qdot.isZero(0));
+  s = roam::arm_step(arm, cfg, scene.obstacles.view(), field, roam::Vector<double, 3>(0.1, std::nan(""), 0.3));
+  CHECK(s.status == roam::kFaultNonFiniteInput);
+  s = roam::arm_step(arm, cfg, scene.obstacles.view(), field, roam::Vector<double, 3>(2.7, 0.2, 0.3));
+  CHECK(s.status == roam::kFaultJointLimit);
+  CHECK(s.qdot.isZero(0));
+  // Within the tolerance beyond a limit: allowed, and only driven back.
+  s = roam::arm_step(arm, cfg, scene.obstacles.view(), field, roam::Vector<double, 3>(2.61, 0.2, 0.3));
+  CHECK(s.ok());
+  CHECK(s.qdot[0] <= 0.0);
+  // A link already inside an obstacle.
+  roam::Obstacle<double, 2> o;
+  o.center = V2(0.2, 0.0);
+  o.semi_axes = V2(0.05, 0.05);
+  scene.obstacles.push_back(o);
+  s = roam::arm_step(arm, cfg, scene.obstacles.view(), field, roam::Vector<double, 3>(0.0, 0.0, 0.0));
+  CHECK(s.status == roam::kFaultLinkCollision);
+}

@@ -15,10 +15,12 @@
 // obstacle_set, linear_dynamics, directional_space, rotational_avoider (ROAM),
 // modulation_avoider (baseline), scene (a whole problem), learned_model (K-Means cluster
 // models from tables), status (errors as values), kinematic_chain (serial arms: FK, Jacobian),
-// joint_velocity_solver (task velocity → joint velocities, IK, link clearance).
+// joint_velocity_solver (task velocity → joint velocities, IK, link clearance), arm_controller
+// (one control cycle of an arm: FK → field → joint velocities → link check).
 #ifndef ROAM_ROAM_HPP_INCLUDED
 #define ROAM_ROAM_HPP_INCLUDED
 
+#include "roam/arm_controller.hpp"
 #include "roam/directional_space.hpp"
 #include "roam/joint_velocity_solver.hpp"
 #include "roam/kinematic_chain.hpp"

@@ -22,9 +22,17 @@ enum StatusBits : std::uint32_t {
   kInfoCapacityExceeded = 1u << 3,
   /// Info (learned models): the position is outside every region of influence.
   kInfoOutsideRegions = 1u << 4,
+  /// Fault (arms): a link is in, or within the look-ahead would enter, an obstacle.
+  kFaultLinkCollision = 1u << 5,
+  /// Fault (arms): a joint is beyond a position limit by more than the tolerance.
+  kFaultJointLimit = 1u << 6,
+  /// Info (arms): a joint at a position limit was held still (the others took over).
+  kInfoJointHeld = 1u << 7,
+  /// Info (arms): the joint speeds were scaled down to their limits (direction kept).
+  kInfoJointSpeedScaled = 1u << 8,
 };
 
-constexpr std::uint32_t kFaultMask = kFaultNonFiniteInput | kFaultNonFiniteResult;
+constexpr std::uint32_t kFaultMask = kFaultNonFiniteInput | kFaultNonFiniteResult | kFaultLinkCollision | kFaultJointLimit;
 
 template <typename S, int D>
 struct Result {
