@@ -9,6 +9,7 @@
 #include <csignal>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "rig.hpp"
@@ -37,6 +38,22 @@ struct LinearField {
     for (int k = 0; k < 2; ++k) v[k] = -(x[k] - attractor[k]);
     if (nan_after >= 0 && calls > nan_after) v[1] = std::numeric_limits<double>::quiet_NaN();
     return true;
+  }
+};
+
+// A field that decides its own goal and faults (as an arm's does): the linear field, the goal
+// within `goal_radius` of the attractor, and `fault` from call `fault_after` on.
+struct VerdictField {
+  LinearField linear;
+  double goal_radius = 0.0;
+  int fault_after = -1;
+  std::uint32_t fault = kDriveFaultLinkCollision;
+  FieldVerdict operator()(const double* x, double* v) {
+    FieldVerdict out;
+    linear(x, v);
+    if (std::hypot(x[0], x[1]) <= goal_radius) out.goal = true;
+    if (fault_after >= 0 && linear.calls > fault_after) out.fault = fault;
+    return out;
   }
 };
 
@@ -262,6 +279,39 @@ TEST_CASE("a NaN from the field: zero, fault, nothing non-finite on the wire") {
   CHECK((b.s.faults() & kDriveFaultNonFinite) != 0);
   CHECK(b.s.counters().field_faults == 1);
   check_commands(b.r, config());
+}
+
+TEST_CASE("a FieldVerdict: its goal stops at the goal, its fault latches that fault") {
+  StreamerConfig<2> c = config();
+  c.goal_tolerance_units = 0.0;  // the streamer's own goal off: the field decides
+  {
+    Bench<VerdictField> b(3.0, -2.0, c);
+    b.field.goal_radius = 0.2;
+    REQUIRE(b.s.start(b.r.now()));
+    b.run_until(StreamPhase::stopped, 10000);
+    REQUIRE(b.s.phase() == StreamPhase::stopped);
+    CHECK(b.s.reason() == StopReason::goal_reached);
+    double x[2];
+    b.s.position(b.r.now(), x);
+    CHECK(std::hypot(x[0], x[1]) <= 0.2 + 0.02);
+    CHECK(std::hypot(x[0], x[1]) > 0.1);  // stopped at the field's goal, not closer
+  }
+  {
+    Bench<VerdictField> b(3.0, -2.0, c);
+    b.field.fault_after = 100;
+    REQUIRE(b.s.start(b.r.now()));
+    b.run_until(StreamPhase::faulted, 2000);
+    REQUIRE(b.s.phase() == StreamPhase::faulted);
+    CHECK(b.s.faults() == kDriveFaultLinkCollision);
+    CHECK(b.s.counters().field_faults == 1);
+    CHECK(b.field.linear.calls == 101);  // nothing evaluated after the fault
+    char buf[64];
+    CHECK(std::string(drive_fault_names(b.s.faults(), buf, int(sizeof buf))) == "link-collision");
+    b.cycles(100);
+    check_commands(b.r, c);
+    CHECK(b.r.sim.axis(0).state() == odrive::kStateIdle);
+    CHECK(b.r.sim.axis(1).state() == odrive::kStateIdle);
+  }
 }
 
 TEST_CASE("run(): paced by the clock, overruns skipped, stop flag → zero then idle") {

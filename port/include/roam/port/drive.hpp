@@ -56,6 +56,8 @@ enum DriveFault : std::uint32_t {
   kDriveFaultClock = 1u << 9,            ///< the host clock went backwards (its timeouts are void)
   kDriveFaultWatchdogUnproven = 1u << 10,  ///< arming: the drive-side watchdog did not trip when tested
   kDriveFaultErrorPassive = 1u << 11,    ///< the controller stayed error-passive too long
+  kDriveFaultLinkCollision = 1u << 12,   ///< an arm's link is in, or about to enter, an obstacle
+  kDriveFaultJointLimit = 1u << 13,      ///< an arm's joint is beyond a position limit
 };
 
 /// Whether a drive's last stop (disarm or fault stop) is confirmed by the drive itself.
@@ -143,7 +145,7 @@ inline const char* drive_fault_names(std::uint32_t faults, char* buf, int size) 
                                            "arm-timeout",    "stale-feedback", "bus-off",
                                            "non-finite",     "setpoint-timeout", "tx-failure",
                                            "clock-backwards", "watchdog-unproven",
-                                           "error-passive"};
+                                           "error-passive",  "link-collision", "joint-limit"};
   int n = 0;
   if (size <= 0) return buf;
   buf[0] = '\0';

@@ -3,6 +3,8 @@
 // velocity command per axis. Protocol-neutral: it talks to VelocityDrive adapters.
 //
 //   struct MyField { bool operator()(const double* x, double* v) const; };  // false: fault
+//   (or FieldVerdict operator()(...): a fault bit to latch, or the goal — an arm's field
+//   decides its goal in task space while the streamer works in joint space)
 //   roam::port::StreamerConfig<2> cfg;          // period, scaling, limits, timeouts, goal
 //   cfg.turns_per_unit[0] = cfg.turns_per_unit[1] = 0.01;
 //   roam::port::VelocityDrive* drives[2] = {&x_axis, &y_axis};
@@ -24,7 +26,8 @@
 //  5. arming: zero to every drive until all confirm (an ODrive adapter proving its drive's
 //     watchdog sends nothing until the proof passed: odrive_drive.hpp); running: x_k = pos_k / turns_per_unit_k +
 //     offset_units_k; within goal_tolerance_units of the attractor → stop (goal); else
-//     v = field(x), cmd_k = limit(v_k · turns_per_unit_k). Feedback older than
+//     v = field(x), cmd_k = limit(v_k · turns_per_unit_k); a FieldVerdict's fault latches that
+//     fault, its goal stops (goal). Feedback older than
 //     stale_feedback_us is refused (S15): the target becomes 0 (counted) and after
 //     feedback_timeout_us of it the streamer latches stale-feedback. A field fault or a
 //     non-finite value gives zero and latches non-finite.
@@ -57,6 +60,23 @@
 #include "roam/port/velocity_limiter.hpp"
 
 namespace roam::port {
+
+/// What a field may return instead of bool: a DriveFault bit to latch (none: carry on), or
+/// that its goal is reached (stop: goal). Lets a field decide faults and the goal itself, e.g.
+/// an arm (link-collision, joint-limit; the tool at the attractor).
+struct FieldVerdict {
+  std::uint32_t fault = kDriveFaultNone;
+  bool goal = false;
+};
+
+namespace detail {
+inline FieldVerdict field_verdict(bool ok) {
+  FieldVerdict v;
+  if (!ok) v.fault = kDriveFaultNonFinite;
+  return v;
+}
+inline FieldVerdict field_verdict(FieldVerdict v) { return v; }
+}  // namespace detail
 
 template <int kAxes>
 struct StreamerConfig {
@@ -470,13 +490,17 @@ class Streamer {
         return;
       }
       double v[kAxes] = {};
-      const bool ok = field_(rec->x, v);
+      const FieldVerdict verdict = detail::field_verdict(field_(rec->x, v));
+      if (verdict.fault == kDriveFaultNone && verdict.goal) {
+        stop(now_us, StopReason::goal_reached);
+        return;
+      }
       bool finite = true;
       for (int k = 0; k < kAxes; ++k) finite = finite && std::isfinite(v[k]);
-      if (!ok || !finite) {
+      if (verdict.fault != kDriveFaultNone || !finite) {
         ++counters_.field_faults;
         if (!finite) ++counters_.non_finite;
-        latch(kDriveFaultNonFinite, true, now_us);
+        latch(verdict.fault != kDriveFaultNone ? verdict.fault : kDriveFaultNonFinite, true, now_us);
         return;
       }
       for (int k = 0; k < kAxes; ++k) {
