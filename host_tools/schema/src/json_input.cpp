@@ -295,4 +295,33 @@ std::string JsonNode::string() const {
   return value_->get<std::string>();
 }
 
+// ---- shared values ----------------------------------------------------------------------------
+
+void read_numbers(const JsonNode& node, double* out, std::size_t count, const std::string& each) {
+  const std::size_t n = node.array_size();
+  if (n != count) {
+    node.fail("must have " + std::to_string(count) + " numbers, " + each + " (got " +
+              std::to_string(n) + ")");
+  }
+  for (std::size_t i = 0; i < count; ++i) out[i] = node.element(i).number();
+}
+
+double read_positive(const JsonNode& node) {
+  const double v = node.number();
+  if (!(v > 0.0)) node.fail("must be > 0 (got " + format_number(v) + ")");
+  return v;
+}
+
+UnitQuaternion read_unit_quaternion(const JsonNode& node) {
+  constexpr double kNormTolerance = 1e-6;
+  node.expect_object_with_keys({"w", "x", "y", "z"});
+  const UnitQuaternion q{node.member("w").number(), node.member("x").number(),
+                         node.member("y").number(), node.member("z").number()};
+  const double norm = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+  if (!(std::abs(norm - 1.0) <= kNormTolerance)) {
+    node.fail("must be a unit quaternion (got norm " + format_number(norm) + ")");
+  }
+  return q;
+}
+
 }  // namespace roam_host

@@ -69,6 +69,24 @@ class JsonNode {
   std::string source_;
 };
 
+// ---- values several file formats share (scenes, robots) -------------------------------------
+
+/// Exactly `count` numbers into `out`; else fails "must have COUNT numbers, EACH (got N)"
+/// (`each` says what they are, e.g. "one per dimension").
+void read_numbers(const JsonNode& node, double* out, std::size_t count, const std::string& each);
+
+/// A number > 0.
+double read_positive(const JsonNode& node);
+
+/// Unit quaternion {w, x, y, z} (Hamilton, w scalar).
+struct UnitQuaternion {
+  double w, x, y, z;
+};
+/// An object with exactly the keys w, x, y, z (all required) of norm 1 within 1e-6: users type
+/// ~16 digits, anything further from unit length is a mistake, and normalizing it silently
+/// would hide it.
+UnitQuaternion read_unit_quaternion(const JsonNode& node);
+
 }  // namespace roam_host
 
 #endif  // ROAM_HOST_JSON_INPUT_HPP_INCLUDED

@@ -13,25 +13,10 @@ namespace roam_host {
 
 namespace {
 
-// Users type quaternions with ~16 digits; anything further from unit length is a mistake,
-// not rounding, and normalizing it silently would hide it.
-constexpr double kQuaternionNormTolerance = 1e-6;
-
 template <int D>
 roam::Vector<double, D> read_vector(const JsonNode& node) {
-  const std::size_t n = node.array_size();
-  if (n != static_cast<std::size_t>(D)) {
-    node.fail("must have " + std::to_string(D) + " numbers, one per dimension (got " +
-              std::to_string(n) + ")");
-  }
   roam::Vector<double, D> v;
-  for (int i = 0; i < D; ++i) v[i] = node.element(static_cast<std::size_t>(i)).number();
-  return v;
-}
-
-double read_positive(const JsonNode& node) {
-  const double v = node.number();
-  if (!(v > 0.0)) node.fail("must be > 0 (got " + format_number(v) + ")");
+  read_numbers(node, v.data(), D, "one per dimension");
   return v;
 }
 
@@ -59,16 +44,8 @@ roam::Matrix<double, 3> read_orientation(const JsonNode& node, std::integral_con
     node.fail(std::string("must be a unit quaternion {\"w\", \"x\", \"y\", \"z\"} in 3D (got ") +
               node.json().type_name() + ")");
   }
-  node.expect_object_with_keys({"w", "x", "y", "z"});
-  const double w = node.member("w").number();
-  const double x = node.member("x").number();
-  const double y = node.member("y").number();
-  const double z = node.member("z").number();
-  const double norm = std::sqrt(w * w + x * x + y * y + z * z);
-  if (!(std::abs(norm - 1.0) <= kQuaternionNormTolerance)) {
-    node.fail("must be a unit quaternion (got norm " + format_number(norm) + ")");
-  }
-  return roam::rotation_from_quaternion(w, x, y, z);
+  const UnitQuaternion q = read_unit_quaternion(node);
+  return roam::rotation_from_quaternion(q.w, q.x, q.y, q.z);
 }
 
 template <int D>
