@@ -1,6 +1,7 @@
-# roam_schema: the model and scene schema (model.hpp, scene_io.hpp), their JSON input, CSV
-# points and field samples (csv_io.hpp, also the one CSV line reader), atomic output and
-# InputError. Depends on the core and nlohmann-json only: codegen and roam-export stop here.
+# roam_schema: the model, scene and robot schema (model.hpp, scene_io.hpp, robot_io.hpp), their
+# JSON input, CSV points and field samples (csv_io.hpp, also the one CSV line reader), atomic
+# output and InputError. Depends on the core and nlohmann-json only: codegen and roam-export
+# stop here.
 # 3.11: string_view keys (find, contains and operator[] with std::string_view, the default
 # std::less<> object comparator); also used: the SAX interface with binary values (3.8) and
 # ordered_json (3.9). Debian 12 ships 3.11.2.
@@ -10,6 +11,7 @@ add_library(roam_schema STATIC
   src/csv_io.cpp
   src/json_input.cpp
   src/model_io.cpp
+  src/robot_io.cpp
   src/scene_io.cpp)
 add_library(roam::schema ALIAS roam_schema)
 target_include_directories(roam_schema PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

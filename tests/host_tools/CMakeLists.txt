@@ -11,7 +11,7 @@ function(roam_host_test component)
   target_compile_definitions(roam-${component}-tests PRIVATE ROAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME host_tools_${component} COMMAND roam-${component}-tests)
 endfunction()
-roam_host_test(schema test_csv_io.cpp test_model_file.cpp test_scene_io.cpp)
+roam_host_test(schema test_csv_io.cpp test_model_file.cpp test_robot_io.cpp test_scene_io.cpp)
 roam_host_test(demonstrations test_demonstrations.cpp)
 # matio directly too: the demonstration tests write damaged MAT files of their own.
 target_link_libraries(roam-demonstrations-tests PRIVATE PkgConfig::MATIO)
