@@ -30,7 +30,7 @@ file(MAKE_DIRECTORY ${cli_out})
 # (a learned model) sets one up, and ctest runs it first, also under -R.
 function(roam_cli_test name)
   cmake_parse_arguments(PARSE_ARGV 1 arg ""
-    "EXIT_CODE;STDERR;OUTPUT;OUTPUT_FIRST_LINE;OUTPUT_LINES;OUTPUT_KIND;DIFFERS_FROM;FIXTURES_SETUP;MEMORY_LIMIT_MB"
+    "EXIT_CODE;STDERR;STDOUT;OUTPUT;OUTPUT_FIRST_LINE;OUTPUT_LINES;OUTPUT_KIND;DIFFERS_FROM;FIXTURES_SETUP;MEMORY_LIMIT_MB"
     "ARGS;FIXTURES_REQUIRED;WRAPPER")
   list(JOIN arg_ARGS "|" joined)
   list(JOIN arg_WRAPPER "|" wrapper)
@@ -40,6 +40,7 @@ function(roam_cli_test name)
                    "-DARGS=${joined}"
                    -DEXIT_CODE=${arg_EXIT_CODE}
                    "-DSTDERR=${arg_STDERR}"
+                   "-DSTDOUT=${arg_STDOUT}"
                    -DOUTPUT=${arg_OUTPUT}
                    "-DOUTPUT_FIRST_LINE=${arg_OUTPUT_FIRST_LINE}"
                    -DOUTPUT_LINES=${arg_OUTPUT_LINES}

@@ -4,6 +4,7 @@
 #   ARGS               its arguments, separated by "|"
 #   EXIT_CODE          the expected exit code
 #   STDERR             (optional) a regular expression stderr must match
+#   STDOUT             (optional) a regular expression stdout must match
 #   OUTPUT             (optional) the file the command writes (deleted before the run)
 #   OUTPUT_KIND        csv (default): OUTPUT_FIRST_LINE and OUTPUT_LINES are checked;
 #                      png: non-empty with the PNG signature; absent: must not exist afterwards;
@@ -37,6 +38,9 @@ if(NOT "${exit_code}" STREQUAL "${EXIT_CODE}")
 endif()
 if(STDERR AND NOT err MATCHES "${STDERR}")
   message(FATAL_ERROR "stderr does not match: ${STDERR}")
+endif()
+if(STDOUT AND NOT out MATCHES "${STDOUT}")
+  message(FATAL_ERROR "stdout does not match: ${STDOUT}\n  stdout: ${out}")
 endif()
 
 if(OUTPUT)
