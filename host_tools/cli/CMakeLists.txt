@@ -9,6 +9,7 @@ add_executable(roam
   src/cmd_lasa_bench.cpp
   src/cmd_learn.cpp
   src/cmd_plot.cpp
+  src/cmd_robot.cpp
   src/cmd_rollout.cpp)
 target_link_libraries(roam PRIVATE roam::schema roam::demonstrations roam::learning roam::plot
                                    roam_codegen CLI11::CLI11 roam_warnings)

@@ -105,6 +105,41 @@ roam_cli_test(help
   ARGS --help
   EXIT_CODE 0)
 
+# ---- robot files: `roam robot` prints the chain and, with --q, forward kinematics ------------
+# The expected tool positions are worked out by hand from the files' DH rows and link lengths
+# (docs/robots.md); a bad file is exit 2 naming the JSON path.
+set(robots ${PROJECT_SOURCE_DIR}/examples/robots)
+roam_cli_test(robot_ur5_zero
+  ARGS robot ${robots}/ur5.json --q 0,0,0,0,0,0
+  EXIT_CODE 0
+  STDOUT "robot ur5: serial, 6 joints, task dimension 3\n.*tool position: -0\\.817250 -0\\.191450 -0\\.005491 m\n")
+roam_cli_test(robot_scara_quill
+  ARGS robot ${robots}/scara.json --q 0,0,0.1,0.7
+  EXIT_CODE 0 STDOUT "joint 3 quill: prismatic.*tool position: 0\\.600000 0\\.000000 0\\.200000 m")
+roam_cli_test(robot_planar_3link
+  ARGS robot ${robots}/planar_3link.json
+       --q 1.5707963267948966,-1.5707963267948966,-1.5707963267948966 --protocol odrive
+  EXIT_CODE 0
+  STDOUT "origin 1: 0\\.000000 0\\.400000\n.*tool position: 0\\.300000 0\\.200000 m")
+roam_cli_test(robot_summary_only
+  ARGS robot ${robots}/planar_2link.json
+  EXIT_CODE 0 STDOUT "joint 2 elbow: revolute, length 0\\.3 m.*drive node 2")
+roam_cli_test(robot_bad_limits
+  ARGS robot ${data}/bad_limits_robot.json
+  EXIT_CODE 2
+  STDERR "^roam: error: [^\n]*bad_limits_robot.json: joints\\[2\\]\\.limits\\.max: must be > limits\\.min \\(got -1 <= 0\\.5\\)")
+roam_cli_test(robot_q_count
+  ARGS robot ${robots}/planar_3link.json --q 0,0
+  EXIT_CODE 2 STDERR "^roam: error: --q: too few values \\(expected q1,q2,q3")
+# Node 0 is an ODrive node but not a CANopen one.
+roam_cli_test(robot_node0_odrive
+  ARGS robot ${data}/node0_robot.json --protocol odrive
+  EXIT_CODE 0 STDOUT "drive node 0")
+roam_cli_test(robot_node0_cia402
+  ARGS robot ${data}/node0_robot.json --protocol cia402
+  EXIT_CODE 2
+  STDERR "^roam: error: [^\n]*node0_robot.json: drives\\[0\\]\\.node: 0 is outside 1\\.\\.127 of cia402")
+
 # ---- bounded inputs: nesting, file size, row count; any failure is exit 2 -------------------
 # The large inputs are generated into the build tree by a fixture (make_large_inputs.cmake),
 # never committed; the over-size file is sparse. MEMORY_LIMIT_MB (ulimit -v) proves the memory

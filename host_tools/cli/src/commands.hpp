@@ -18,6 +18,7 @@ void add_rollout_command(CLI::App& roam);
 void add_plot_command(CLI::App& roam);
 void add_lasa_bench_command(CLI::App& roam);
 void add_export_command(CLI::App& roam);
+void add_robot_command(CLI::App& roam);
 #ifdef ROAM_HAVE_PORT
 void add_drive_sim_command(CLI::App& roam);
 void add_stream_command(CLI::App& roam);
@@ -27,7 +28,8 @@ using AddCommand = void (*)(CLI::App& roam);
 /// In the order `roam --help` lists them.
 inline constexpr AddCommand kCommands[] = {add_learn_command, add_field_command,
                                             add_rollout_command, add_plot_command,
-                                            add_lasa_bench_command, add_export_command
+                                            add_lasa_bench_command, add_export_command,
+                                            add_robot_command
 #ifdef ROAM_HAVE_PORT
                                             , add_drive_sim_command, add_stream_command
 #endif
