@@ -4,6 +4,12 @@
 # Included at the end of tests/hil/CMakeLists.txt, before cases_cia402.cmake.
 add_executable(roam-hil-min-gamma ${CMAKE_CURRENT_LIST_DIR}/case_min_gamma.cpp)
 target_link_libraries(roam-hil-min-gamma PRIVATE roam::schema roam_warnings)
+# Arms: the log checker (FK and link geometry of a `roam stream --robot` log, independent of
+# the streamer) and the demonstrations the teach-and-repeat cases play.
+add_executable(roam-hil-check-arm ${CMAKE_CURRENT_LIST_DIR}/check_arm_log.cpp)
+target_link_libraries(roam-hil-check-arm PRIVATE roam::schema roam_warnings)
+add_executable(roam-make-arm-demos ${CMAKE_CURRENT_LIST_DIR}/make_arm_demos.cpp)
+target_link_libraries(roam-make-arm-demos PRIVATE roam::demonstrations roam::schema roam_warnings)
 
 set(roam_hil_artifacts ${PROJECT_BINARY_DIR}/hil-artifacts)
 
@@ -23,6 +29,6 @@ endfunction()
 # the setpoint timeout); tx_refusal: every send refused for 1 s (tx-failure; the send buffer's
 # size).
 foreach(hil_case closed_loop obstacle heartbeat_loss sigkill_watchdog bus_noise odrive_no_watchdog
-                 odrive_watchdog_proof stop_signals link_down tx_refusal)
+                 odrive_watchdog_proof stop_signals link_down tx_refusal arm_scene arm_link_collision)
   roam_add_hil_case(${hil_case})
 endforeach()

@@ -421,6 +421,32 @@ if(ROAM_BUILD_PORT)
     ARGS stream ${stream_402} --master-heartbeat-timeout-ms 0
     EXIT_CODE 2 STDERR "^roam: error: --iface roam-none0: cannot open the CAN interface")
   # ODrive: Set_Limits carries the current limit with the velocity limit, so it must be given.
+  # --robot (one drive per joint): exclusive with --axis/--turns-per-unit; the robot file's
+  # errors name its JSON path; its nodes fit the protocol; the field fits the arm.
+  set(robots ${PROJECT_SOURCE_DIR}/examples/robots)
+  set(stream_arm --iface roam-none0 --robot ${robots}/planar_3link.json --current-limit-a 10)
+  roam_cli_test(stream_robot_and_axis
+    ARGS stream ${stream_arm} --axis x=0 --axis y=1 --scene ${scenes}/arm_planar_2d.json
+    EXIT_CODE 2 STDERR "^roam: error: roam stream: give --axis \\(one drive per task axis\\) or --robot")
+  roam_cli_test(stream_robot_turns_per_unit
+    ARGS stream ${stream_arm} --turns-per-unit 0.01 --scene ${scenes}/arm_planar_2d.json
+    EXIT_CODE 2 STDERR "^roam: error: --turns-per-unit: not with --robot")
+  roam_cli_test(stream_robot_dimension
+    ARGS stream ${stream_arm} --scene ${scenes}/ellipsoid_3d.json
+    EXIT_CODE 2 STDERR "ellipsoid_3d.json: is 3D but the arm of .*planar_3link.json has task dimension 2")
+  roam_cli_test(stream_robot_bad_file
+    ARGS stream --iface roam-none0 --robot ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_limits_robot.json --current-limit-a 10
+         --scene ${scenes}/arm_planar_2d.json
+    EXIT_CODE 2 STDERR "bad_limits_robot.json: joints\\[[0-9]\\]\\.limits")
+  roam_cli_test(stream_robot_master_node
+    ARGS stream --iface roam-none0 --protocol cia402 --robot ${robots}/planar_3link.json --scene ${scenes}/arm_planar_2d.json
+    EXIT_CODE 2 STDERR "planar_3link.json: drives\\[0\\]\\.node: 1 is the master's own node ID")
+  roam_cli_test(stream_robot_lookahead_axis
+    ARGS stream ${stream_2d} --link-lookahead-s 0.2
+    EXIT_CODE 2 STDERR "^roam: error: --link-lookahead-s: only with --robot")
+  roam_cli_test(stream_robot_no_iface
+    ARGS stream ${stream_arm} --scene ${scenes}/arm_planar_2d.json
+    EXIT_CODE 2 STDERR "^roam: error: --iface roam-none0: cannot open the CAN interface")
   roam_cli_test(stream_odrive_current_limit_required
     ARGS stream --iface roam-none0 --axis x=0 --axis y=1 --scene ${scenes}/ellipse_2d.json --turns-per-unit 0.01
     EXIT_CODE 2 STDERR "^roam: error: --current-limit-a: required with --protocol odrive, 0 < A <= 1000")

@@ -30,6 +30,7 @@
 
 #include <unistd.h>
 
+#include "arm_field.hpp"
 #include "cia402_options.hpp"
 #include "cli_options.hpp"
 #include "commands.hpp"
@@ -47,6 +48,7 @@
 #include "roam_schema/csv_io.hpp"
 #include "roam_schema/errors.hpp"
 #include "roam_schema/model.hpp"
+#include "roam_schema/robot_io.hpp"
 #include "roam_schema/scene_io.hpp"
 
 namespace roam_cli {
@@ -57,6 +59,7 @@ constexpr int kExitFault = 3;
 constexpr int kExitBadInput = 2;
 constexpr double kMaxLogSeconds = 600.0;  // the log keeps at most the first 10 min
 constexpr std::int64_t kSettleUs = 1'000'000;  // after the stop: the least wait for its confirmation
+constexpr double kRobotDefaultTolerance_m = 0.01;  // --robot without --tolerance: 1 cm
 
 constexpr const char* kExitCodesHelp =
     "Exit codes: 0 stopped (goal, --duration-s, SIGINT/SIGTERM/SIGHUP/SIGQUIT) and every drive "
@@ -79,6 +82,7 @@ struct StreamOptions : roam_cli::Cia402Units {  // cia402: --counts-per-turn, --
   std::string iface = "vcan0";
   std::string protocol = "odrive";
   std::vector<std::string> axes;
+  std::string robot;  // --robot: one drive per joint, the field at the tool point
   std::string model, obstacles, scene, method, log;
   double rate_hz = 500.0;
   double turns_per_unit = 0.0;
@@ -106,13 +110,19 @@ struct StreamOptions : roam_cli::Cia402Units {  // cia402: --counts-per-turn, --
   int master_heartbeat_timeout_ms = 300;
   int rpdo_timeout_ms = 100;
   double sdo_timeout_ms = 100.0;
+  double link_lookahead_s = 0.1;  // --robot: links checked this far ahead along the command
   const CLI::App* cmd = nullptr;  // which options were given explicitly
+  bool given(const char* opt) const { return cmd != nullptr && cmd->count(opt) > 0; }
   bool cia402() const { return protocol == "cia402"; }
 };
 
+// One drive: its name (x/y/z, or the robot's joint), node, and position scaling:
+// coordinate = offset_units + motor turns / turns_per_unit.
 struct Axis {
-  char name;
+  std::string name;
   int node;
+  double turns_per_unit;
+  double offset_units;
 };
 
 // The documented ranges of the number options (docs/can.md §1.1, --help): every timeout and
@@ -142,6 +152,7 @@ constexpr Bound kBounds[] = {
     {"--current-limit-a", 0, 1000, "A", true},
     {"--drive-watchdog-ms", 1, 10000, "ms", false},
     {"--tx-failure-limit", 1, 1000000, "refused sends", false},
+    {"--link-lookahead-s", 0, 10, "s", false},
 };
 
 void check_bound(double v, const char* option) {
@@ -220,7 +231,7 @@ std::vector<Axis> parse_axes(const std::vector<std::string>& specs, int dimensio
     for (const Axis& a : axes) {
       if (a.node == node) throw roam_host::InputError("--axis: node " + std::to_string(node) + " used twice");
     }
-    axes.push_back({kNames[i], int(node)});
+    axes.push_back({std::string(1, kNames[i]), int(node), o.turns_per_unit, 0.0});
   }
   return axes;
 }
@@ -261,7 +272,7 @@ using roam::port::canopen::nmt_state_name;
 
 
 // Why a CiA 402 drive's start-up configuration failed, or "" if it did not.
-std::string config_failure(const roam::port::Cia402Drive& d, char axis) {
+std::string config_failure(const roam::port::Cia402Drive& d, const std::string& axis) {
   using roam::port::SdoStatus;
   const roam::port::SdoResult& r = d.config_result();
   if (r.status != SdoStatus::aborted && r.status != SdoStatus::timed_out && r.status != SdoStatus::tx_failed) {
@@ -292,7 +303,7 @@ std::string config_failure(const roam::port::Cia402Drive& d, char axis) {
 
 // The summary line of an ODrive axis's watchdog proof ("drive watchdog: ..."), and, after a
 // newline, the error message when the proof refused the axis.
-std::string watchdog_proof_line(const roam::port::OdriveDrive& d, char axis) {
+std::string watchdog_proof_line(const roam::port::OdriveDrive& d, const std::string& axis) {
   using roam::port::WatchdogProof;
   const WatchdogProof p = d.watchdog_proof();
   const double ms = double(d.watchdog_proof_us()) * 1e-3;
@@ -323,9 +334,11 @@ std::string watchdog_proof_line(const roam::port::OdriveDrive& d, char axis) {
   return m.str();
 }
 
+// D drives (task axes, or an arm's joints: then `arm` is set, the field works in joint space
+// and decides the goal, and the report and log add the tool point).
 template <int D, typename Field>
 void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
-            const std::vector<double>& attractor) {
+            const std::vector<double>& attractor, const ArmReport* arm = nullptr) {
   using namespace roam::port;
   // ---- set-up: everything allocated here, nothing in the loop ----
   // First: from here on a signal stops (before the start: nothing is armed) instead of killing
@@ -366,7 +379,7 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
   std::vector<std::unique_ptr<OdriveDrive>> owned;
   std::vector<std::unique_ptr<Cia402Drive>> owned402;
   std::unique_ptr<CanopenMaster> master;
-  VelocityDrive* drives[D];
+  VelocityDrive* drives[D] = {};
   if (o.cia402()) {
     CanopenMasterConfig mc;
     mc.node_id = std::uint8_t(o.master_node);
@@ -413,12 +426,13 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
   StreamerConfig<D> cfg;
   cfg.period_us = std::int64_t(std::llround(1e6 / o.rate_hz));
   for (int k = 0; k < D; ++k) {
-    cfg.turns_per_unit[k] = o.turns_per_unit;
-    cfg.attractor[k] = attractor[std::size_t(k)];
+    cfg.turns_per_unit[k] = axes[std::size_t(k)].turns_per_unit;
+    cfg.offset_units[k] = axes[std::size_t(k)].offset_units;
+    cfg.attractor[k] = arm != nullptr ? 0.0 : attractor[std::size_t(k)];
   }
   cfg.max_vel_turns_per_s = o.max_vel;
   cfg.max_accel_turns_per_s2 = o.max_accel;
-  cfg.goal_tolerance_units = o.tolerance;
+  cfg.goal_tolerance_units = arm != nullptr ? 0.0 : o.tolerance;  // an arm's field decides its goal
   cfg.stale_feedback_us = std::int64_t(o.stale_ms * 1000.0);
   cfg.feedback_timeout_us = std::int64_t(o.feedback_timeout_ms * 1000.0);
   cfg.setpoint_timeout_us = std::int64_t(o.setpoint_timeout_ms * 1000.0);
@@ -505,17 +519,30 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
 
   double x[D];
   streamer.position(clock.now_us(), x);
+  double tool[3] = {};
+  const int task_dim = arm != nullptr ? arm->task_dimension : D;
+  const double* pos = x;
+  if (arm != nullptr) {
+    arm->tool(x, tool);
+    pos = tool;
+  }
   double dist = 0.0;
-  for (int k = 0; k < D; ++k) dist += (x[k] - attractor[std::size_t(k)]) * (x[k] - attractor[std::size_t(k)]);
+  for (int k = 0; k < task_dim; ++k) dist += (pos[k] - attractor[std::size_t(k)]) * (pos[k] - attractor[std::size_t(k)]);
   dist = std::sqrt(dist);
   const StreamerCounters& sc = streamer.counters();
   std::cout << std::setprecision(6);
   std::cout << "roam stream: stopped: " << stop_reason_name(why) << " after " << double(t_stop - t0) * 1e-6
             << " s; faults: " << (streamer.faults() ? fault_names(streamer.faults()) : std::string("none"));
   if (log.fault_t_us >= 0) std::cout << " (latched at t = " << double(log.fault_t_us - t0) * 1e-6 << " s)";
-  std::cout << "\nfinal position (";
-  for (int k = 0; k < D; ++k) std::cout << (k ? ", " : "") << x[k];
+  if (arm != nullptr) {
+    std::cout << "\nfinal joints (";
+    for (int k = 0; k < D; ++k) std::cout << (k ? ", " : "") << axes[std::size_t(k)].name << " " << x[k];
+    std::cout << ")";
+  }
+  std::cout << (arm != nullptr ? "\nfinal tool position (" : "\nfinal position (");
+  for (int k = 0; k < task_dim; ++k) std::cout << (k ? ", " : "") << pos[k];
   std::cout << "), distance to the attractor " << dist << " (tolerance " << o.tolerance << ")\n";
+  if (arm != nullptr) std::cout << arm->summary() << "\n";
   std::cout << "cycles " << sc.cycles << " at " << o.rate_hz << " Hz, overruns " << sc.overruns
             << ", stale feedback " << sc.stale_feedback << ", field faults " << sc.field_faults
             << ", unknown frames " << sc.unknown_frames << ", refused commands " << sc.commands_refused << "\n";
@@ -572,7 +599,7 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
     if (line.find('\n') != std::string::npos) config_errors += line.substr(line.find('\n') + 1) + "\n";
   }
   for (const std::unique_ptr<Cia402Drive>& d : owned402) {
-    const char name = axes[std::size_t(&d - owned402.data())].name;
+    const std::string& name = axes[std::size_t(&d - owned402.data())].name;
     const std::string e = config_failure(*d, name);
     if (!e.empty()) config_errors += e + "\n";
   }
@@ -580,9 +607,11 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
   std::string log_error;
   if (keep) {
     std::vector<std::string> header = {"t", "phase"};
-    for (int k = 0; k < D; ++k) header.push_back(std::string(1, axes[std::size_t(k)].name));
+    for (int k = 0; k < D; ++k) header.push_back(axes[std::size_t(k)].name);
     for (int k = 0; k < D; ++k) header.push_back(std::string("v") + axes[std::size_t(k)].name);
     for (int k = 0; k < D; ++k) header.push_back(std::string("cmd_") + axes[std::size_t(k)].name);
+    static const char* const kToolNames[] = {"tool_x", "tool_y", "tool_z"};
+    for (int k = 0; k < task_dim && arm != nullptr; ++k) header.push_back(kToolNames[k]);
     header.push_back("feedback_age_ms");
     header.push_back("faults");
     roam_host::NumberTable table;
@@ -593,6 +622,11 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
       for (int k = 0; k < D; ++k) table.values.push_back(r.x[k]);
       for (int k = 0; k < D; ++k) table.values.push_back(r.field[k]);
       for (int k = 0; k < D; ++k) table.values.push_back(r.cmd_turns_per_s[k]);
+      if (arm != nullptr) {
+        double t[3];
+        arm->tool(r.x, t);
+        for (int k = 0; k < task_dim; ++k) table.values.push_back(t[k]);
+      }
       table.values.push_back(r.max_position_age_us == kAgeNever ? -1.0 : double(r.max_position_age_us) * 1e-3);
       table.values.push_back(double(r.faults));
     }
@@ -611,6 +645,78 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
   }
   const int code = stream_exit_code(why, stop_confirmed, log_error.empty());
   if (code != 0) std::exit(code);
+}
+
+// --robot: one drive per joint (the robot file's drives, in joint order); each cycle
+// roam::arm_step turns the joint positions into joint velocities (arm_field.hpp).
+void run_robot_stream(const StreamOptions& given) {
+  StreamOptions o = given;
+  if (!o.given("--tolerance")) o.tolerance = kRobotDefaultTolerance_m;
+  const roam_host::Robot robot = roam_host::load_robot(o.robot);
+  if (o.cia402()) roam_host::check_drive_nodes(robot, 1, 127, "cia402");
+  else roam_host::check_drive_nodes(robot, 0, roam::port::odrive::kMaxNodeId, "odrive");
+  std::vector<Axis> axes;
+  for (std::size_t k = 0; k < robot.drives.size(); ++k) {
+    const roam_host::RobotDrive& d = robot.drives[k];
+    if (o.cia402() && d.node == o.master_node) {
+      throw roam_host::InputError(o.robot + ": drives[" + std::to_string(k) + "].node: " + std::to_string(d.node) +
+                                  " is the master's own node ID (--master-node)");
+    }
+    axes.push_back({robot.joints[k].name, d.node, d.turns_per_unit, d.zero_offset});
+  }
+  std::optional<roam_host::AnyScene> scene;
+  std::optional<roam_host::ModelData> model;
+  int dimension = 0;
+  std::vector<double> attractor;
+  if (!o.model.empty()) {
+    scene = load_scene_option(o.obstacles, o.method);
+    model = roam_host::read_model_file(o.model);
+    if (scene) roam_host::check_scene_for_model(*scene, model->dimension, o.obstacles);
+    dimension = model->dimension;
+    attractor = model->physical_attractor();
+  } else {
+    scene = load_scene_option(o.scene, o.method);
+    dimension = roam_host::dimension_of(*scene);
+    std::visit([&](const auto& s) {
+      attractor.assign(s.dynamics.attractor.data(), s.dynamics.attractor.data() + s.dynamics.attractor.size());
+    }, *scene);
+  }
+  if (dimension != robot.task_dimension) {
+    throw roam_host::InputError((o.model.empty() ? o.scene : o.model) + ": is " + std::to_string(dimension) +
+                                "D but the arm of " + o.robot + " has task dimension " +
+                                std::to_string(robot.task_dimension));
+  }
+  roam_host::visit_chain(robot, [&](const auto& robot_chain) {
+    using Chain = std::decay_t<decltype(robot_chain)>;
+    constexpr int D = Chain::kTaskDim;
+    constexpr int N = Chain::kJoints;
+    Chain chain = robot_chain;
+    // The joint speed limits within --max-vel-turns-per-s, so that the solver's uniform
+    // scaling (which keeps the tool's direction) binds before the per-drive saturation.
+    for (int k = 0; k < N; ++k) {
+      chain.limits.qdot_max[k] = std::fmin(chain.limits.qdot_max[k], o.max_vel / std::fabs(axes[std::size_t(k)].turns_per_unit));
+    }
+    roam::ArmConfig<double, D> cfg;
+    for (int i = 0; i < D; ++i) cfg.attractor[i] = attractor[std::size_t(i)];
+    cfg.goal_tolerance = o.tolerance;
+    cfg.lookahead_s = o.link_lookahead_s;
+    cfg.dls.horizon_s = 2.0 / o.rate_hz;  // no joint crosses a limit within two cycles
+    const roam_host::Scene<D>* s = scene ? &std::get<roam_host::Scene<D>>(*scene) : nullptr;
+    roam::ObstacleView<double, D> obstacles{nullptr, 0};
+    if (s != nullptr) obstacles = s->obstacles.view();  // the links: every obstacle of the file
+    typename ArmField<Chain>::Task task;
+    std::optional<roam_host::ModelField<D>> mf;
+    if (model) {
+      mf.emplace(*model, s);
+      task = [&mf](const roam::Vector<double, D>& x) { return (*mf)(x); };
+    } else {
+      task = [s](const roam::Vector<double, D>& x) { return roam::evaluate(*s, x); };
+    }
+    ArmField<Chain> arm(chain, cfg, obstacles, task);
+    JointField field = arm.erased();
+    const ArmReport report = arm.report(attractor);
+    stream<N>(o, axes, field, attractor, &report);
+  });
 }
 
 void run_stream(const StreamOptions& o) {
@@ -673,11 +779,20 @@ void run_stream(const StreamOptions& o) {
   if (o.model.empty() == o.scene.empty()) {
     throw roam_host::InputError("roam stream: give --model (with optional --obstacles) or --scene");
   }
+  if (o.robot.empty() == o.axes.empty()) {
+    throw roam_host::InputError("roam stream: give --axis (one drive per task axis) or --robot (one drive per joint)");
+  }
+  if (!o.robot.empty() && o.given("--turns-per-unit")) {
+    throw roam_host::InputError("--turns-per-unit: not with --robot (the robot file gives each joint's drive scaling)");
+  }
+  if (o.robot.empty() && o.given("--link-lookahead-s")) {
+    throw roam_host::InputError("--link-lookahead-s: only with --robot");
+  }
   if (!o.obstacles.empty() && o.model.empty()) {
     throw roam_host::InputError("--obstacles: needs --model (a --scene brings its own obstacles)");
   }
   check_bound(o.rate_hz, "--rate-hz");
-  if (!(std::isfinite(o.turns_per_unit) && o.turns_per_unit != 0.0 && std::fabs(o.turns_per_unit) <= 1e6)) {
+  if (o.robot.empty() && !(std::isfinite(o.turns_per_unit) && o.turns_per_unit != 0.0 && std::fabs(o.turns_per_unit) <= 1e6)) {
     throw roam_host::InputError("--turns-per-unit: required, a finite non-zero number, |value| <= 1e6 (motor turns per task unit)");
   }
   check_bound(o.duration_s, "--duration-s");
@@ -691,8 +806,13 @@ void run_stream(const StreamOptions& o) {
   check_bound(o.tx_failure_limit, "--tx-failure-limit");
   check_bound(o.arm_timeout_ms, "--arm-timeout-ms");
   if (o.rt_priority < 0 || o.rt_priority > 99) throw roam_host::InputError("--realtime-priority: 0..99");
+  check_bound(o.link_lookahead_s, "--link-lookahead-s");
   check_log_destination(o.log);
 
+  if (!o.robot.empty()) {
+    run_robot_stream(o);
+    return;
+  }
   if (!o.model.empty()) {
     const std::optional<roam_host::AnyScene> obstacles = load_scene_option(o.obstacles, o.method);
     const roam_host::ModelData model = roam_host::read_model_file(o.model);
@@ -749,20 +869,32 @@ void add_stream_command(CLI::App& roam) {
       "--max-vel-turns-per-s, 0x6083/0x6084/0x6085 = --max-accel-turns-per-s2, times "
       "--vel-units-per-turn-per-s. --master-heartbeat-timeout-ms 0 with --rpdo-timeout-ms 0 "
       "is refused unless --allow-no-drive-side-timeout. A refused configuration (SDO abort) "
-      "names the object and the abort code (exit 3).\n" +
+      "names the object and the abort code (exit 3).\n"
+      "--robot ROBOT.json (instead of --axis/--turns-per-unit): one drive per joint, as the robot "
+      "file maps them; each cycle the joint positions -> forward kinematics -> the field at the tool "
+      "point -> damped least squares within the joint limits (speeds scaled uniformly: the tool's "
+      "direction is kept) -> joint velocity commands; the tool avoids the obstacles, the links are "
+      "checked against them and a link that would enter one within --link-lookahead-s stops the arm "
+      "(latched link-collision, exit 3); --tolerance is then in metres (default 0.01).\n" +
       std::string(kExitCodesHelp));
   cmd->add_option("--iface", o->iface, "CAN interface")->capture_default_str();
   o->cmd = cmd;
   cmd->add_option("--protocol", o->protocol, "Drive protocol: odrive (CAN Simple) or cia402 (CANopen)")
       ->check(CLI::IsMember({"odrive", "cia402"}))
       ->capture_default_str();
-  cmd->add_option("--axis", o->axes, "Axis to node: x=NODE, y=NODE[, z=NODE], in this order")->required();
+  cmd->add_option("--axis", o->axes, "Axis to node: x=NODE, y=NODE[, z=NODE], in this order (or --robot)");
+  cmd->add_option("--robot", o->robot,
+                  "Robot description file (JSON): one drive per joint, the field at the tool point (or --axis)");
+  cmd->add_option("--link-lookahead-s", o->link_lookahead_s,
+                  "--robot: stop (link-collision) if a link would enter an obstacle within this time" +
+                      range_text("--link-lookahead-s"))
+      ->capture_default_str();
   cmd->add_option("--model", o->model, "Learned model file (JSON, from roam learn)");
   cmd->add_option("--obstacles", o->obstacles, "Scene file whose obstacles the model's motion avoids");
   cmd->add_option("--scene", o->scene, "Scene file: its own dynamics and obstacles");
   add_method_option(cmd, &o->method);
   cmd->add_option("--rate-hz", o->rate_hz, "Cycle rate" + range_text("--rate-hz"))->capture_default_str();
-  cmd->add_option("--turns-per-unit", o->turns_per_unit, "Motor turns per task-space unit (sign: direction)")->required();
+  cmd->add_option("--turns-per-unit", o->turns_per_unit, "Motor turns per task-space unit (sign: direction); required with --axis");
   cmd->add_option("--duration-s", o->duration_s, "Stop after this time, 0 = at the attractor only" + range_text("--duration-s"))->capture_default_str();
   cmd->add_option("--log", o->log, "Per-cycle CSV: t,phase,x,y[,z],vx,..,cmd_x,..,feedback_age_ms,faults");
   cmd->add_option("--max-vel-turns-per-s", o->max_vel, "Command saturation" + range_text("--max-vel-turns-per-s"))->capture_default_str();
