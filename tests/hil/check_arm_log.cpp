@@ -8,8 +8,10 @@
 // 0.01); the tool point (FK here, from the joint columns) outside every obstacle of the scene
 // (Γ ≥ 1 without the margins); every link — 200 points along each segment between joint
 // origins, with its radius — outside every obstacle (Γ − 1 ≥ radius); and, with --attractor, the
-// last row's tool within --tolerance (default 0.02 m) of it. Prints the extremes; exit 0 when all
-// hold, 1 if not, 2 on bad input.
+// last row's tool within --tolerance (default 0.02 m) of it. --expect-blocked (with
+// --attractor): the straight line from the first running row's tool to the attractor enters an
+// obstacle — the obstacle is in the way, so the run proves something. Prints the extremes;
+// exit 0 when all hold, 1 if not, 2 on bad input.
 #include <roam/roam.hpp>
 
 #include <cmath>
@@ -46,12 +48,14 @@ int main(int argc, char** argv) {
   std::string scene_file;
   std::vector<double> attractor;
   double tolerance = 0.02, slack = 0.01;
+  bool expect_blocked = false;
   for (int i = 3; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--scene" && i + 1 < argc) scene_file = argv[++i];
     else if (a == "--attractor" && i + 1 < argc) attractor = numbers(argv[++i]);
     else if (a == "--tolerance" && i + 1 < argc) tolerance = std::atof(argv[++i]);
     else if (a == "--limit-slack" && i + 1 < argc) slack = std::atof(argv[++i]);
+    else if (a == "--expect-blocked") expect_blocked = true;
     else { std::cerr << "roam-hil-check-arm: unknown argument " << a << "\n"; return 2; }
   }
   try {
@@ -94,6 +98,7 @@ int main(int argc, char** argv) {
       double worst_limit = -1e9, least_tool = 1e9, least_link = 1e9;
       long rows = 0;
       roam::Vector<double, D> last_tool = roam::Vector<double, D>::Zero();
+      roam::Vector<double, D> first_tool = roam::Vector<double, D>::Zero();
       bool ok = true;
       for (long row = 2; std::getline(in, line); ++row) {
         const std::vector<double> v = numbers(line);
@@ -106,6 +111,7 @@ int main(int argc, char** argv) {
           worst_limit = std::fmax(worst_limit, std::fmax(q[k] - chain.limits.q_max[k], chain.limits.q_min[k] - q[k]));
         }
         last_tool = roam::tool_position(chain, q);
+        if (rows == 1) first_tool = last_tool;
         roam::Vector<double, D> origins[Chain::kOrigins];
         const int m = roam::joint_origins(chain, q, origins);
         for (const auto& o : obstacles) {
@@ -133,6 +139,16 @@ int main(int argc, char** argv) {
         for (int i = 0; i < D; ++i) d2 += (last_tool[i] - attractor[std::size_t(i)]) * (last_tool[i] - attractor[std::size_t(i)]);
         std::cout << "; distance to the attractor " << std::sqrt(d2);
         if (std::sqrt(d2) > tolerance) { std::cout << " NOT REACHED"; ok = false; }
+        if (expect_blocked) {
+          roam::Vector<double, D> goal;
+          for (int i = 0; i < D; ++i) goal[i] = attractor[std::size_t(i)];
+          double least = 1e9;
+          for (int s = 0; s <= 1000; ++s) {
+            for (const auto& o : obstacles) least = std::fmin(least, roam::gamma_at(o, roam::Vector<double, D>(first_tool + (goal - first_tool) * (s / 1000.0))));
+          }
+          std::cout << "; the straight path's least Γ " << least;
+          if (!(least < 1.0)) { std::cout << " (NOT BLOCKED: the obstacle is not in the way)"; ok = false; }
+        }
       }
       std::cout << "\n";
       return ok ? 0 : 1;

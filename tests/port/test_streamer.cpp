@@ -133,6 +133,16 @@ TEST_CASE("closed loop reaches the attractor; limits hold; stop is zero then idl
   CHECK(std::hypot(x[0], x[1]) <= 0.05 + 0.01);
   CHECK(b.s.counters().stale_feedback == 0);
   CHECK(b.s.counters().unknown_frames == 0);
+  // Every record that says running carries the position it used (the step that finishes arming
+  // still says arming: it evaluated nothing).
+  int running = 0;
+  for (const CycleRecord<2>& rec : b.records) {
+    if (rec.phase != StreamPhase::running) continue;
+    ++running;
+    CHECK(rec.max_position_age_us < kAgeNever);
+    CHECK(std::hypot(rec.x[0], rec.x[1]) > 0.0);
+  }
+  CHECK(running > 100);
   b.r.tick_sim(1000);
   for (int k = 0; k < 2; ++k) {
     CHECK(b.r.sim.axis(k).state() == odrive::kStateIdle);

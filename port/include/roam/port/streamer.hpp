@@ -212,6 +212,7 @@ class Streamer {
         if (fb.state == DriveState::fault) latch(fb.faults, false, now_us);
       }
     }
+    bool just_armed = false;  // this step's record still says arming: it carries no position
     if (phase_ == StreamPhase::arming) {
       bool all = true;
       for (VelocityDrive* d : drives_) {
@@ -220,6 +221,7 @@ class Streamer {
       }
       if (all) {
         phase_ = StreamPhase::running;
+        just_armed = true;
         for (VelocityLimiter<double>& l : limiters_) l.reset(0.0);
         stale_since_us_ = -1;
       }
@@ -229,7 +231,7 @@ class Streamer {
     ++counters_.cycles;
     last_step_us_ = now_us;
     have_last_step_ = true;
-    rec.phase = phase_;
+    rec.phase = just_armed ? StreamPhase::arming : phase_;
     rec.faults = faults_;
     last_ = rec;
     if (hook_ != nullptr) hook_(hook_context_, rec);
