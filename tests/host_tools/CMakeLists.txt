@@ -12,7 +12,7 @@ function(roam_host_test component)
   add_test(NAME host_tools_${component} COMMAND roam-${component}-tests)
 endfunction()
 roam_host_test(schema test_csv_io.cpp test_model_file.cpp test_robot_io.cpp test_scene_io.cpp)
-roam_host_test(demonstrations test_demonstrations.cpp)
+roam_host_test(demonstrations test_demonstrations.cpp test_demo_splitter.cpp)
 # matio directly too: the demonstration tests write damaged MAT files of their own.
 target_link_libraries(roam-demonstrations-tests PRIVATE PkgConfig::MATIO)
 roam_host_test(learning test_learner.cpp test_metrics.cpp)

@@ -8,6 +8,7 @@
 
 #include "loader_support.hpp"
 #include "roam_demonstrations/demonstrations.hpp"
+#include "roam_schema/atomic_file.hpp"
 #include "roam_schema/csv_io.hpp"
 #include "roam_schema/errors.hpp"
 
@@ -197,6 +198,29 @@ DemonstrationSet load_demonstration_csv(const std::string& path, int subsample) 
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open");
   return parse_demonstration_csv(in, path, subsample);
+}
+
+void write_demonstration_csv(const std::string& path, const DemonstrationSet& set) {
+  if (set.dimension != 2 && set.dimension != 3) fail(path, "demonstrations must be 2D or 3D");
+  const auto dim = static_cast<std::size_t>(set.dimension);
+  std::vector<std::string> header = {"demo", "t", "x", "y"};
+  if (dim == 3) header.push_back("z");
+  std::string text = csv_header_line(header);
+  std::vector<double> row(2 + dim);
+  for (std::size_t k = 0; k < set.demos.size(); ++k) {
+    const Demonstration& d = set.demos[k];
+    if (d.size() < 2 || d.position.size() != d.size() * dim) {
+      fail(path, "demo " + std::to_string(k + 1) + ": needs at least 2 samples of " + std::to_string(dim) +
+                     " coordinates");
+    }
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      row[0] = double(k + 1);
+      row[1] = d.t[i];
+      for (std::size_t c = 0; c < dim; ++c) row[2 + c] = d.position[i * dim + c];
+      append_csv_row(text, row.data(), int(row.size()));
+    }
+  }
+  write_text_file_atomically(path, text);
 }
 
 }  // namespace roam_host

@@ -67,6 +67,12 @@ DemonstrationSet load_demonstration_csv(const std::string& path, int subsample);
 DemonstrationSet parse_demonstration_csv(std::istream& in, const std::string& source,
                                          int subsample);
 
+/// Writes `set` as CSV demonstrations, atomically (roam_schema/atomic_file.hpp): the header
+/// `demo,t,x,y[,z]`, demo ids 1, 2, … in order, numbers as %.17g (they read back exactly);
+/// positions only — load_demonstration_csv derives the velocities (forward differences).
+/// InputError when a demo is not of the set's dimension or has fewer than 2 samples.
+void write_demonstration_csv(const std::string& path, const DemonstrationSet& set);
+
 /// Parses "1,2,3,4" (1-based, no duplicates) for --demos; errors name the option.
 std::vector<int> parse_demo_list(const std::string& text);
 
