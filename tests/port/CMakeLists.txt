@@ -12,7 +12,8 @@ add_executable(roam-port-tests
   test_cia402_drive.cpp
   test_failsafe.cpp
   test_fuzz_regressions.cpp
-  test_stop_and_tx.cpp)
+  test_stop_and_tx.cpp
+  test_feedback_reader.cpp)
 target_link_libraries(roam-port-tests PRIVATE roam::port_linux roam::port_sim roam::core doctest::doctest roam_warnings)
 add_test(NAME port_unit COMMAND roam-port-tests)
 set_tests_properties(port_unit PROPERTIES LABELS port)

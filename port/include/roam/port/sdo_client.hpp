@@ -277,6 +277,44 @@ bool build_cia402_startup(const Cia402Startup& s, SdoWriteList<kCapacity>* list)
   return ok;
 }
 
+/// The number of writes build_cia402_feedback_startup() produces.
+inline constexpr int kCia402FeedbackStartupWrites = 18;
+
+/// The start-up writes of a drive that is only read, never commanded (kinesthetic teaching,
+/// feedback_reader.hpp), in this order: RPDO1 and RPDO2 disabled (COB-ID bit 31: no frame on
+/// the bus can reach the controlword or a target); TPDO1 (0x6041, 0x6061) and TPDO2 (0x6064,
+/// 0x606C) mapped as in build_cia402_startup, transmission type 1 (every SYNC); 0x1016:01 = 0
+/// (no master heartbeat consumer: the drive holds no torque, so the master's going away needs
+/// no reaction, and leaves no EMCY behind); 0x1017 = producer_heartbeat_ms. Nothing else: no
+/// mode, no 0x6007, no limits. False if the list is too small or the node ID is invalid.
+template <int kCapacity>
+bool build_cia402_feedback_startup(std::uint8_t node_id, std::uint16_t producer_heartbeat_ms,
+                                   SdoWriteList<kCapacity>* list) {
+  using canopen::mapping_entry;
+  if (!canopen::valid_node(node_id)) return false;
+  bool ok = list->add(0x1400, 1, 0x80000000u | (canopen::kCobRpdo1 + node_id), 4);
+  ok = ok && list->add(0x1401, 1, 0x80000000u | (canopen::kCobRpdo2 + node_id), 4);
+  const struct {
+    std::uint16_t comm, map;
+    std::uint32_t cob, entry0, entry1;
+  } tpdos[2] = {{0x1800, 0x1A00, canopen::kCobTpdo1 + node_id, mapping_entry(0x6041, 0, 16),
+                 mapping_entry(0x6061, 0, 8)},
+                {0x1801, 0x1A01, canopen::kCobTpdo2 + node_id, mapping_entry(0x6064, 0, 32),
+                 mapping_entry(0x606C, 0, 32)}};
+  for (const auto& p : tpdos) {
+    ok = ok && list->add(p.comm, 1, 0x80000000u | p.cob, 4);  // disable while mapping
+    ok = ok && list->add(p.map, 0, 0, 1);
+    ok = ok && list->add(p.map, 1, p.entry0, 4);
+    ok = ok && list->add(p.map, 2, p.entry1, 4);
+    ok = ok && list->add(p.map, 0, 2, 1);
+    ok = ok && list->add(p.comm, 2, 1, 1);
+    ok = ok && list->add(p.comm, 1, p.cob, 4);
+  }
+  ok = ok && list->add(0x1016, 1, 0, 4);
+  ok = ok && list->add(0x1017, 0, producer_heartbeat_ms, 2);
+  return ok;
+}
+
 inline const char* sdo_status_name(SdoStatus s) {
   switch (s) {
     case SdoStatus::idle: return "idle";

@@ -30,6 +30,9 @@
 //    in operational): on expiry EMCY 0x8130 / 0x8250 (error register 0x11) and, when
 //    operation is enabled, the 0x6007 reaction: 1 fault, 2 disable voltage, 3 quick stop.
 //    Leaving operational while operation is enabled triggers the same reaction.
+//  - a hand (kinesthetic teaching, `roam drive-sim --play`): move_by_hand() sets the position
+//    and velocity of a drive whose power stage holds no torque (any state but Operation enabled
+//    and Quick stop active); TPDO2 reports them. Powered, the motor holds: nothing changes.
 //  - fault injection: stop the heartbeat, go silent (send nothing, SDO replies included), reboot (boot-up message), an SDO abort
 //    on a chosen object, a drive fault with its EMCY; slow SDO replies (set_sdo_reply_delay_us).
 #ifndef ROAM_PORT_SIM_CIA402_SIM_HPP_INCLUDED
@@ -183,6 +186,19 @@ class Cia402Sim {
       }
       next_hb_us_ = next_due(next_hb_us_, hb_us, now_us);
     }
+  }
+
+  /// A hand moves the unpowered motor to pos_turns at vel_turns_per_s (after advancing to
+  /// now_us). False, and nothing changes, while powered (the motor holds) or for a non-finite
+  /// value.
+  bool move_by_hand(double pos_turns, double vel_turns_per_s, std::int64_t now_us) {
+    advance(now_us);
+    if (state_ == cia402::State::operation_enabled || state_ == cia402::State::quick_stop_active ||
+        !std::isfinite(pos_turns) || !std::isfinite(vel_turns_per_s)) {
+      return false;
+    }
+    plant_.set_state(pos_turns * config_.counts_per_turn, vel_turns_per_s * config_.vel_units_per_turn_per_s);
+    return true;
   }
 
   // ---- fault injection ----

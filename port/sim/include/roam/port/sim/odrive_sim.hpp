@@ -22,6 +22,9 @@
 //  - Estop sets ESTOP_REQUESTED and goes IDLE; Clear_Errors clears the error.
 //  - fault injection: stop heartbeats, stop estimates, go silent (send nothing), report an
 //    axis error.
+//  - a hand (kinesthetic teaching, `roam drive-sim --play`): move_by_hand() sets the position
+//    and velocity of an axis that holds no torque (any state but closed loop); the estimates
+//    report them. In closed loop the motor holds: nothing changes.
 // Malformed frames addressed to the axis are counted and ignored.
 #ifndef ROAM_PORT_SIM_ODRIVE_SIM_HPP_INCLUDED
 #define ROAM_PORT_SIM_ODRIVE_SIM_HPP_INCLUDED
@@ -178,6 +181,18 @@ class OdriveSimAxis {
       }
       next_hb_us_ = reschedule(next_hb_us_, config_.heartbeat_period_us, now_us);
     }
+  }
+
+  /// A hand moves the unpowered motor to pos_turns at vel_turns_per_s (after advancing to
+  /// now_us). False, and nothing changes, in closed loop (the motor holds) or for a non-finite
+  /// value.
+  bool move_by_hand(double pos_turns, double vel_turns_per_s, std::int64_t now_us) {
+    advance(now_us);
+    if (state_ == odrive::kStateClosedLoop || !std::isfinite(pos_turns) || !std::isfinite(vel_turns_per_s)) {
+      return false;
+    }
+    plant_.set_state(pos_turns, vel_turns_per_s);
+    return true;
   }
 
   // ---- fault injection ----

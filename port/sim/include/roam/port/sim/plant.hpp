@@ -37,6 +37,11 @@ class VelocityPlant {
   }
   /// Moves the motor to `pos` (velocity kept).
   void set_pos(double pos) { pos_ = pos; }
+  /// Moves the motor to `pos` at `vel` (something outside the model moves it: a hand).
+  void set_state(double pos, double vel) {
+    pos_ = pos;
+    vel_ = vel;
+  }
   /// Restarts the clock only (the motor keeps its state).
   void restart_clock() { have_time_ = false; }
 
