@@ -14,9 +14,9 @@ add_executable(roam
 target_link_libraries(roam PRIVATE roam::schema roam::demonstrations roam::learning roam::plot
                                    roam_codegen CLI11::CLI11 roam_warnings)
 target_compile_definitions(roam PRIVATE ROAM_VERSION="${PROJECT_VERSION}")
-# The CAN commands (drive-sim, stream) come with the port (ROAM_BUILD_PORT, Linux).
+# The CAN commands (drive-sim, stream, record) come with the port (ROAM_BUILD_PORT, Linux).
 if(TARGET roam_port_linux)
-  target_sources(roam PRIVATE src/cmd_drive_sim.cpp src/cmd_stream.cpp)
+  target_sources(roam PRIVATE src/cmd_drive_sim.cpp src/cmd_record.cpp src/cmd_stream.cpp)
   target_link_libraries(roam PRIVATE roam::port_linux roam::port_sim)
   target_compile_definitions(roam PRIVATE ROAM_HAVE_PORT)
 endif()

@@ -5,6 +5,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)  # GLOBAL: the tests link it too
 find_package(ZLIB REQUIRED)  # the LASA loader checks compressed elements itself before matio reads them
 add_library(roam_demonstrations STATIC
+  src/demo_player.cpp
   src/demo_splitter.cpp
   src/demonstration_csv.cpp
   src/demonstration_set.cpp

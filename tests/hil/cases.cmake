@@ -32,3 +32,7 @@ foreach(hil_case closed_loop obstacle heartbeat_loss sigkill_watchdog bus_noise 
                  odrive_watchdog_proof stop_signals link_down tx_refusal arm_scene arm_ur5_scene arm_link_collision)
   roam_add_hil_case(${hil_case})
 endforeach()
+# Kinesthetic teaching: roam drive-sim --play as the hand, roam record, roam learn --csv.
+foreach(hil_case record)
+  roam_add_hil_case(${hil_case})
+endforeach()

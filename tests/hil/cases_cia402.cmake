@@ -6,3 +6,7 @@ foreach(hil_case closed_loop obstacle heartbeat_loss reboot sdo_abort sigkill dr
                  link_down tx_refusal arm_scene arm_ur5_scene arm_link_collision)
   roam_add_hil_case(cia402_${hil_case})
 endforeach()
+# Kinesthetic teaching: roam drive-sim --play as the hand, roam record, roam learn --csv.
+foreach(hil_case record)
+  roam_add_hil_case(cia402_${hil_case})
+endforeach()

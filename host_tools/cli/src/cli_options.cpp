@@ -1,8 +1,14 @@
 #include "cli_options.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <sstream>
+
+#include <unistd.h>
 
 #include "roam_schema/errors.hpp"
 
@@ -69,6 +75,26 @@ void check_option_range(double value, const std::string& option, double lo, doub
   s << option << ": must be a finite number " << (lo_open ? "> " : ">= ") << lo << " and <= " << hi
     << (unit.empty() ? "" : " ") << unit << " (got " << value << ")";
   throw roam_host::InputError(s.str());
+}
+
+void check_output_destination(const std::string& path, const std::string& option) {
+  namespace fs = std::filesystem;
+  const fs::path dest(path);
+  std::error_code ec;
+  if (fs::is_directory(dest, ec)) throw roam_host::InputError(option + " " + path + ": is a directory");
+  if (dest.filename().empty()) throw roam_host::InputError(option + " " + path + ": not a file name");
+  const fs::path dir = dest.parent_path().empty() ? fs::path(".") : dest.parent_path();
+  if (!fs::is_directory(dir, ec)) {
+    throw roam_host::InputError(option + " " + path + ": directory " + dir.string() + " does not exist");
+  }
+  const fs::path probe = dir / ("." + dest.filename().string() + ".probe." + std::to_string(::getpid()));
+  std::FILE* f = std::fopen(probe.c_str(), "wb");
+  if (f == nullptr) {
+    throw roam_host::InputError(option + " " + path + ": cannot write in " + dir.string() + ": " +
+                                std::strerror(errno));
+  }
+  std::fclose(f);
+  fs::remove(probe, ec);
 }
 
 roam_host::PlotRange parse_range_option(const std::string& text, const std::string& option) {

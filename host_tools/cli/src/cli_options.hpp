@@ -35,6 +35,12 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
 void check_option_range(double value, const std::string& option, double lo, double hi,
                         const std::string& unit, bool lo_open);
 
+/// An output file written at the end of a long run, checked before the run starts (so that a
+/// missing or read-only directory is not found only at the end): a file can be created next
+/// to `path`, as the final atomic write does, and `path` is no directory. InputError
+/// "OPTION PATH: what".
+void check_output_destination(const std::string& path, const std::string& option);
+
 /// `--range XMIN,XMAX,YMIN,YMAX`.
 roam_host::PlotRange parse_range_option(const std::string& text, const std::string& option);
 

@@ -6,6 +6,12 @@
 // (roam/port/sim/cia402_sim.hpp): object dictionary + SDO server, NMT, PDOs on SYNC, the 402 state
 // machine, producer/consumer heartbeat, RPDO timer, and their fault injection.
 //
+// --play demos.csv: a person's hand moves the simulated drives along the demonstrations while
+// they hold no torque (ODrive: not in closed loop; CiA 402: not Operation enabled), in real time
+// (roam_demonstrations/demo_player.hpp): --play-axis x=NODE ... with --play-turns-per-unit K
+// (turns = x · K, the inverse of `roam record --axis`), --play-start-delay-s, --play-pause-s.
+// The encoder estimates / TPDO2 then report the played positions, for `roam record`.
+//
 // Runs until --duration-s or SIGINT/SIGTERM; state changes go to stderr as they happen, a
 // summary per axis at the end.
 #include <cerrno>
@@ -31,6 +37,8 @@
 #include "roam/port/sim/cia402_sim.hpp"
 #include "roam/port/sim/drain.hpp"
 #include "roam/port/sim/odrive_sim.hpp"
+#include "roam_demonstrations/demo_player.hpp"
+#include "roam_demonstrations/demonstrations.hpp"
 #include "roam_schema/errors.hpp"
 
 namespace roam_cli {
@@ -74,8 +82,124 @@ struct DriveSimOptions : roam_cli::Cia402Units {  // cia402: --counts-per-turn, 
   std::string fault_object = "0x6060:0";
   std::string fault_abort_code = "0x06090030";
   double sdo_delay_ms = 0.0;  // a slow drive: each SDO reply this late
+  // --play: a hand moves the idle drives along demonstrations
+  std::string play;
+  std::vector<std::string> play_axes;  // x=NODE, y=NODE[, z=NODE]
+  double play_turns_per_unit = 0.0;
+  double play_start_delay_s = 1.0;
+  double play_pause_s = 1.0;
   const CLI::App* cmd = nullptr;  // which options were given explicitly
+  bool given(const char* option) const { return cmd != nullptr && cmd->count(option) > 0; }
 };
+
+// ---- --play: the hand ----
+// Which simulated drive (index into --node) each task coordinate moves, and how far.
+struct Hand {
+  std::unique_ptr<roam_host::DemoPlayer> player;
+  std::vector<int> index;  // per task coordinate: the drive's index in --node
+  double turns_per_unit = 1.0;
+  roam_host::PlayPhase phase = roam_host::PlayPhase::waiting;
+  int demo = -1;
+  std::vector<bool> refused;  // per drive: the hand could not move it (powered), reported once
+  bool active() const { return player != nullptr; }
+};
+
+Hand make_hand(const DriveSimOptions& o) {
+  Hand h;
+  if (o.play.empty()) {
+    for (const char* opt : {"--play-axis", "--play-turns-per-unit", "--play-start-delay-s", "--play-pause-s"}) {
+      if (o.given(opt)) throw roam_host::InputError(std::string(opt) + ": only with --play");
+    }
+    return h;
+  }
+  roam_cli::check_option_range(o.play_start_delay_s, "--play-start-delay-s", 0, 3600, "s", false);
+  roam_cli::check_option_range(o.play_pause_s, "--play-pause-s", 0, 3600, "s", false);
+  if (!(std::isfinite(o.play_turns_per_unit) && o.play_turns_per_unit != 0.0 && std::fabs(o.play_turns_per_unit) <= 1e6)) {
+    throw roam_host::InputError("--play-turns-per-unit: required with --play-axis, a finite non-zero number, "
+                                "|value| <= 1e6 (motor turns per task unit, as roam record --turns-per-unit)");
+  }
+  const roam_host::DemonstrationSet set = roam_host::load_demonstration_csv(o.play, 1);
+  static const char kNames[] = {'x', 'y', 'z'};
+  if (int(o.play_axes.size()) != set.dimension) {
+    throw roam_host::InputError("--play-axis: " + o.play + " holds " + std::to_string(set.dimension) +
+                                "D demonstrations, so give " + std::to_string(set.dimension) +
+                                " axes (x=NODE, y=NODE" + (set.dimension == 3 ? ", z=NODE" : "") + "), got " +
+                                std::to_string(o.play_axes.size()));
+  }
+  for (std::size_t i = 0; i < o.play_axes.size(); ++i) {
+    const std::string& a = o.play_axes[i];
+    char* end = nullptr;
+    const long node = a.size() > 2 ? std::strtol(a.c_str() + 2, &end, 10) : -1;
+    int index = -1;
+    for (std::size_t k = 0; k < o.nodes.size(); ++k) {
+      if (o.nodes[k] == node) index = int(k);
+    }
+    if (a.size() < 3 || a[0] != kNames[i] || a[1] != '=' || *end != '\0' || index < 0) {
+      throw roam_host::InputError(std::string("--play-axis: expected ") + kNames[i] +
+                                  "=NODE with NODE one of the --node IDs, in the order x, y[, z] (got \"" + a + "\")");
+    }
+    for (const int k : h.index) {
+      if (k == index) throw roam_host::InputError("--play-axis: node " + std::to_string(node) + " used twice");
+    }
+    h.index.push_back(index);
+    for (const std::string& st : o.start_turns) {
+      if (st.rfind(std::to_string(node) + "=", 0) == 0) {
+        throw roam_host::InputError("--start-turns: node " + std::to_string(node) +
+                                    " is played (--play-axis): its position comes from the demonstrations");
+      }
+    }
+  }
+  h.turns_per_unit = o.play_turns_per_unit;
+  h.player = std::make_unique<roam_host::DemoPlayer>(
+      set, roam_host::PlayerConfig{o.play_start_delay_s, o.play_pause_s});
+  h.refused.assign(o.nodes.size(), false);
+  return h;
+}
+
+std::string task_point(const double* x, int d) {
+  std::ostringstream s;
+  s << "(";
+  for (int i = 0; i < d; ++i) s << (i ? ", " : "") << x[i];
+  s << ")";
+  return s.str();
+}
+
+/// Moves the played drives to the hand's position at t_s (since the start); `move(index,
+/// turns, turns_per_s)` is the simulator's move_by_hand. Reports the play's progress on stderr.
+template <class Move>
+void play_hand(Hand& h, double t_s, const std::vector<int>& nodes, Move&& move) {
+  if (!h.active()) return;
+  double x[3], v[3];
+  int k = 0;
+  const roam_host::PlayPhase p = h.player->at(t_s, x, v, &k);
+  const int d = h.player->dimension();
+  if (p != h.phase || k != h.demo) {
+    std::cerr << "roam drive-sim: t=" << t_s << " s: play: ";
+    const roam_host::Demonstration& demo = h.player->demo(k);
+    const double* last = demo.position.data() + (demo.size() - 1) * std::size_t(d);
+    switch (p) {
+      case roam_host::PlayPhase::waiting: std::cerr << "holding the arm at " << task_point(x, d); break;
+      case roam_host::PlayPhase::playing:
+        std::cerr << "demonstration " << k + 1 << " of " << h.player->count() << " (" << demo.t.back() - demo.t.front()
+                  << " s) from " << task_point(demo.position.data(), d) << " to " << task_point(last, d);
+        break;
+      case roam_host::PlayPhase::pausing: std::cerr << "demonstration " << k + 1 << " ended at " << task_point(x, d); break;
+      case roam_host::PlayPhase::done: std::cerr << "done, holding the arm at " << task_point(x, d); break;
+    }
+    std::cerr << std::endl;
+    h.phase = p;
+    h.demo = k;
+  }
+  for (int c = 0; c < d; ++c) {
+    const int i = h.index[std::size_t(c)];
+    const bool moved = move(i, x[c] * h.turns_per_unit, v[c] * h.turns_per_unit);
+    if (!moved && !h.refused[std::size_t(i)]) {
+      std::cerr << "roam drive-sim: t=" << t_s << " s: play: node " << nodes[std::size_t(i)]
+                << " holds torque: the hand cannot move it" << std::endl;
+    }
+    h.refused[std::size_t(i)] = !moved;
+  }
+}
 
 std::string hex(std::uint32_t v) {
   char b[16];
@@ -175,6 +299,8 @@ void run_drive_sim(const DriveSimOptions& o) {
     if (o.fault == "axis-error") fault_code = parse_error_code(o.fault_error.empty() ? "0x200" : o.fault_error);
   }
 
+  Hand hand = make_hand(o);
+
   roam::port::CanFilter filters[kMaxAxes];
   for (std::size_t i = 0; i < o.nodes.size(); ++i) {
     filters[i].id = std::uint32_t(o.nodes[i]) << 5;
@@ -215,6 +341,9 @@ void run_drive_sim(const DriveSimOptions& o) {
                 << ": injected fault " << o.fault << (fault_code ? " " + hex(fault_code) : std::string()) << std::endl;
       fault_done = true;
     }
+    play_hand(hand, double(now - t0) * 1e-6, o.nodes, [&](int i, double turns, double vel) {
+      return sim.axis(i).move_by_hand(turns, vel, now);
+    });
     sim.poll(can, now);
     for (std::size_t i = 0; i < o.nodes.size(); ++i) {
       roam::port::OdriveSimAxis& a = sim.axis(int(i));
@@ -342,6 +471,8 @@ void run_cia402_sim(const DriveSimOptions& o) {
     }
   }
 
+  Hand hand = make_hand(o);
+
   // NMT, SYNC, every heartbeat (the consumer picks the master's), per node RPDO1/2 and SDO requests
   CanFilter filters[3 + 3 * kMaxAxes];
   int nf = 0;
@@ -412,6 +543,9 @@ void run_cia402_sim(const DriveSimOptions& o) {
                 << ": injected fault " << what << std::endl;
       fault_done = true;
     }
+    play_hand(hand, double(now - t0) * 1e-6, o.nodes, [&](int i, double turns, double vel) {
+      return sims[i].move_by_hand(turns, vel, now);
+    });
     roam::port::sim::drain(can, [&](const CanFrame& f) {
       bool mine = f.id == canopen::kCobNmt || f.id == canopen::kCobSync || (f.id & 0x780) == canopen::kCobHeartbeat;
       for (int i = 0; i < count; ++i) {
@@ -483,7 +617,12 @@ void add_drive_sim_command(CLI::App& roam) {
       "--counts-per-turn, --vel-units-per-turn-per-s. Fault injection: --fault heartbeat-stop | "
       "silent | reboot (boot-up message, configuration lost) | sdo-abort (--fault-object "
       "INDEX:SUB, --fault-abort-code) | drive-fault (Fault state + EMCY --fault-error, default "
-      "0x2310).\n");
+      "0x2310).\n"
+      "--play FILE: a hand moves the drives along the demonstrations in real time (the CSV's t) while they "
+      "hold no torque (ODrive: not in closed loop; CiA 402: not Operation enabled): turns = x · "
+      "--play-turns-per-unit on the --play-axis nodes, after --play-start-delay-s at the first start, with "
+      "--play-pause-s between demonstrations (the arm rests at the end, then at the next start); the "
+      "estimates (TPDO2) carry the positions, for roam record. Progress goes to stderr.\n");
   cmd->add_option("--iface", o->iface, "CAN interface")->capture_default_str();
   cmd->add_option("--protocol", o->protocol, "Drive protocol")
       ->check(CLI::IsMember({"odrive", "cia402"}))
@@ -516,6 +655,16 @@ void add_drive_sim_command(CLI::App& roam) {
                   "cia402: a slow drive: each SDO reply this late (0..10000 ms; prints the requests' progress)")
       ->capture_default_str();
   cmd->add_option("--fault-abort-code", o->fault_abort_code, "cia402: SDO abort code of --fault sdo-abort")
+      ->capture_default_str();
+  cmd->add_option("--play", o->play,
+                  "Demonstrations CSV (demo,t,x,y[,z]) a hand plays on the drives while they hold no torque");
+  cmd->add_option("--play-axis", o->play_axes, "--play: task coordinate to node, x=NODE, y=NODE[, z=NODE], in this order");
+  cmd->add_option("--play-turns-per-unit", o->play_turns_per_unit,
+                  "--play: motor turns per task unit (as roam record --turns-per-unit)");
+  cmd->add_option("--play-start-delay-s", o->play_start_delay_s, "--play: hold the first start this long (0..3600 s)")
+      ->capture_default_str();
+  cmd->add_option("--play-pause-s", o->play_pause_s,
+                  "--play: pause between demonstrations; the hand lifts the arm to the next start halfway (0..3600 s)")
       ->capture_default_str();
   cmd->callback([o] { run_drive_sim(*o); });
 }

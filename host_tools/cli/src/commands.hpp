@@ -22,6 +22,7 @@ void add_robot_command(CLI::App& roam);
 #ifdef ROAM_HAVE_PORT
 void add_drive_sim_command(CLI::App& roam);
 void add_stream_command(CLI::App& roam);
+void add_record_command(CLI::App& roam);
 #endif
 
 using AddCommand = void (*)(CLI::App& roam);
@@ -31,7 +32,7 @@ inline constexpr AddCommand kCommands[] = {add_learn_command, add_field_command,
                                             add_lasa_bench_command, add_export_command,
                                             add_robot_command
 #ifdef ROAM_HAVE_PORT
-                                            , add_drive_sim_command, add_stream_command
+                                            , add_drive_sim_command, add_stream_command, add_record_command
 #endif
 };
 
