@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "host_checks.hpp"
+#include "roam_demonstrations/demo_player.hpp"
 #include "roam_demonstrations/demo_splitter.hpp"
 #include "roam_demonstrations/demonstrations.hpp"
 #include "roam_schema/errors.hpp"
@@ -379,4 +380,95 @@ TEST_CASE("recorded demonstrations as CSV: what roam learn --csv reads, position
   CHECK(roam_test::contains(roam_test::error_of([&] { roam_host::write_demonstration_csv(file.string(), bad); }),
                             "demo 2: needs at least 2 samples"));
   CHECK_FALSE(std::filesystem::exists(file));
+}
+
+// ---- the player (roam_demonstrations/demo_player.hpp) -------------------------------------------
+
+namespace {
+
+roam_host::DemonstrationSet three_demos() {
+  roam_host::DemonstrationSet set;
+  set.dimension = 2;
+  set.source = "three.csv";
+  const double ends[3][4] = {{-30, 10, 0, 0}, {-20, -25, 0, 0}, {10, -30, 0, 0}};
+  const double durations[3] = {2.0, 2.5, 1.5};
+  for (int k = 0; k < 3; ++k) {
+    roam_host::Demonstration d;
+    const int n = int(std::lround(durations[k] / kDt));
+    for (int i = 0; i <= n; ++i) {
+      const double s = min_jerk(double(i) / n);
+      d.t.push_back(5.0 + i * kDt);  // a file's times need not start at 0
+      d.position.push_back(ends[k][0] + s * (ends[k][2] - ends[k][0]));
+      d.position.push_back(ends[k][1] + s * (ends[k][3] - ends[k][1]));
+    }
+    set.demos.push_back(d);
+  }
+  return set;
+}
+
+}  // namespace
+
+TEST_CASE("player: the schedule — delay, each demonstration at its own times, pauses with the jump in the middle") {
+  const roam_host::DemonstrationSet set = three_demos();
+  const roam_host::DemoPlayer play(set, {1.5, 1.0});
+  REQUIRE(play.count() == 3);
+  CHECK(play.start_s(0) == 1.5);
+  CHECK(play.end_s(0) == doctest::Approx(3.5));
+  CHECK(play.start_s(1) == doctest::Approx(4.5));
+  CHECK(play.end_s(2) == doctest::Approx(4.5 + 2.5 + 1.0 + 1.5));
+  double x[2], v[2];
+  int k = -1;
+  CHECK(play.at(0.0, x, v, &k) == roam_host::PlayPhase::waiting);
+  CHECK(k == 0);
+  CHECK(x[0] == -30.0);
+  CHECK(v[0] == 0.0);
+  CHECK(play.at(2.5, x, v, &k) == roam_host::PlayPhase::playing);  // the middle of demo 0
+  CHECK(x[0] == doctest::Approx(-15.0));
+  CHECK(v[0] > 20.0);  // min-jerk peak 1.875 · 30 / 2
+  CHECK(play.at(2.505, x, v, &k) == roam_host::PlayPhase::playing);  // between samples: linear
+  CHECK(x[0] == doctest::Approx(0.5 * (set.demos[0].position[200] + set.demos[0].position[202])));
+  CHECK(play.at(3.9, x, v, &k) == roam_host::PlayPhase::pausing);
+  CHECK(k == 0);
+  CHECK(x[0] == 0.0);
+  CHECK(play.at(4.1, x, v, &k) == roam_host::PlayPhase::pausing);
+  CHECK(x[0] == -20.0);  // lifted back to the next start
+  CHECK(x[1] == -25.0);
+  CHECK(v[1] == 0.0);
+  CHECK(play.at(4.6, x, v, &k) == roam_host::PlayPhase::playing);
+  CHECK(k == 1);
+  CHECK(play.at(100.0, x, v, &k) == roam_host::PlayPhase::done);
+  CHECK(k == 2);
+  CHECK(x[0] == 0.0);
+  CHECK(x[1] == 0.0);
+  roam_host::DemonstrationSet empty;
+  CHECK(roam_test::contains(roam_test::error_of([&] { roam_host::DemoPlayer p(empty, {}); }), "no demonstrations"));
+  CHECK(roam_test::contains(roam_test::error_of([&] { roam_host::DemoPlayer p(set, {-1.0, 1.0}); }), "start delay"));
+}
+
+TEST_CASE("player → splitter: playing demonstrations and recording them at 100 Hz gives them back") {
+  const roam_host::DemonstrationSet set = three_demos();
+  const roam_host::DemoPlayer play(set, {1.5, 1.0});
+  SplitterConfig c = config_2d(3.0);
+  DemoSplitter split(c);
+  double x[2], v[2];
+  int k = 0;
+  for (double t = 0.0; t < play.end_s(2) + 2.0; t += kDt) {
+    play.at(t, x, v, &k);
+    split.push(t, x);
+  }
+  split.finish();
+  REQUIRE(split.demos().size() == 3);
+  CHECK(split.dropped_count() == 2);  // the two lifts back to a start
+  for (int i = 0; i < 3; ++i) {
+    CAPTURE(i);
+    const roam_host::Demonstration& got = split.demos()[std::size_t(i)];
+    const roam_host::Demonstration& want = set.demos[std::size_t(i)];
+    const double played_s = want.t.back() - want.t.front();
+    CHECK(got.t.back() > 0.85 * played_s);
+    CHECK(got.t.back() < played_s + 0.15);
+    CHECK(std::fabs(coord(got, 0, 0) - want.position[0]) <= 0.2);
+    CHECK(std::fabs(coord(got, 0, 1) - want.position[1]) <= 0.2);
+    CHECK(std::fabs(last_x(got)) <= 0.2);
+    CHECK(std::fabs(coord(got, got.size() - 1, 1)) <= 0.2);
+  }
 }
