@@ -497,4 +497,154 @@ if(ROAM_BUILD_PORT)
   roam_cli_test(drive_sim_odrive_sdo_delay
     ARGS drive-sim --iface roam-none0 --node 0 --sdo-delay-ms 10
     EXIT_CODE 2 STDERR "^roam: error: --sdo-delay-ms: only with --protocol cia402")
+
+  # ---- roam record / drive-sim --play (issue 15 items 4, 5): bad options are exit 2, naming the
+  # option, before the interface is opened (a missing check shows as the interface's error) ----
+  set(robots ${PROJECT_SOURCE_DIR}/examples/robots)
+  set(record_axes --iface roam-none0 --axis x=0 --axis y=1 --turns-per-unit 0.01)
+  set(record_2d ${record_axes} --start-speed 3 --out ${cli_out}/never_recorded.csv)
+  foreach(case
+      "rate-hz|1e6|> 0 and <= 1000 Hz"
+      "rest-speed|-1|>= 0 and <= 1e\\+06 task units/s"
+      "rest-s|0|> 0 and <= 60 s"
+      "speed-window-s|100|> 0 and <= 10 s"
+      "min-demo-s|-1|>= 0 and <= 3600 s"
+      "demos|-1|>= 0 and <= 100000 demonstrations"
+      "duration-s|1e300|>= 0 and <= 604800 s"
+      "heartbeat-timeout-ms|1e300|> 0 and <= 10000 ms"
+      "feedback-timeout-ms|0|> 0 and <= 10000 ms"
+      "startup-timeout-ms|1e9|> 0 and <= 60000 ms")
+    string(REPLACE "|" ";" case "${case}")
+    list(GET case 0 opt)
+    list(GET case 1 value)
+    list(GET case 2 bound)
+    roam_cli_test(record_bound_${opt}
+      ARGS record ${record_2d} --${opt} ${value}
+      EXIT_CODE 2 STDERR "^roam: error: --${opt}: must be a finite number ${bound} \\(got "
+      OUTPUT ${cli_out}/never_recorded.csv OUTPUT_KIND absent)
+  endforeach()
+  roam_cli_test(record_bound_start-speed
+    ARGS record ${record_axes} --out ${cli_out}/never_recorded.csv --start-speed 0
+    EXIT_CODE 2 STDERR "^roam: error: --start-speed: must be a finite number > 0 and <= 1e\\+06 task units/s \\(got 0\\)")
+  foreach(case
+      "drive-heartbeat-ms|0|>= 1 and <= 5000 ms"
+      "master-heartbeat-ms|6000|>= 1 and <= 5000 ms"
+      "sdo-timeout-ms|1e300|> 0 and <= 10000 ms")
+    string(REPLACE "|" ";" case "${case}")
+    list(GET case 0 opt)
+    list(GET case 1 value)
+    list(GET case 2 bound)
+    roam_cli_test(record_cia402_bound_${opt}
+      ARGS record --protocol cia402 --iface roam-none0 --axis x=2 --axis y=3 --turns-per-unit 0.01 --start-speed 3
+           --out ${cli_out}/never_recorded.csv --${opt} ${value}
+      EXIT_CODE 2 STDERR "^roam: error: --${opt}: must be a finite number ${bound} \\(got ")
+  endforeach()
+  # every check passed: the next error is the interface's (exit 2, nothing written)
+  roam_cli_test(record_valid_options_reach_the_interface
+    ARGS record ${record_2d}
+    EXIT_CODE 2 STDERR "^roam: error: --iface roam-none0: cannot open the CAN interface"
+    OUTPUT ${cli_out}/never_recorded.csv OUTPUT_KIND absent)
+  roam_cli_test(record_robot_valid_options_reach_the_interface
+    ARGS record --iface roam-none0 --robot ${robots}/planar_3link.json --out ${cli_out}/never_recorded.csv
+    EXIT_CODE 2 STDERR "^roam: error: --iface roam-none0: cannot open the CAN interface")
+  roam_cli_test(record_out_required
+    ARGS record --iface roam-none0 --axis x=0 --axis y=1 --turns-per-unit 0.01 --start-speed 3
+    EXIT_CODE 2 STDERR "--out is required")
+  roam_cli_test(record_out_directory_missing
+    ARGS record ${record_axes} --start-speed 3 --out ${cli_out}/no-such-directory/demos.csv
+    EXIT_CODE 2 STDERR "^roam: error: --out .*/no-such-directory/demos.csv: directory .* does not exist")
+  roam_cli_test(record_out_is_a_directory
+    ARGS record ${record_axes} --start-speed 3 --out ${cli_out}
+    EXIT_CODE 2 STDERR "^roam: error: --out .*cli-out: is a directory")
+  roam_cli_test(record_turns_per_unit_required
+    ARGS record --iface roam-none0 --axis x=0 --axis y=1 --start-speed 3 --out ${cli_out}/never_recorded.csv
+    EXIT_CODE 2 STDERR "^roam: error: --turns-per-unit: required with --axis")
+  roam_cli_test(record_start_speed_required_with_axes
+    ARGS record --iface roam-none0 --axis x=0 --axis y=1 --turns-per-unit 0.01 --out ${cli_out}/never_recorded.csv
+    EXIT_CODE 2 STDERR "^roam: error: --start-speed: required with --axis")
+  roam_cli_test(record_one_axis
+    ARGS record --iface roam-none0 --axis x=0 --turns-per-unit 0.01 --start-speed 3 --out ${cli_out}/never_recorded.csv
+    EXIT_CODE 2 STDERR "^roam: error: --axis: give 2 or 3 axes \\(x=NODE, y=NODE\\[, z=NODE\\]\\), or --robot; got 1")
+  roam_cli_test(record_axis_order
+    ARGS record --iface roam-none0 --axis y=0 --axis x=1 --turns-per-unit 0.01 --start-speed 3 --out ${cli_out}/never_recorded.csv
+    EXIT_CODE 2 STDERR "^roam: error: --axis: expected x=NODE with NODE 0..63, in the order x, y\\[, z\\] \\(got \"y=0\"\\)")
+  roam_cli_test(record_axis_node_twice
+    ARGS record --iface roam-none0 --axis x=4 --axis y=4 --turns-per-unit 0.01 --start-speed 3 --out ${cli_out}/never_recorded.csv
+    EXIT_CODE 2 STDERR "^roam: error: --axis: node 4 used twice")
+  roam_cli_test(record_axis_with_robot
+    ARGS record --iface roam-none0 --robot ${robots}/planar_3link.json --axis x=0 --axis y=1 --out ${cli_out}/never_recorded.csv
+    EXIT_CODE 2 STDERR "^roam: error: --axis: not with --robot")
+  roam_cli_test(record_robot_bad_file
+    ARGS record --iface roam-none0 --robot ${data}/bad_limits_robot.json --out ${cli_out}/never_recorded.csv
+    EXIT_CODE 2 STDERR "^roam: error: [^\n]*bad_limits_robot.json: joints\\[2\\]\\.limits\\.max: must be > limits\\.min")
+  roam_cli_test(record_robot_nodes_of_the_protocol
+    ARGS record --iface roam-none0 --protocol cia402 --robot ${data}/node0_robot.json --out ${cli_out}/never_recorded.csv
+    EXIT_CODE 2 STDERR "^roam: error: [^\n]*node0_robot.json: drives\\[0\\]\\.node: 0 is outside 1\\.\\.127 of cia402")
+  roam_cli_test(record_robot_node_is_the_master
+    ARGS record --iface roam-none0 --protocol cia402 --robot ${robots}/planar_3link.json --out ${cli_out}/never_recorded.csv
+    EXIT_CODE 2 STDERR "^roam: error: --master-node: node 1 is both a drive and the master's own node ID \\(--master-node 1\\)")
+  roam_cli_test(record_window_two_cycles
+    ARGS record ${record_2d} --speed-window-s 0.015
+    EXIT_CODE 2 STDERR "^roam: error: --speed-window-s: must span at least 2 cycles of --rate-hz")
+  roam_cli_test(record_rest_speed_above_start
+    ARGS record ${record_2d} --rest-speed 4
+    EXIT_CODE 2 STDERR "^roam: error: --rest-speed: must be <= --start-speed")
+  roam_cli_test(record_odrive_cia402_option
+    ARGS record ${record_2d} --master-node 5
+    EXIT_CODE 2 STDERR "^roam: error: --master-node: only with --protocol cia402")
+  roam_cli_test(record_stop_signals_not_installed
+    WRAPPER $<TARGET_FILE:deny_sigaction> 1
+    ARGS record ${record_2d}
+    EXIT_CODE 2
+    STDERR "^roam: error: roam record: cannot install the stop signal handlers \\(SIGINT, SIGTERM, SIGHUP, SIGQUIT\\): Operation not permitted")
+
+  set(play_2d ${data}/demos/walk_2d_vel.csv)
+  roam_cli_test(drive_sim_play_axis_without_play
+    ARGS drive-sim --iface roam-none0 --node 0 --node 1 --play-axis x=0
+    EXIT_CODE 2 STDERR "^roam: error: --play-axis: only with --play")
+  roam_cli_test(drive_sim_play_turns_per_unit_required
+    ARGS drive-sim --iface roam-none0 --node 0 --node 1 --play ${play_2d} --play-axis x=0 --play-axis y=1
+    EXIT_CODE 2 STDERR "^roam: error: --play-turns-per-unit: required with --play-axis")
+  roam_cli_test(drive_sim_play_axes_of_the_file
+    ARGS drive-sim --iface roam-none0 --node 0 --node 1 --node 2 --play ${play_2d} --play-turns-per-unit 0.01
+         --play-axis x=0 --play-axis y=1 --play-axis z=2
+    EXIT_CODE 2 STDERR "^roam: error: --play-axis: [^\n]*walk_2d_vel.csv holds 2D demonstrations, so give 2 axes")
+  roam_cli_test(drive_sim_play_axis_not_a_node
+    ARGS drive-sim --iface roam-none0 --node 0 --node 1 --play ${play_2d} --play-turns-per-unit 0.01
+         --play-axis x=0 --play-axis y=7
+    EXIT_CODE 2 STDERR "^roam: error: --play-axis: expected y=NODE with NODE one of the --node IDs")
+  roam_cli_test(drive_sim_play_and_start_turns
+    ARGS drive-sim --iface roam-none0 --node 0 --node 1 --play ${play_2d} --play-turns-per-unit 0.01
+         --play-axis x=0 --play-axis y=1 --start-turns 1=0.5
+    EXIT_CODE 2 STDERR "^roam: error: --start-turns: node 1 is played")
+  roam_cli_test(drive_sim_play_bad_file
+    ARGS drive-sim --iface roam-none0 --node 0 --node 1 --play ${data}/bad_row_2d.csv --play-turns-per-unit 0.01
+         --play-axis x=0 --play-axis y=1
+    EXIT_CODE 2 STDERR "^roam: error: [^\n]*bad_row_2d.csv:1: header must be")
+  roam_cli_test(drive_sim_play_pause_bound
+    ARGS drive-sim --iface roam-none0 --node 0 --node 1 --play ${play_2d} --play-turns-per-unit 0.01
+         --play-axis x=0 --play-axis y=1 --play-pause-s -1
+    EXIT_CODE 2 STDERR "^roam: error: --play-pause-s: must be a finite number >= 0 and <= 3600 s")
+  roam_cli_test(drive_sim_play_valid_options_reach_the_interface
+    ARGS drive-sim --iface roam-none0 --protocol cia402 --node 2 --node 3 --play ${play_2d} --play-turns-per-unit 0.01
+         --play-axis x=2 --play-axis y=3
+    EXIT_CODE 2 STDERR "^roam: error: --iface roam-none0: cannot open the CAN interface")
+  roam_cli_test(drive_sim_robot_and_node
+    ARGS drive-sim --iface roam-none0 --robot ${robots}/planar_3link.json --node 1
+    EXIT_CODE 2 STDERR "^roam: error: --node: not with --robot")
+  roam_cli_test(drive_sim_scene_without_robot
+    ARGS drive-sim --iface roam-none0 --node 0 --scene ${scenes}/ellipse_2d.json
+    EXIT_CODE 2 STDERR "^roam: error: --scene: only with --robot")
+  roam_cli_test(drive_sim_robot_scene_dimension
+    ARGS drive-sim --iface roam-none0 --robot ${robots}/planar_3link.json --scene ${scenes}/mixed_3d.json
+    EXIT_CODE 2 STDERR "^roam: error: --scene [^\n]*mixed_3d.json: a 3D scene for a robot of task dimension 2")
+  roam_cli_test(drive_sim_robot_play_dimension
+    ARGS drive-sim --iface roam-none0 --robot ${robots}/planar_3link.json --play ${data}/demos/reach_3d.csv
+    EXIT_CODE 2 STDERR "^roam: error: --play [^\n]*reach_3d.csv: 3D demonstrations for a robot of task dimension 2")
+  roam_cli_test(drive_sim_robot_play_axis
+    ARGS drive-sim --iface roam-none0 --robot ${robots}/planar_3link.json --play ${play_2d} --play-axis x=1
+    EXIT_CODE 2 STDERR "^roam: error: --play-axis: not with --robot")
+  roam_cli_test(drive_sim_robot_valid_options_reach_the_interface
+    ARGS drive-sim --iface roam-none0 --robot ${robots}/planar_3link.json --scene ${scenes}/ellipse_2d.json --play ${play_2d}
+    EXIT_CODE 2 STDERR "^roam: error: --iface roam-none0: cannot open the CAN interface")
 endif()

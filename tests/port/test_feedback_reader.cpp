@@ -357,6 +357,25 @@ TEST_CASE("CiA 402 reader: heartbeat loss, reboot and NMT stop by another master
   }
 }
 
+TEST_CASE("simulated drives: end stops keep a joint within its limits, whoever drives it") {
+  OdriveSimAxis a;
+  a.configure(rig::sim_config(0, 0.0));
+  CHECK_FALSE(a.limit_position(-1.0, 1.0, 1000));
+  CHECK(a.move_by_hand(1.5, 2.0, 2000));  // pushed past the stop
+  CHECK(a.limit_position(-1.0, 1.0, 2000));
+  CHECK(a.pos_turns() == 1.0);
+  CHECK(a.vel_turns_per_s() == 0.0);  // the velocity into the stop is gone
+  CHECK(a.move_by_hand(0.5, -1.0, 3000));
+  CHECK_FALSE(a.limit_position(-1.0, 1.0, 3000));
+  CHECK(a.vel_turns_per_s() == -1.0);  // away from it: kept
+  Cia402Sim d;
+  d.configure(rig::cia402_sim_config(2, 0.0));
+  CHECK(d.move_by_hand(-3.0, -0.5, 1000));
+  CHECK(d.limit_position(-2.0, 2.0, 1000));
+  CHECK(d.pos_turns() == -2.0);
+  CHECK(d.vel_turns_per_s() == 0.0);
+}
+
 TEST_CASE("simulated drives: a hand moves only an unpowered motor") {
   OdriveSimAxis a;
   a.configure(rig::sim_config(0, 0.0));

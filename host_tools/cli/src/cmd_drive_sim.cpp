@@ -11,6 +11,11 @@
 // (roam_demonstrations/demo_player.hpp): --play-axis x=NODE ... with --play-turns-per-unit K
 // (turns = x · K, the inverse of `roam record --axis`), --play-start-delay-s, --play-pause-s.
 // The encoder estimates / TPDO2 then report the played positions, for `roam record`.
+// --robot ROBOT.json: the simulated drives are that arm's (its drives' nodes): each joint has
+// end stops at its limits; --play then moves the tool along the demonstrations (task space,
+// m) by inverse kinematics from the previous joint positions (roam::inverse_kinematics, limits
+// enforced), joint velocities by roam::joint_velocities; --scene SCENE.json: a link entering
+// one of its obstacles (roam::link_clearance < 0) is reported on stderr, whoever moves the arm.
 //
 // Runs until --duration-s or SIGINT/SIGTERM; state changes go to stderr as they happen, a
 // summary per axis at the end.
@@ -21,8 +26,13 @@
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
+#include <functional>
+#include <limits>
 #include <string>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "cia402_options.hpp"
@@ -40,6 +50,10 @@
 #include "roam_demonstrations/demo_player.hpp"
 #include "roam_demonstrations/demonstrations.hpp"
 #include "roam_schema/errors.hpp"
+#include "roam_schema/robot_io.hpp"
+#include "roam_schema/scene_io.hpp"
+#include <roam/joint_velocity_solver.hpp>
+#include <roam/kinematic_chain.hpp>
 
 namespace roam_cli {
 
@@ -88,23 +102,143 @@ struct DriveSimOptions : roam_cli::Cia402Units {  // cia402: --counts-per-turn, 
   double play_turns_per_unit = 0.0;
   double play_start_delay_s = 1.0;
   double play_pause_s = 1.0;
+  std::string robot;  // the drives form this arm
+  std::string scene;  // with --robot: report links entering its obstacles
   const CLI::App* cmd = nullptr;  // which options were given explicitly
   bool given(const char* option) const { return cmd != nullptr && cmd->count(option) > 0; }
 };
 
+// ---- --robot: the drives form an arm ----
+struct SimArm {
+  roam_host::Robot robot;
+  int dim = 0;
+  std::vector<double> lo_turns, hi_turns;  // per joint: its end stops in motor turns
+  /// IK to x from q_prev (`iterations` DLS steps, limits enforced) and the joint velocities of
+  /// the tool velocity v there; returns the tool position error (m).
+  std::function<double(const double* x, const double* v, const std::vector<double>& q_prev, int iterations,
+                       std::vector<double>* q, std::vector<double>* qdot)>
+      solve;
+  std::function<double(const std::vector<double>& q)> clearance;  // empty without --scene
+  std::vector<bool> at_stop;
+  bool inside = false;
+  double least_clearance = std::numeric_limits<double>::infinity();
+  std::vector<double> q(const std::vector<double>& turns) const {
+    std::vector<double> out(turns.size());
+    for (std::size_t k = 0; k < turns.size(); ++k) out[k] = roam_host::joint_position_from_turns(robot.drives[k], turns[k]);
+    return out;
+  }
+};
+
+std::unique_ptr<SimArm> make_arm(const DriveSimOptions& o) {
+  if (o.robot.empty()) {
+    if (!o.scene.empty()) throw roam_host::InputError("--scene: only with --robot (the links it checks)");
+    return nullptr;
+  }
+  auto arm = std::make_unique<SimArm>();
+  arm->robot = roam_host::load_robot(o.robot);
+  const roam_host::Robot& r = arm->robot;
+  if (o.protocol == "cia402") roam_host::check_drive_nodes(r, 1, 127, "cia402");
+  else roam_host::check_drive_nodes(r, 0, roam::port::odrive::kMaxNodeId, "odrive");
+  arm->dim = r.task_dimension;
+  for (std::size_t k = 0; k < r.drives.size(); ++k) {
+    const double a = roam_host::turns_from_joint_position(r.drives[k], r.joints[k].limits.min);
+    const double b = roam_host::turns_from_joint_position(r.drives[k], r.joints[k].limits.max);
+    arm->lo_turns.push_back(std::fmin(a, b));
+    arm->hi_turns.push_back(std::fmax(a, b));
+  }
+  arm->at_stop.assign(r.drives.size(), false);
+  std::optional<roam_host::AnyScene> scene;
+  if (!o.scene.empty()) {
+    scene = roam_host::load_scene(o.scene);
+    if (roam_host::dimension_of(*scene) != r.task_dimension) {
+      throw roam_host::InputError("--scene " + o.scene + ": a " + std::to_string(roam_host::dimension_of(*scene)) +
+                                  "D scene for a robot of task dimension " + std::to_string(r.task_dimension));
+    }
+  }
+  roam_host::visit_chain(r, [&](const auto& chain) {
+    using Chain = std::decay_t<decltype(chain)>;
+    constexpr int N = Chain::kJoints;
+    constexpr int D = Chain::kTaskDim;
+    arm->solve = [chain](const double* x, const double* v, const std::vector<double>& q_prev, int iterations,
+                         std::vector<double>* q, std::vector<double>* qdot) {
+      roam::Vector<double, D> xt, vt;
+      for (int i = 0; i < D; ++i) {
+        xt[i] = x[i];
+        vt[i] = v[i];
+      }
+      roam::Vector<double, N> q0, qs, qd;
+      for (int k = 0; k < N; ++k) q0[k] = q_prev[std::size_t(k)];
+      const roam::DlsConfig<double> cfg;
+      const double err = roam::inverse_kinematics(chain, xt, q0, cfg, iterations, &qs);
+      roam::joint_velocities(chain, qs, vt, cfg, &qd);
+      q->resize(std::size_t(N));
+      qdot->resize(std::size_t(N));
+      for (int k = 0; k < N; ++k) {
+        (*q)[std::size_t(k)] = qs[k];
+        (*qdot)[std::size_t(k)] = qd[k];
+      }
+      return err;
+    };
+    if (scene) {
+      if (const roam_host::Scene<D>* sc = std::get_if<roam_host::Scene<D>>(&*scene)) {
+        auto kept = std::make_shared<roam_host::Scene<D>>(*sc);
+        arm->clearance = [chain, kept](const std::vector<double>& q) {
+          roam::Vector<double, N> qv;
+          for (int k = 0; k < N; ++k) qv[k] = q[std::size_t(k)];
+          return roam::link_clearance(chain, qv, kept->obstacles.view());
+        };
+      }
+    }
+  });
+  return arm;
+}
+
+/// --robot: each drive at its end stops (limit(i, lo, hi): the simulator's limit_position),
+/// and with --scene the links' clearance from the obstacles at the drives' positions
+/// (turns(i)); both reported on stderr as they change.
+template <class Limit, class Turns>
+void check_arm(SimArm* arm, double t_s, const std::vector<int>& nodes, Limit&& limit, Turns&& turns) {
+  if (arm == nullptr) return;
+  std::vector<double> pos(nodes.size());
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    const bool stopped = limit(int(k), arm->lo_turns[k], arm->hi_turns[k]);
+    if (stopped && !arm->at_stop[k]) {
+      const roam_host::RobotJoint& j = arm->robot.joints[k];
+      std::cerr << "roam drive-sim: t=" << t_s << " s: node " << nodes[k] << ": joint " << j.name
+                << " at its end stop (limits " << j.limits.min << ".." << j.limits.max << " "
+                << roam_host::joint_unit(j.type) << ")" << std::endl;
+    }
+    arm->at_stop[k] = stopped;
+    pos[k] = turns(int(k));
+  }
+  if (!arm->clearance) return;
+  const double c = arm->clearance(arm->q(pos));
+  arm->least_clearance = std::fmin(arm->least_clearance, c);
+  if ((c < 0.0) != arm->inside) {
+    arm->inside = c < 0.0;
+    std::cerr << "roam drive-sim: t=" << t_s << " s: "
+              << (arm->inside ? "link collision: a link of the arm entered an obstacle" : "the arm's links are clear again")
+              << " (clearance " << c << " m)" << std::endl;
+  }
+}
+
 // ---- --play: the hand ----
-// Which simulated drive (index into --node) each task coordinate moves, and how far.
+// Which simulated drive (index into --node) each task coordinate moves, and how far; with
+// --robot, the joints the hand's inverse kinematics moves.
 struct Hand {
   std::unique_ptr<roam_host::DemoPlayer> player;
   std::vector<int> index;  // per task coordinate: the drive's index in --node
   double turns_per_unit = 1.0;
+  SimArm* arm = nullptr;
+  std::vector<double> q;  // --robot: the hand's joint positions (the last IK solution)
+  bool unreachable = false;  // --robot: reported for this phase
   roam_host::PlayPhase phase = roam_host::PlayPhase::waiting;
   int demo = -1;
   std::vector<bool> refused;  // per drive: the hand could not move it (powered), reported once
   bool active() const { return player != nullptr; }
 };
 
-Hand make_hand(const DriveSimOptions& o) {
+Hand make_hand(const DriveSimOptions& o, SimArm* arm) {
   Hand h;
   if (o.play.empty()) {
     for (const char* opt : {"--play-axis", "--play-turns-per-unit", "--play-start-delay-s", "--play-pause-s"}) {
@@ -114,42 +248,65 @@ Hand make_hand(const DriveSimOptions& o) {
   }
   roam_cli::check_option_range(o.play_start_delay_s, "--play-start-delay-s", 0, 3600, "s", false);
   roam_cli::check_option_range(o.play_pause_s, "--play-pause-s", 0, 3600, "s", false);
-  if (!(std::isfinite(o.play_turns_per_unit) && o.play_turns_per_unit != 0.0 && std::fabs(o.play_turns_per_unit) <= 1e6)) {
+  if (arm != nullptr) {
+    for (const char* opt : {"--play-axis", "--play-turns-per-unit"}) {
+      if (o.given(opt)) {
+        throw roam_host::InputError(std::string(opt) + ": not with --robot (the hand moves the tool; the robot file "
+                                    "maps the joints to the drives)");
+      }
+    }
+  } else if (!(std::isfinite(o.play_turns_per_unit) && o.play_turns_per_unit != 0.0 &&
+               std::fabs(o.play_turns_per_unit) <= 1e6)) {
     throw roam_host::InputError("--play-turns-per-unit: required with --play-axis, a finite non-zero number, "
                                 "|value| <= 1e6 (motor turns per task unit, as roam record --turns-per-unit)");
   }
   const roam_host::DemonstrationSet set = roam_host::load_demonstration_csv(o.play, 1);
-  static const char kNames[] = {'x', 'y', 'z'};
-  if (int(o.play_axes.size()) != set.dimension) {
-    throw roam_host::InputError("--play-axis: " + o.play + " holds " + std::to_string(set.dimension) +
-                                "D demonstrations, so give " + std::to_string(set.dimension) +
-                                " axes (x=NODE, y=NODE" + (set.dimension == 3 ? ", z=NODE" : "") + "), got " +
-                                std::to_string(o.play_axes.size()));
-  }
-  for (std::size_t i = 0; i < o.play_axes.size(); ++i) {
-    const std::string& a = o.play_axes[i];
-    char* end = nullptr;
-    const long node = a.size() > 2 ? std::strtol(a.c_str() + 2, &end, 10) : -1;
-    int index = -1;
+  if (arm != nullptr) {
+    if (set.dimension != arm->dim) {
+      throw roam_host::InputError("--play " + o.play + ": " + std::to_string(set.dimension) +
+                                  "D demonstrations for a robot of task dimension " + std::to_string(arm->dim));
+    }
+    h.arm = arm;
     for (std::size_t k = 0; k < o.nodes.size(); ++k) {
-      if (o.nodes[k] == node) index = int(k);
+      h.q.push_back(roam_host::joint_position_from_turns(arm->robot.drives[k], 0.0));
     }
-    if (a.size() < 3 || a[0] != kNames[i] || a[1] != '=' || *end != '\0' || index < 0) {
-      throw roam_host::InputError(std::string("--play-axis: expected ") + kNames[i] +
-                                  "=NODE with NODE one of the --node IDs, in the order x, y[, z] (got \"" + a + "\")");
+  } else {
+    static const char kNames[] = {'x', 'y', 'z'};
+    if (int(o.play_axes.size()) != set.dimension) {
+      throw roam_host::InputError("--play-axis: " + o.play + " holds " + std::to_string(set.dimension) +
+                                  "D demonstrations, so give " + std::to_string(set.dimension) +
+                                  " axes (x=NODE, y=NODE" + (set.dimension == 3 ? ", z=NODE" : "") + "), got " +
+                                  std::to_string(o.play_axes.size()));
     }
-    for (const int k : h.index) {
-      if (k == index) throw roam_host::InputError("--play-axis: node " + std::to_string(node) + " used twice");
-    }
-    h.index.push_back(index);
-    for (const std::string& st : o.start_turns) {
-      if (st.rfind(std::to_string(node) + "=", 0) == 0) {
-        throw roam_host::InputError("--start-turns: node " + std::to_string(node) +
-                                    " is played (--play-axis): its position comes from the demonstrations");
+    for (std::size_t i = 0; i < o.play_axes.size(); ++i) {
+      const std::string& a = o.play_axes[i];
+      char* end = nullptr;
+      const long node = a.size() > 2 ? std::strtol(a.c_str() + 2, &end, 10) : -1;
+      int index = -1;
+      for (std::size_t k = 0; k < o.nodes.size(); ++k) {
+        if (o.nodes[k] == node) index = int(k);
       }
+      if (a.size() < 3 || a[0] != kNames[i] || a[1] != '=' || *end != '\0' || index < 0) {
+        throw roam_host::InputError(std::string("--play-axis: expected ") + kNames[i] +
+                                    "=NODE with NODE one of the --node IDs, in the order x, y[, z] (got \"" + a + "\")");
+      }
+      for (const int k : h.index) {
+        if (k == index) throw roam_host::InputError("--play-axis: node " + std::to_string(node) + " used twice");
+      }
+      h.index.push_back(index);
+    }
+    h.turns_per_unit = o.play_turns_per_unit;
+  }
+  for (const std::string& st : o.start_turns) {
+    const std::size_t eq = st.find('=');
+    const int node = std::atoi(st.substr(0, eq).c_str());
+    bool played = arm != nullptr;
+    for (const int k : h.index) played = played || o.nodes[std::size_t(k)] == node;
+    if (played) {
+      throw roam_host::InputError("--start-turns: node " + std::to_string(node) +
+                                  " is played (--play): its position comes from the demonstrations");
     }
   }
-  h.turns_per_unit = o.play_turns_per_unit;
   h.player = std::make_unique<roam_host::DemoPlayer>(
       set, roam_host::PlayerConfig{o.play_start_delay_s, o.play_pause_s});
   h.refused.assign(o.nodes.size(), false);
@@ -173,7 +330,8 @@ void play_hand(Hand& h, double t_s, const std::vector<int>& nodes, Move&& move) 
   int k = 0;
   const roam_host::PlayPhase p = h.player->at(t_s, x, v, &k);
   const int d = h.player->dimension();
-  if (p != h.phase || k != h.demo) {
+  const bool changed = p != h.phase || k != h.demo;
+  if (changed) {
     std::cerr << "roam drive-sim: t=" << t_s << " s: play: ";
     const roam_host::Demonstration& demo = h.player->demo(k);
     const double* last = demo.position.data() + (demo.size() - 1) * std::size_t(d);
@@ -190,14 +348,35 @@ void play_hand(Hand& h, double t_s, const std::vector<int>& nodes, Move&& move) 
     h.phase = p;
     h.demo = k;
   }
-  for (int c = 0; c < d; ++c) {
-    const int i = h.index[std::size_t(c)];
-    const bool moved = move(i, x[c] * h.turns_per_unit, v[c] * h.turns_per_unit);
+  const auto hand_moves = [&](int i, double turns, double vel) {
+    const bool moved = move(i, turns, vel);
     if (!moved && !h.refused[std::size_t(i)]) {
       std::cerr << "roam drive-sim: t=" << t_s << " s: play: node " << nodes[std::size_t(i)]
                 << " holds torque: the hand cannot move it" << std::endl;
     }
     h.refused[std::size_t(i)] = !moved;
+  };
+  if (h.arm == nullptr) {
+    for (int c = 0; c < d; ++c) {
+      hand_moves(h.index[std::size_t(c)], x[c] * h.turns_per_unit, v[c] * h.turns_per_unit);
+    }
+    return;
+  }
+  // The tool by inverse kinematics from the hand's last joint positions: a few steps follow
+  // the motion; a new phase (the first start, a lift to the next start) may be far: many.
+  std::vector<double> q, qdot;
+  const double err = h.arm->solve(x, v, h.q, changed ? 500 : 20, &q, &qdot);
+  h.q = q;
+  if (changed) h.unreachable = false;
+  if (err > 1e-3 && !h.unreachable) {
+    std::cerr << "roam drive-sim: t=" << t_s << " s: play: the arm cannot reach " << task_point(x, d)
+              << " within its joint limits (inverse kinematics off by " << err << " m)" << std::endl;
+    h.unreachable = true;
+  }
+  for (std::size_t j = 0; j < q.size(); ++j) {
+    const roam_host::RobotDrive& drive = h.arm->robot.drives[j];
+    hand_moves(int(j), roam_host::turns_from_joint_position(drive, q[j]),
+               roam_host::turns_per_s_from_joint_velocity(drive, qdot[j]));
   }
 }
 
@@ -225,13 +404,25 @@ std::uint32_t parse_error_code(const std::string& text, const std::string& optio
   return std::uint32_t(v);
 }
 
-void run_cia402_sim(const DriveSimOptions& o);
+void run_cia402_sim(const DriveSimOptions& o, SimArm* arm);
+void run_odrive_sim(const DriveSimOptions& o, SimArm* arm);
 
-void run_drive_sim(const DriveSimOptions& o) {
-  if (o.protocol == "cia402") {
-    run_cia402_sim(o);
-    return;
+void run_drive_sim(const DriveSimOptions& given) {
+  // --robot: the drives are the arm's (its drives' nodes, in joint order)
+  DriveSimOptions o = given;
+  std::unique_ptr<SimArm> arm = make_arm(o);
+  if (arm) {
+    if (o.given("--node")) {
+      throw roam_host::InputError("--node: not with --robot (the robot file's drives are the simulated drives)");
+    }
+    o.nodes.clear();
+    for (const roam_host::RobotDrive& d : arm->robot.drives) o.nodes.push_back(d.node);
   }
+  if (o.protocol == "cia402") run_cia402_sim(o, arm.get());
+  else run_odrive_sim(o, arm.get());
+}
+
+void run_odrive_sim(const DriveSimOptions& o, SimArm* arm) {
   for (const char* opt : {"--counts-per-turn", "--vel-units-per-turn-per-s", "--fault-object", "--fault-abort-code",
                           "--sdo-delay-ms"}) {
     if (o.cmd != nullptr && o.cmd->count(opt) > 0) {
@@ -299,7 +490,7 @@ void run_drive_sim(const DriveSimOptions& o) {
     if (o.fault == "axis-error") fault_code = parse_error_code(o.fault_error.empty() ? "0x200" : o.fault_error);
   }
 
-  Hand hand = make_hand(o);
+  Hand hand = make_hand(o, arm);
 
   roam::port::CanFilter filters[kMaxAxes];
   for (std::size_t i = 0; i < o.nodes.size(); ++i) {
@@ -344,6 +535,9 @@ void run_drive_sim(const DriveSimOptions& o) {
     play_hand(hand, double(now - t0) * 1e-6, o.nodes, [&](int i, double turns, double vel) {
       return sim.axis(i).move_by_hand(turns, vel, now);
     });
+    check_arm(arm, double(now - t0) * 1e-6, o.nodes,
+              [&](int i, double lo, double hi) { return sim.axis(i).limit_position(lo, hi, now); },
+              [&](int i) { return sim.axis(i).pos_turns(); });
     sim.poll(can, now);
     for (std::size_t i = 0; i < o.nodes.size(); ++i) {
       roam::port::OdriveSimAxis& a = sim.axis(int(i));
@@ -369,6 +563,9 @@ void run_drive_sim(const DriveSimOptions& o) {
               << " watchdog expiries, " << a.counters().heartbeats_sent << " heartbeats, "
               << a.counters().estimates_sent << " estimates sent\n";
   }
+  if (arm != nullptr && arm->clearance) {
+    std::cout << "arm: least link clearance " << arm->least_clearance << " m from the --scene obstacles\n";
+  }
   const roam::port::TransportCounters& c = can.counters();
   std::cout << "bus: " << c.rx_frames << " frames received, " << c.tx_frames << " sent, " << c.tx_dropped
             << " dropped, " << c.rx_overflow_drops << " kernel RX drops; " << sim.unknown_frames()
@@ -393,7 +590,7 @@ void parse_object(const std::string& text, std::uint16_t* index, std::uint8_t* s
   *sub = std::uint8_t(sb);
 }
 
-void run_cia402_sim(const DriveSimOptions& o) {
+void run_cia402_sim(const DriveSimOptions& o, SimArm* arm) {
   using namespace roam::port;
   for (const char* opt : {"--vel-limit-turns-per-s", "--accel-limit-turns-per-s2", "--heartbeat-ms", "--encoder-ms",
                           "--watchdog-timeout-ms"}) {
@@ -471,7 +668,7 @@ void run_cia402_sim(const DriveSimOptions& o) {
     }
   }
 
-  Hand hand = make_hand(o);
+  Hand hand = make_hand(o, arm);
 
   // NMT, SYNC, every heartbeat (the consumer picks the master's), per node RPDO1/2 and SDO requests
   CanFilter filters[3 + 3 * kMaxAxes];
@@ -546,6 +743,9 @@ void run_cia402_sim(const DriveSimOptions& o) {
     play_hand(hand, double(now - t0) * 1e-6, o.nodes, [&](int i, double turns, double vel) {
       return sims[i].move_by_hand(turns, vel, now);
     });
+    check_arm(arm, double(now - t0) * 1e-6, o.nodes,
+              [&](int i, double lo, double hi) { return sims[i].limit_position(lo, hi, now); },
+              [&](int i) { return sims[i].pos_turns(); });
     roam::port::sim::drain(can, [&](const CanFrame& f) {
       bool mine = f.id == canopen::kCobNmt || f.id == canopen::kCobSync || (f.id & 0x780) == canopen::kCobHeartbeat;
       for (int i = 0; i < count; ++i) {
@@ -590,6 +790,9 @@ void run_cia402_sim(const DriveSimOptions& o) {
               << c.rpdo_timeouts << " RPDO timeouts, " << c.malformed << " malformed, " << c.boots << " boots; consumer 0x1016:01 "
               << hex(d.object(0x1016, 1)) << ", error register " << hex(d.object(0x1001, 0)) << "\n";
   }
+  if (arm != nullptr && arm->clearance) {
+    std::cout << "arm: least link clearance " << arm->least_clearance << " m from the --scene obstacles\n";
+  }
   const TransportCounters& c = can.counters();
   std::cout << "bus: " << c.rx_frames << " frames received, " << c.tx_frames << " sent, " << c.tx_dropped
             << " dropped, " << c.rx_overflow_drops << " kernel RX drops; " << unknown << " frames for no drive\n";
@@ -622,12 +825,15 @@ void add_drive_sim_command(CLI::App& roam) {
       "hold no torque (ODrive: not in closed loop; CiA 402: not Operation enabled): turns = x · "
       "--play-turns-per-unit on the --play-axis nodes, after --play-start-delay-s at the first start, with "
       "--play-pause-s between demonstrations (the arm rests at the end, then at the next start); the "
-      "estimates (TPDO2) carry the positions, for roam record. Progress goes to stderr.\n");
+      "estimates (TPDO2) carry the positions, for roam record. Progress goes to stderr.\n"
+      "--robot FILE: the drives are the arm's (the file's nodes; no --node), each joint with end stops at its "
+      "limits; --play moves the tool (m) by inverse kinematics from the previous joint positions; --scene: a "
+      "link entering an obstacle (link clearance < 0) is reported on stderr.\n");
   cmd->add_option("--iface", o->iface, "CAN interface")->capture_default_str();
   cmd->add_option("--protocol", o->protocol, "Drive protocol")
       ->check(CLI::IsMember({"odrive", "cia402"}))
       ->capture_default_str();
-  cmd->add_option("--node", o->nodes, "Node ID of an axis, 0..63 (cia402: 1..127; repeat for more axes)")->required();
+  cmd->add_option("--node", o->nodes, "Node ID of an axis, 0..63 (cia402: 1..127; repeat for more axes; not with --robot)");
   cmd->add_option("--start-turns", o->start_turns, "Initial position NODE=TURNS (repeatable)");
   cmd->add_option("--vel-limit-turns-per-s", o->vel_limit, "Velocity limit (Set_Limits overrides)")
       ->capture_default_str();
@@ -656,6 +862,8 @@ void add_drive_sim_command(CLI::App& roam) {
       ->capture_default_str();
   cmd->add_option("--fault-abort-code", o->fault_abort_code, "cia402: SDO abort code of --fault sdo-abort")
       ->capture_default_str();
+  cmd->add_option("--robot", o->robot, "Robot description file: the drives are its joints' (nodes, end stops at the limits)");
+  cmd->add_option("--scene", o->scene, "With --robot: report a link entering one of this scene's obstacles");
   cmd->add_option("--play", o->play,
                   "Demonstrations CSV (demo,t,x,y[,z]) a hand plays on the drives while they hold no torque");
   cmd->add_option("--play-axis", o->play_axes, "--play: task coordinate to node, x=NODE, y=NODE[, z=NODE], in this order");

@@ -35,6 +35,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "cia402_options.hpp"
@@ -51,6 +52,7 @@
 #include "roam_demonstrations/demo_splitter.hpp"
 #include "roam_demonstrations/demonstrations.hpp"
 #include "roam_schema/errors.hpp"
+#include "roam_schema/robot_io.hpp"
 
 namespace roam_cli {
 
@@ -74,6 +76,7 @@ struct RecordOptions : Cia402Units {  // cia402: --counts-per-turn, --vel-units-
   std::string iface = "vcan0";
   std::string protocol = "odrive";
   std::vector<std::string> axes;
+  std::string robot;
   std::string out;
   double turns_per_unit = 0.0;
   double rate_hz = 100.0;
@@ -146,8 +149,57 @@ struct TaskMap {
   std::vector<int> nodes;          ///< one per drive, in the order to_task takes them
   std::vector<std::string> names;  ///< of each drive's coordinate, for messages
   std::function<void(const double* turns, double* x)> to_task;
+  /// Robot mode: the joint coordinates at these turns, and any beyond its limits (a wrong
+  /// zero_offset or turns_per_unit shows here first), for the "recording" line.
+  std::function<std::string(const double* turns)> describe;
   std::string units = "task units";
 };
+
+// --robot ROBOT.json: joint q_k = zero_offset_k + turns_k / turns_per_unit_k (drives in joint
+// order), tool = roam::tool_position(chain, q): the forward kinematics `roam stream --robot` uses.
+TaskMap robot_map(const RecordOptions& o) {
+  for (const char* opt : {"--axis", "--turns-per-unit"}) {
+    if (o.given(opt)) {
+      throw roam_host::InputError(std::string(opt) + ": not with --robot (the robot file maps each drive to its joint)");
+    }
+  }
+  const roam_host::Robot robot = roam_host::load_robot(o.robot);
+  if (o.cia402()) roam_host::check_drive_nodes(robot, 1, 127, "cia402");
+  else roam_host::check_drive_nodes(robot, 0, roam::port::odrive::kMaxNodeId, "odrive");
+  TaskMap map;
+  map.dimension = robot.task_dimension;
+  map.units = "m";
+  for (const roam_host::RobotDrive& d : robot.drives) map.nodes.push_back(d.node);
+  for (const roam_host::RobotJoint& j : robot.joints) map.names.push_back(j.name);
+  const std::vector<roam_host::RobotDrive> drives = robot.drives;
+  map.to_task = roam_host::visit_chain(robot, [&](const auto& chain) -> std::function<void(const double*, double*)> {
+    using Chain = std::decay_t<decltype(chain)>;
+    return [chain, drives](const double* turns, double* x) {
+      roam::Vector<double, Chain::kJoints> q;
+      for (int k = 0; k < Chain::kJoints; ++k) {
+        q[k] = roam_host::joint_position_from_turns(drives[std::size_t(k)], turns[k]);
+      }
+      const roam::Vector<double, Chain::kTaskDim> p = roam::tool_position(chain, q);
+      for (int i = 0; i < Chain::kTaskDim; ++i) x[i] = p[i];
+    };
+  });
+  const std::vector<roam_host::RobotJoint> joints = robot.joints;
+  map.describe = [drives, joints](const double* turns) {
+    std::ostringstream s;
+    s << std::setprecision(4) << "joints";
+    std::string beyond;
+    for (std::size_t k = 0; k < drives.size(); ++k) {
+      const double q = roam_host::joint_position_from_turns(drives[k], turns[k]);
+      s << (k ? ", " : " ") << joints[k].name << " " << q << " " << roam_host::joint_unit(joints[k].type);
+      if (q < joints[k].limits.min || q > joints[k].limits.max) beyond += " " + joints[k].name;
+    }
+    if (!beyond.empty()) {
+      s << "; WARNING: beyond their limits:" << beyond << " (check the robot file's zero_offset and turns_per_unit)";
+    }
+    return s.str();
+  };
+  return map;
+}
 
 // --axis x=NODE --axis y=NODE [--axis z=NODE] --turns-per-unit K: x_k = turns_k / K.
 TaskMap axis_map(const RecordOptions& o) {
@@ -324,19 +376,21 @@ void run_record(const RecordOptions& o) {
     throw roam_host::InputError("--protocol: \"odrive\" or \"cia402\" (got \"" + o.protocol + "\")");
   }
   validate(o);
-  const TaskMap map = axis_map(o);
-  if (!o.given("--start-speed")) {
+  const TaskMap map = o.robot.empty() ? axis_map(o) : robot_map(o);
+  if (!o.given("--start-speed") && o.robot.empty()) {
     throw roam_host::InputError("--start-speed: required with --axis (task units/s: choose it above the encoder noise, "
                                 "about a tenth of a deliberate motion's speed)");
   }
-  const double start_speed = o.start_speed;
+  const double start_speed = o.given("--start-speed") ? o.start_speed : kRobotStartSpeed_m_per_s;
   if (o.rest_speed > start_speed) {
     throw roam_host::InputError("--rest-speed: must be <= --start-speed (" + std::to_string(start_speed) + ")");
   }
   if (o.cia402()) {
     for (const int n : map.nodes) {
       if (n == o.master_node) {
-        throw roam_host::InputError("--axis: node " + std::to_string(n) + " is the master's own node ID (--master-node)");
+        throw roam_host::InputError(std::string(o.robot.empty() ? "--axis" : "--master-node") + ": node " +
+                                    std::to_string(n) + " is both a drive and the master's own node ID (--master-node " +
+                                    std::to_string(o.master_node) + ")");
       }
     }
   }
@@ -541,6 +595,11 @@ void run_record(const RecordOptions& o) {
         for (std::size_t k = 0; k < readers.size(); ++k) last_stamp[k] = now - readers[k].reading(now).position_age_us;
         std::cout << "recording";
         for (const Reader& rd : readers) std::cout << "; node " << rd.node << ": " << rd.state_text(rd.reading(now));
+        if (map.describe) {
+          for (std::size_t k = 0; k < readers.size(); ++k) turns[k] = readers[k].reading(now).pos_turns;
+          map.to_task(turns.data(), x.data());
+          std::cout << "; " << map.describe(turns.data()) << "; tool at " << point_text(x.data(), map.dimension) << " m";
+        }
         std::cout << std::endl;
       }
     }
@@ -618,7 +677,9 @@ void add_record_command(CLI::App& roam) {
       "axis must be IDLE. CiA 402: configured by SDO for TPDO1/TPDO2 on SYNC with RPDOs disabled and no "
       "master heartbeat consumer, started, sent SYNC each cycle, never a controlword; a drive must not be "
       "in Operation enabled. A drive holding torque is refused, never switched off (an arm would drop).\n"
-      "Axis mode: x_k = motor turns / --turns-per-unit, one axis per node (as roam stream --axis). "
+      "Axis mode: x_k = motor turns / --turns-per-unit, one axis per node (as roam stream --axis). Robot mode "
+      "(--robot): q_k = zero_offset + motor turns / turns_per_unit of each joint's drive, the tool position by "
+      "forward kinematics, in m. "
       "A sample is taken each time every drive has reported a new position (t: its reception time), so the "
       "sample rate is the drives' feedback rate (ODrive: axis.config.can.encoder_rate_ms; cia402: --rate-hz). "
       "Splitting: the speed is the displacement over --speed-window-s divided by it; a demonstration "
@@ -635,11 +696,13 @@ void add_record_command(CLI::App& roam) {
       ->capture_default_str();
   cmd->add_option("--axis", o->axes, "Axis to node: x=NODE, y=NODE[, z=NODE], in this order");
   cmd->add_option("--turns-per-unit", o->turns_per_unit, "With --axis: motor turns per task-space unit (sign: direction)");
+  cmd->add_option("--robot", o->robot,
+                  "Robot description file (JSON): the drives are its joints', the tool position is the forward kinematics");
   cmd->add_option("--out", o->out, "Demonstrations CSV to write (demo,t,x,y[,z])")->required();
   cmd->add_option("--rate-hz", o->rate_hz, "Feedback cycle rate (cia402: the SYNC rate)" + range_text("--rate-hz"))
       ->capture_default_str();
   cmd->add_option("--start-speed", o->start_speed,
-                  "A demonstration starts above this tool speed, task units/s (required with --axis)" +
+                  "A demonstration starts above this tool speed, task units/s (required with --axis; --robot: 0.02 m/s)" +
                       range_text("--start-speed"));
   cmd->add_option("--rest-speed", o->rest_speed,
                   "Below this tool speed the tool rests, task units/s (0: half --start-speed)" + range_text("--rest-speed"))

@@ -33,6 +33,7 @@
 //  - a hand (kinesthetic teaching, `roam drive-sim --play`): move_by_hand() sets the position
 //    and velocity of a drive whose power stage holds no torque (any state but Operation enabled
 //    and Quick stop active); TPDO2 reports them. Powered, the motor holds: nothing changes.
+//    limit_position(): end stops.
 //  - fault injection: stop the heartbeat, go silent (send nothing, SDO replies included), reboot (boot-up message), an SDO abort
 //    on a chosen object, a drive fault with its EMCY; slow SDO replies (set_sdo_reply_delay_us).
 #ifndef ROAM_PORT_SIM_CIA402_SIM_HPP_INCLUDED
@@ -198,6 +199,19 @@ class Cia402Sim {
       return false;
     }
     plant_.set_state(pos_turns * config_.counts_per_turn, vel_turns_per_s * config_.vel_units_per_turn_per_s);
+    return true;
+  }
+
+  /// End stops (a joint's hard limits, `roam drive-sim --robot`): after advancing to now_us,
+  /// a position beyond [lo_turns, hi_turns] is put back on the stop and the velocity into it
+  /// zeroed. True if it was beyond.
+  bool limit_position(double lo_turns, double hi_turns, std::int64_t now_us) {
+    advance(now_us);
+    const double lo = lo_turns * config_.counts_per_turn, hi = hi_turns * config_.counts_per_turn;
+    const double p = plant_.pos(), v = plant_.vel();
+    if (p < lo) plant_.set_state(lo, v > 0.0 ? v : 0.0);
+    else if (p > hi) plant_.set_state(hi, v < 0.0 ? v : 0.0);
+    else return false;
     return true;
   }
 

@@ -24,7 +24,7 @@
 //    axis error.
 //  - a hand (kinesthetic teaching, `roam drive-sim --play`): move_by_hand() sets the position
 //    and velocity of an axis that holds no torque (any state but closed loop); the estimates
-//    report them. In closed loop the motor holds: nothing changes.
+//    report them. In closed loop the motor holds: nothing changes. limit_position(): end stops.
 // Malformed frames addressed to the axis are counted and ignored.
 #ifndef ROAM_PORT_SIM_ODRIVE_SIM_HPP_INCLUDED
 #define ROAM_PORT_SIM_ODRIVE_SIM_HPP_INCLUDED
@@ -192,6 +192,18 @@ class OdriveSimAxis {
       return false;
     }
     plant_.set_state(pos_turns, vel_turns_per_s);
+    return true;
+  }
+
+  /// End stops (a joint's hard limits, `roam drive-sim --robot`): after advancing to now_us,
+  /// a position beyond [lo_turns, hi_turns] is put back on the stop and the velocity into it
+  /// zeroed. True if it was beyond.
+  bool limit_position(double lo_turns, double hi_turns, std::int64_t now_us) {
+    advance(now_us);
+    const double p = plant_.pos(), v = plant_.vel();
+    if (p < lo_turns) plant_.set_state(lo_turns, v > 0.0 ? v : 0.0);
+    else if (p > hi_turns) plant_.set_state(hi_turns, v < 0.0 ? v : 0.0);
+    else return false;
     return true;
   }
 
