@@ -35,10 +35,10 @@ else
   NODES=(--node 0 --node 1) AXES=(--axis x=0 --axis y=1)
   PLAY_AXES=(--play-axis x=0 --play-axis y=1)
 fi
-# The first demonstration starts 3 s after the simulator: time for the recorder to start (and
+# The first demonstration starts 4 s after the simulator: time for the recorder to start (and
 # configure CiA 402 drives) in the VM. The recorder's timeouts allow the VM's stalls (500 ms).
 start_sim "${NODES[@]}" --play "$OUT.play.csv" "${PLAY_AXES[@]}" --play-turns-per-unit 0.01 \
-  --play-start-delay-s 3 --play-pause-s 1.5
+  --play-start-delay-s 4 --play-pause-s 1.5
 "$BIN/roam" record --iface vcan0 "${AXES[@]}" --turns-per-unit 0.01 --rate-hz 100 --start-speed 3 --rest-s 0.5 \
   --demos 3 --duration-s 40 --heartbeat-timeout-ms 500 --feedback-timeout-ms 500 --out "$OUT.demos.csv" \
   > "$OUT.record.out" 2>&1

@@ -39,7 +39,7 @@ else
   start_candump
   SIM=() REC=()
 fi
-start_sim "${SIM[@]}" --robot "$ROBOT" --scene "$OUT.scene.json" --play "$OUT.play.csv" --play-start-delay-s 3 \
+start_sim "${SIM[@]}" --robot "$ROBOT" --scene "$OUT.scene.json" --play "$OUT.play.csv" --play-start-delay-s 4 \
   --play-pause-s 1.5
 "$BIN/roam" record --iface vcan0 "${REC[@]}" --robot "$ROBOT" --rate-hz 100 --rest-s 0.5 --demos 3 --duration-s 40 \
   --heartbeat-timeout-ms 500 --feedback-timeout-ms 500 --out "$OUT.demos.csv" > "$OUT.record.out" 2>&1

@@ -33,6 +33,6 @@ foreach(hil_case closed_loop obstacle heartbeat_loss sigkill_watchdog bus_noise 
   roam_add_hil_case(${hil_case})
 endforeach()
 # Kinesthetic teaching: roam drive-sim --play as the hand, roam record, roam learn --csv.
-foreach(hil_case record record_robot)
+foreach(hil_case record record_robot record_faults)
   roam_add_hil_case(${hil_case})
 endforeach()

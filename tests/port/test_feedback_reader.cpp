@@ -191,17 +191,28 @@ TEST_CASE("ODrive reader: heartbeat loss latches after the timeout, not before; 
   CHECK(r.reading(1'300'000).faults == kFeedbackFaultHeartbeatLost);  // none since start
 }
 
-TEST_CASE("CiA 402 reader: NMT pre-op, the feedback writes, NMT start; never an RPDO; the drive stays disabled") {
+TEST_CASE("CiA 402 reader: the statusword read, NMT pre-op, the feedback writes, NMT start; never an RPDO; the drive stays disabled") {
   Cia402Bench b;
   const std::size_t from = b.log.size();
   b.x.start(b.now());
   b.y.start(b.now());
   b.sniff();
-  REQUIRE(b.log.size() >= from + 1);
-  CHECK(is_nmt(b.log[from], canopen::kNmtPreOperational, 2));
+  REQUIRE(b.log.size() >= from + 2);
+  canopen::Sdo probe;
+  REQUIRE(canopen::decode_sdo_request(b.log[from], &probe) == canopen::Decode::ok);  // first: read 0x6041
+  CHECK(b.log[from].id == canopen::kCobSdoRx + 2);
+  CHECK(probe.kind == canopen::SdoKind::upload);
+  CHECK(probe.index == 0x6041);
+  CHECK(b.x.phase() == Cia402FeedbackReader::Phase::probing);
+  b.cycle(2);  // the reply: then NMT pre-operational
+  CHECK(b.x.phase() == Cia402FeedbackReader::Phase::configuring);
+  const std::int64_t preop = b.index_of(canopen::kCobNmt, from);
+  REQUIRE(preop > std::int64_t(from));
+  CHECK(is_nmt(b.log[std::size_t(preop)], canopen::kNmtPreOperational, 2));
   REQUIRE(b.listening());
   // every write as listed, each after the previous ack; NMT start after the last ack
-  const auto reqs = b.frames(canopen::kCobSdoRx + 2, from);
+  auto reqs = b.frames(canopen::kCobSdoRx + 2, from);
+  reqs.erase(reqs.begin());  // the statusword read
   const auto& w = b.x.startup_writes();
   REQUIRE(w.size() == kCia402FeedbackStartupWrites);
   REQUIRE(int(reqs.size()) == w.size());
@@ -273,6 +284,16 @@ TEST_CASE("CiA 402 reader: a drive switched to Operation enabled (by another mas
   CHECK(cia402::decode_state(std::uint16_t(r.drive_state)) == cia402::State::operation_enabled);
   CHECK(b.y.reading(b.now()).faults == kFeedbackFaultNone);
   CHECK_FALSE(b.sim[0].move_by_hand(3.0, 0.0, b.now() + 2000));
+  // stop(): no NMT to the powered drive (leaving operational would trigger its 0x6007 reaction)
+  const std::size_t at_stop = b.log.size();
+  b.x.stop(b.now());
+  b.y.stop(b.now());
+  b.sniff();
+  REQUIRE(b.log.size() == at_stop + 1);
+  CHECK(is_nmt(b.log[at_stop], canopen::kNmtPreOperational, 3));
+  b.cycle(10);
+  CHECK(b.sim[0].state() == cia402::State::operation_enabled);
+  CHECK(b.sim[0].nmt_state() == canopen::kNmtOperational);
   // Switched on (0x07: voltage, no torque) is not refused
   Cia402Bench c;
   c.x.start(c.now());
@@ -286,6 +307,35 @@ TEST_CASE("CiA 402 reader: a drive switched to Operation enabled (by another mas
   CHECK(c.sim[0].move_by_hand(0.75, 0.0, c.now() + 2000));
   c.cycle(10);
   CHECK(c.x.reading(c.now()).pos_turns == doctest::Approx(0.75).epsilon(1e-3));
+}
+
+TEST_CASE("CiA 402 reader: a drive found holding torque at start is refused before any NMT command or write") {
+  Cia402Bench b;
+  for (const std::uint16_t cw : {cia402::kCwShutdown, cia402::kCwSwitchOn, cia402::kCwEnableOperation}) {
+    b.sdo_write(2, 0x6040, 0, cw, 2);
+  }
+  CanFrame f;
+  REQUIRE(canopen::encode_nmt(canopen::kNmtStart, 2, &f));  // another master runs it
+  REQUIRE(b.bus.endpoint(2).send(f) == TxStatus::ok);
+  b.cycle(4);
+  REQUIRE(b.sim[0].state() == cia402::State::operation_enabled);
+  const std::size_t from = b.log.size();
+  b.x.start(b.now());
+  b.y.start(b.now());
+  b.cycle(100);
+  const FeedbackReading r = b.x.reading(b.now());
+  CHECK(r.faults == kFeedbackFaultPowered);
+  CHECK_FALSE(r.ready);
+  CHECK(cia402::decode_state(std::uint16_t(r.drive_state)) == cia402::State::operation_enabled);
+  CHECK(b.x.config_result().status == SdoStatus::done);  // the read succeeded
+  CHECK(b.frames(canopen::kCobSdoRx + 2, from).size() == 1);  // only the read
+  for (const CanFrame& g : b.frames(canopen::kCobNmt, from)) CHECK(g.data[1] != 2);
+  b.x.stop(b.now());
+  b.cycle(10);
+  for (const CanFrame& g : b.frames(canopen::kCobNmt, from)) CHECK(g.data[1] != 2);
+  CHECK(b.sim[0].state() == cia402::State::operation_enabled);  // left exactly as it was
+  CHECK(b.sim[0].nmt_state() == canopen::kNmtOperational);
+  CHECK(b.y.reading(b.now()).ready);
 }
 
 TEST_CASE("CiA 402 reader: heartbeat loss, reboot and NMT stop by another master latch; a refused write names its object") {
@@ -336,7 +386,7 @@ TEST_CASE("CiA 402 reader: heartbeat loss, reboot and NMT stop by another master
     CHECK(b.y.config_result().code == canopen::kSdoAbortPdoLength);
     CHECK(b.x.reading(b.now()).ready);
   }
-  SUBCASE("a silent drive: the configuration times out") {
+  SUBCASE("a silent drive: the statusword read times out") {
     Cia402Bench b;
     b.sim[0].set_silent(true);
     b.x.start(b.now());
@@ -344,6 +394,7 @@ TEST_CASE("CiA 402 reader: heartbeat loss, reboot and NMT stop by another master
     b.cycle(300);
     CHECK(b.x.reading(b.now()).faults == kFeedbackFaultConfig);
     CHECK(b.x.config_result().status == SdoStatus::timed_out);
+    CHECK(b.x.config_result().index == 0x6041);
   }
   SUBCASE("an invalid configuration sends nothing") {
     rig::Bench bench;

@@ -283,7 +283,7 @@ struct Reader {
     } else {
       s << roam::port::cia402::state_name(roam::port::cia402::decode_state(std::uint16_t(r.drive_state)))
         << " (statusword 0x" << std::hex << r.drive_state << std::dec << "), NMT "
-        << roam::port::canopen::nmt_state_name(cia402->nmt_state());
+        << (cia402->nmt_heard() ? roam::port::canopen::nmt_state_name(cia402->nmt_state()) : "not heard yet");
       if (cia402->emcy_count() > 0) s << ", last EMCY 0x" << std::hex << r.drive_error;
     }
     return s.str();

@@ -12,12 +12,16 @@
 // What they guarantee:
 //  - The ODrive reader has no transport: it cannot send a frame. It never asks for a state, so
 //    an axis in IDLE stays there and its motor is free to turn by hand.
-//  - The CiA 402 reader sends only NMT (pre-operational to configure, start to get TPDOs, pre-
-//    operational at stop()) and the SDO writes of build_cia402_feedback_startup (sdo_client.hpp):
-//    RPDO1 and RPDO2 disabled, TPDO1/TPDO2 mapped for SYNC, no master heartbeat consumer,
-//    0x1017. No RPDO, so no controlword ever: the 402 state machine stays where it is (Switch on
-//    disabled after power-up, Ready to switch on / Switched on after a `roam stream` stop). The
-//    SYNC that makes the TPDOs comes from the caller's CanopenMaster (cia402_drive.hpp).
+//  - The CiA 402 reader first reads the statusword (SDO upload of 0x6041, which works in any NMT
+//    state): a drive holding torque is refused there, before any NMT command (leaving
+//    operational would trigger its 0x6007 reaction). Otherwise it sends only NMT (pre-
+//    operational to configure, start to get TPDOs, pre-operational at stop() — not if the drive
+//    was found holding torque meanwhile) and the SDO writes of build_cia402_feedback_startup
+//    (sdo_client.hpp): RPDO1 and RPDO2 disabled, TPDO1/TPDO2 mapped for SYNC, no master
+//    heartbeat consumer, 0x1017. No RPDO, so no controlword ever: the 402 state machine stays
+//    where it is (Switch on disabled after power-up, Ready to switch on / Switched on after a
+//    `roam stream` stop). The SYNC that makes the TPDOs comes from the caller's CanopenMaster
+//    (cia402_drive.hpp).
 //  - A drive that holds torque is refused, not switched off: switching a holding drive off
 //    would drop a gravity-loaded arm. A heartbeat (ODrive: any state but IDLE — closed loop or
 //    a calibration) or TPDO1 (CiA 402: Operation enabled, Quick stop active, Fault reaction
@@ -27,8 +31,8 @@
 //    boot-up message latches kFeedbackFaultRebooted (the TPDO maps are gone) — except before the
 //    first write is acknowledged (just powered: the writes start over); a heartbeat other than
 //    operational once listening latches kFeedbackFaultNotOperational (another master stopped the
-//    TPDOs); a refused, unanswered or unsendable write, or no end of the configuration within
-//    configure_timeout_us, latches kFeedbackFaultConfig (config_result() names the object).
+//    TPDOs); a refused, unanswered or unsendable read or write, or no end of the configuration
+//    within configure_timeout_us, latches kFeedbackFaultConfig (config_result() names the object).
 //  - Faults latch until the next start(); positions are still decoded. Encoder estimates
 //    (ODrive) and TPDO2 (CiA 402, in turns) are stamped with the frame's kernel time; their age
 //    is the caller's to judge (stale feedback). The drive's own error (ODrive axis error, CiA 402
@@ -239,7 +243,7 @@ struct Cia402FeedbackConfig {
 class Cia402FeedbackReader : public detail::FeedbackState {
  public:
   static constexpr int kMaxWrites = kCia402FeedbackStartupWrites;
-  enum class Phase : std::uint8_t { idle, configuring, listening, stopped };
+  enum class Phase : std::uint8_t { idle, probing, configuring, listening, stopped };
 
   Cia402FeedbackReader(Transport& transport, const Cia402FeedbackConfig& config)
       : transport_(transport), config_(config), sdo_(transport, config.sdo_timeout_us) {
@@ -251,31 +255,38 @@ class Cia402FeedbackReader : public detail::FeedbackState {
   /// kFeedbackFaultConfig and sends nothing.
   bool configured() const { return configured_; }
 
-  /// NMT pre-operational (PDO maps are writable only there), then the start-up writes; NMT
-  /// start once the last is acknowledged.
+  /// The statusword first (SDO upload of 0x6041); if the drive holds no torque, NMT
+  /// pre-operational (PDO maps are writable only there), then the start-up writes; NMT start
+  /// once the last is acknowledged.
   void start(std::int64_t now_us) {
     reset(now_us);
     status_seen_ = false;
     operational_seen_ = false;
     acks_at_start_ = sdo_.counters().acks;
-    phase_ = Phase::configuring;
+    probe_ = SdoResult{SdoStatus::busy, 0, 0x6041, 0, 0};
+    phase_ = Phase::probing;
     if (!configured_) {
       faults_ |= kFeedbackFaultConfig;
+      probe_.status = SdoStatus::tx_failed;
       phase_ = Phase::stopped;
       return;
     }
+    probe_sent_us_ = now_us;
     CanFrame f;
-    if (!canopen::encode_nmt(canopen::kNmtPreOperational, config_.node_id, &f) || !send(f) ||
-        !sdo_.start(config_.node_id, writes_, now_us)) {
+    if (!canopen::encode_sdo_upload_request(config_.node_id, 0x6041, 0, &f) || !send(f)) {
+      probe_.status = SdoStatus::tx_failed;
       faults_ |= kFeedbackFaultConfig;
     }
   }
 
-  /// NMT pre-operational: the drive stops its TPDOs (nothing else changes).
+  /// NMT pre-operational: the drive stops its TPDOs (nothing else changes). Not sent to a drive
+  /// found holding torque: leaving operational would trigger its 0x6007 reaction.
   void stop(std::int64_t /*now_us*/) {
     if (phase_ == Phase::idle || phase_ == Phase::stopped) return;
+    const bool was_started = phase_ != Phase::probing;
     sdo_.cancel();
     phase_ = Phase::stopped;
+    if (!was_started || (faults_ & kFeedbackFaultPowered)) return;
     CanFrame f;
     if (canopen::encode_nmt(canopen::kNmtPreOperational, config_.node_id, &f)) send(f);
   }
@@ -294,8 +305,12 @@ class Cia402FeedbackReader : public detail::FeedbackState {
     }
     const std::int64_t stamp = reception_time_us(frame, now_us);
     if (id == canopen::kCobSdoTx + n) {
-      sdo_.on_frame(frame, now_us);
-      after_sdo(now_us);
+      if (phase_ == Phase::probing) {
+        on_probe_reply(frame, now_us);
+      } else {
+        sdo_.on_frame(frame, now_us);
+        after_sdo(now_us);
+      }
     } else if (id == canopen::kCobHeartbeat + n) {
       canopen::Heartbeat hb;
       if (canopen::decode_heartbeat(frame, &hb) != canopen::Decode::ok) {
@@ -318,11 +333,7 @@ class Cia402FeedbackReader : public detail::FeedbackState {
       } else if (phase_ == Phase::listening && stamp >= listening_us_) {
         drive_state_ = p.statusword;
         status_seen_ = true;
-        const cia402::State s = cia402::decode_state(p.statusword);
-        if (s == cia402::State::operation_enabled || s == cia402::State::quick_stop_active ||
-            s == cia402::State::fault_reaction_active) {
-          faults_ |= kFeedbackFaultPowered;
-        }
+        if (powered(p.statusword)) faults_ |= kFeedbackFaultPowered;
       }
     } else {
       canopen::Tpdo2 p;
@@ -337,10 +348,17 @@ class Cia402FeedbackReader : public detail::FeedbackState {
   }
 
   void poll(std::int64_t now_us) {
-    if (phase_ == Phase::configuring) {
-      sdo_.poll(now_us);
-      after_sdo(now_us);
-      if (phase_ == Phase::configuring && now_us - started_us_ > config_.configure_timeout_us) {
+    if (phase_ == Phase::probing && probe_.status == SdoStatus::busy && now_us - probe_sent_us_ > config_.sdo_timeout_us) {
+      probe_.status = SdoStatus::timed_out;
+      probe_.code = canopen::kSdoAbortTimeout;
+      faults_ |= kFeedbackFaultConfig;
+    }
+    if (phase_ == Phase::configuring || phase_ == Phase::probing) {
+      if (phase_ == Phase::configuring) {
+        sdo_.poll(now_us);
+        after_sdo(now_us);
+      }
+      if ((phase_ == Phase::configuring || phase_ == Phase::probing) && now_us - started_us_ > config_.configure_timeout_us) {
         faults_ |= kFeedbackFaultConfig;
       }
     }
@@ -352,10 +370,13 @@ class Cia402FeedbackReader : public detail::FeedbackState {
   }
   Phase phase() const { return phase_; }
   std::uint8_t node_id() const { return config_.node_id; }
-  /// The start-up writes' progress or failure (which object, which abort code).
-  const SdoResult& config_result() const { return sdo_.result(); }
+  /// The statusword read's, then the start-up writes' progress or failure (which object, which
+  /// abort code).
+  const SdoResult& config_result() const { return phase_ == Phase::probing || sdo_.result().status == SdoStatus::idle ? probe_ : sdo_.result(); }
   const SdoWriteList<kMaxWrites>& startup_writes() const { return writes_; }
+  /// The NMT state of the drive's last heartbeat (nmt_heard(): one came at all).
   std::uint8_t nmt_state() const { return nmt_state_; }
+  bool nmt_heard() const { return nmt_heard_; }
   std::uint64_t emcy_count() const { return emcy_count_; }
   std::uint64_t malformed_frames() const { return malformed_; }
   std::uint64_t tx_failures() const { return tx_failures_; }
@@ -368,6 +389,41 @@ class Cia402FeedbackReader : public detail::FeedbackState {
     if (transport_.send(f) == TxStatus::ok) return true;
     ++tx_failures_;
     return false;
+  }
+
+  /// The reply to the statusword read: torque held → refused (no NMT command at all); else on
+  /// to NMT pre-operational and the start-up writes.
+  void on_probe_reply(const CanFrame& frame, std::int64_t now_us) {
+    canopen::Sdo r;
+    if (canopen::decode_sdo_response(frame, &r) != canopen::Decode::ok) {
+      ++malformed_;
+      return;
+    }
+    if (probe_.status != SdoStatus::busy || r.index != 0x6041 || r.sub != 0) return;  // stale
+    if (r.kind == canopen::SdoKind::abort) {
+      probe_.status = SdoStatus::aborted;
+      probe_.code = r.value;
+      faults_ |= kFeedbackFaultConfig;
+      return;
+    }
+    if (r.kind != canopen::SdoKind::upload_reply) return;
+    probe_.status = SdoStatus::done;
+    drive_state_ = r.value & 0xFFFFu;
+    if (powered(std::uint16_t(r.value))) {
+      faults_ |= kFeedbackFaultPowered;  // left exactly as it is
+      return;
+    }
+    phase_ = Phase::configuring;
+    CanFrame f;
+    if (!canopen::encode_nmt(canopen::kNmtPreOperational, config_.node_id, &f) || !send(f) ||
+        !sdo_.start(config_.node_id, writes_, now_us)) {
+      faults_ |= kFeedbackFaultConfig;
+    }
+  }
+  static bool powered(std::uint16_t statusword) {
+    const cia402::State s = cia402::decode_state(statusword);
+    return s == cia402::State::operation_enabled || s == cia402::State::quick_stop_active ||
+           s == cia402::State::fault_reaction_active;
   }
 
   void after_sdo(std::int64_t now_us) {
@@ -389,6 +445,7 @@ class Cia402FeedbackReader : public detail::FeedbackState {
 
   void on_heartbeat(const canopen::Heartbeat& hb, std::int64_t stamp_us, std::int64_t now_us) {
     nmt_state_ = hb.state;
+    nmt_heard_ = true;
     if (hb.state == canopen::kNmtBootUp) {
       if (phase_ == Phase::configuring && sdo_.busy() && sdo_.counters().acks == acks_at_start_) {
         // Booted before anything was written (just powered up): nothing is lost, start over.
@@ -415,10 +472,13 @@ class Cia402FeedbackReader : public detail::FeedbackState {
   SdoClient<kMaxWrites> sdo_;
   bool configured_ = false;
   Phase phase_ = Phase::idle;
+  SdoResult probe_;  // the statusword read before anything else
+  std::int64_t probe_sent_us_ = 0;
   std::int64_t listening_us_ = 0;
   bool status_seen_ = false;
   bool operational_seen_ = false;
   std::uint8_t nmt_state_ = canopen::kNmtBootUp;
+  bool nmt_heard_ = false;
   std::uint64_t acks_at_start_ = 0;
   std::uint64_t emcy_count_ = 0;
   std::uint64_t malformed_ = 0;
