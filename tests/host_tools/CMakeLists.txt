@@ -131,6 +131,17 @@ roam_cli_test(robot_bad_limits
 roam_cli_test(robot_q_count
   ARGS robot ${robots}/planar_3link.json --q 0,0
   EXIT_CODE 2 STDERR "^roam: error: --q: too few values \\(expected q1,q2,q3")
+# --ik: the planar arm's tool to (0.5, 0.4) from (1.5, -1.5, -0.1) lands on (π/2, −π/2, 0)'s
+# neighbourhood, and the tool is exactly there; an unreachable point is exit 2.
+roam_cli_test(robot_ik_planar
+  ARGS robot ${robots}/planar_3link.json --ik 0.5,0.4 --q 1.5,-1.5,-0.1
+  EXIT_CODE 0 STDOUT "tool position: 0\\.500000 0\\.400000 m")
+roam_cli_test(robot_ik_start_turns
+  ARGS robot ${robots}/ur5.json --ik -0.5,-0.35,0.3 --q 0,-1.2,1.5,-1.87,-1.57,0 --print-start-turns
+  EXIT_CODE 0 STDOUT "^--start-turns 1=[-0-9.e]+ --start-turns 2=[-0-9.e]+ --start-turns 3=[-0-9.e]+ --start-turns 4=[-0-9.e]+ --start-turns 5=[-0-9.e]+ --start-turns 6=[-0-9.e]+\n$")
+roam_cli_test(robot_ik_unreachable
+  ARGS robot ${robots}/planar_3link.json --ik 2,0
+  EXIT_CODE 2 STDERR "^roam: error: --ik: the tool cannot reach that point")
 # Node 0 is an ODrive node but not a CANopen one.
 roam_cli_test(robot_node0_odrive
   ARGS robot ${data}/node0_robot.json --protocol odrive

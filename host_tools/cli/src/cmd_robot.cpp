@@ -1,7 +1,9 @@
 // roam robot — checks a robot description file and prints what it describes: the chain (kind,
 // joints, DH rows or link lengths, limits, link radii, base and tool) and each joint's drive;
 // with --q, the joint origins and the tool position at those joint coordinates (forward
-// kinematics by the core, as `roam stream --robot` computes it).
+// kinematics by the core, as `roam stream --robot` computes it); with --ik, the joint
+// coordinates that put the tool at a point (inverse kinematics from --q) and, with
+// --print-start-turns, the motor positions as `roam drive-sim --start-turns` arguments.
 #include <Eigen/Geometry>
 #include <charconv>
 #include <cmath>
@@ -25,7 +27,11 @@ struct RobotOptions {
   std::string file;
   std::string q;
   std::string protocol;
+  std::string ik;
+  bool print_start_turns = false;
 };
+
+constexpr double kIkTolerance_m = 1e-4;  // --ik: a point the tool cannot reach closer is refused
 
 // Parameters as typed: the shortest text that reads back the same number.
 std::string num(double v) {
@@ -112,16 +118,50 @@ void print_kinematics(const roam_host::Robot& robot, const Chain& chain,
   std::cout << "tool position: " << position<D>(roam::tool_position(chain, q)) << " m\n";
 }
 
+// --ik: damped least-squares steps from q0 (roam::inverse_kinematics, limits enforced).
+template <typename Chain>
+std::vector<double> solve_ik(const Chain& chain, const std::vector<double>& q0, const std::vector<double>& x) {
+  constexpr int N = Chain::kJoints;
+  constexpr int D = Chain::kTaskDim;
+  roam::DlsConfig<double> cfg;
+  cfg.damping_max = 0.01;
+  roam::Vector<double, N> q;
+  const double err = roam::inverse_kinematics(chain, roam::Vector<double, D>(Eigen::Map<const roam::Vector<double, D>>(x.data())),
+                                              roam::Vector<double, N>(Eigen::Map<const roam::Vector<double, N>>(q0.data())),
+                                              cfg, 2000, &q);
+  if (!(err <= kIkTolerance_m)) {
+    throw roam_host::InputError("--ik: the tool cannot reach that point from --q within the joint limits (" +
+                                num(err) + " m away at best)");
+  }
+  return std::vector<double>(q.data(), q.data() + N);
+}
+
 void run_robot(const RobotOptions& opts) {
   const roam_host::Robot robot = roam_host::load_robot(opts.file);
   // The protocols' node ranges (ODrive CAN Simple: 6-bit node IDs; CANopen: 1..127).
   if (opts.protocol == "odrive") roam_host::check_drive_nodes(robot, 0, 63, "odrive");
   if (opts.protocol == "cia402") roam_host::check_drive_nodes(robot, 1, 127, "cia402");
-  print_summary(robot);
-  if (opts.q.empty()) return;
+  if (opts.print_start_turns && opts.ik.empty()) throw roam_host::InputError("--print-start-turns: needs --ik");
+  if (!opts.print_start_turns) print_summary(robot);
+  if (opts.q.empty() && opts.ik.empty()) return;
   std::vector<std::string> names;
   for (int k = 1; k <= robot.joint_count(); ++k) names.push_back("q" + std::to_string(k));
-  const std::vector<double> q = parse_number_list(opts.q, "--q", names);
+  std::vector<double> q = opts.q.empty() ? std::vector<double>(std::size_t(robot.joint_count()), 0.0)
+                                         : parse_number_list(opts.q, "--q", names);
+  if (!opts.ik.empty()) {
+    const std::vector<std::string> axes = {"x", "y", "z"};
+    const std::vector<double> x =
+        parse_number_list(opts.ik, "--ik", std::vector<std::string>(axes.begin(), axes.begin() + robot.task_dimension));
+    q = roam_host::visit_chain(robot, [&](const auto& chain) { return solve_ik(chain, q, x); });
+    if (opts.print_start_turns) {
+      for (std::size_t k = 0; k < q.size(); ++k) {
+        std::cout << (k ? " " : "") << "--start-turns " << robot.drives[k].node << "="
+                  << num(roam_host::turns_from_joint_position(robot.drives[k], q[k]));
+      }
+      std::cout << "\n";
+      return;
+    }
+  }
   roam_host::visit_chain(robot, [&](const auto& chain) { print_kinematics(robot, chain, q); });
 }
 
@@ -137,7 +177,10 @@ void add_robot_command(CLI::App& roam) {
       "a message naming the JSON path. Positions are printed in m to 6 decimals (world frame). "
       "With --q, a joint outside its limits is noted, not refused.\n");
   cmd->add_option("robot", opts->file, "Robot description file (JSON)")->required();
-  cmd->add_option("--q", opts->q, "Joint coordinates q1,q2,... (rad or m), one per joint");
+  cmd->add_option("--q", opts->q, "Joint coordinates q1,q2,... (rad or m), one per joint (--ik: where it starts)");
+  cmd->add_option("--ik", opts->ik, "Inverse kinematics: the joint coordinates that put the tool at X,Y[,Z] (m)");
+  cmd->add_flag("--print-start-turns", opts->print_start_turns,
+                "With --ik: print only the motor positions, as roam drive-sim --start-turns NODE=TURNS arguments");
   cmd->add_option("--protocol", opts->protocol,
                   "Also check the drive nodes against a protocol's range (odrive 0..63, "
                   "cia402 1..127)")
