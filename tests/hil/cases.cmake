@@ -29,7 +29,7 @@ endfunction()
 # the setpoint timeout); tx_refusal: every send refused for 1 s (tx-failure; the send buffer's
 # size).
 foreach(hil_case closed_loop obstacle heartbeat_loss sigkill_watchdog bus_noise odrive_no_watchdog
-                 odrive_watchdog_proof stop_signals link_down tx_refusal arm_scene arm_ur5_scene arm_link_collision)
+                 odrive_watchdog_proof stop_signals link_down tx_refusal arm_scene arm_ur5_scene arm_link_collision teach_repeat teach_repeat_ur5)
   roam_add_hil_case(${hil_case})
 endforeach()
 # Kinesthetic teaching: roam drive-sim --play as the hand, roam record, roam learn --csv.

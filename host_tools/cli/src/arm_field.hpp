@@ -37,6 +37,29 @@ struct ArmReport {
   std::function<std::string()> summary;                     ///< one line of counters
 };
 
+/// How far the tool must keep from an obstacle so that its own link passes the link check: the
+/// radius of the links that end at the tool point, plus half their sample spacing (the check's
+/// allowance between samples, joint_velocity_solver.hpp), at mid-range joint positions. The
+/// stream grows the obstacles the field avoids by this (+ kToolSlack_m); the links are checked
+/// against the obstacles as they are.
+constexpr double kToolSlack_m = 0.005;
+template <typename Chain>
+double tool_link_allowance_m(const Chain& chain) {
+  constexpr int N = Chain::kJoints;
+  const roam::Vector<double, N> q = (chain.limits.q_min + chain.limits.q_max) / 2.0;
+  roam::Vector<double, Chain::kTaskDim> origins[Chain::kOrigins];
+  const int n = roam::joint_origins(chain, q, origins);
+  double allowance = 0.0;
+  // The last link, and the ones before it while the links after them have no length (a tool
+  // point on the last frame's origin makes the last link a point).
+  for (int k = n - 2; k >= 0; --k) {
+    const double length = (origins[k + 1] - origins[k]).norm();
+    allowance = std::fmax(allowance, roam::link_radius(chain, k) + length / (2.0 * (roam::kLinkSamples - 1)));
+    if (length > 1e-9) break;
+  }
+  return allowance;
+}
+
 /// roam::arm_step as a streamer field. Owns a copy of the chain; `task` evaluates the scene or
 /// the learned model at a tool position; `obstacles` are what the links are checked against.
 template <typename Chain>

@@ -300,7 +300,17 @@ Hand make_hand(const DriveSimOptions& o, SimArm* arm) {
   for (const std::string& st : o.start_turns) {
     const std::size_t eq = st.find('=');
     const int node = std::atoi(st.substr(0, eq).c_str());
-    bool played = arm != nullptr;
+    if (arm != nullptr) {
+      // --robot: where the hand takes the arm from — the joint positions inverse kinematics
+      // starts from (a bent elbow rather than the stretched, singular q = 0). Checked below.
+      for (std::size_t k = 0; k < o.nodes.size(); ++k) {
+        if (o.nodes[k] == node && eq != std::string::npos) {
+          h.q[k] = roam_host::joint_position_from_turns(arm->robot.drives[k], std::strtod(st.c_str() + eq + 1, nullptr));
+        }
+      }
+      continue;
+    }
+    bool played = false;
     for (const int k : h.index) played = played || o.nodes[std::size_t(k)] == node;
     if (played) {
       throw roam_host::InputError("--start-turns: node " + std::to_string(node) +
@@ -834,7 +844,8 @@ void add_drive_sim_command(CLI::App& roam) {
       ->check(CLI::IsMember({"odrive", "cia402"}))
       ->capture_default_str();
   cmd->add_option("--node", o->nodes, "Node ID of an axis, 0..63 (cia402: 1..127; repeat for more axes; not with --robot)");
-  cmd->add_option("--start-turns", o->start_turns, "Initial position NODE=TURNS (repeatable)");
+  cmd->add_option("--start-turns", o->start_turns,
+                  "Initial position NODE=TURNS (repeatable; with --robot --play: the pose the hand starts from)");
   cmd->add_option("--vel-limit-turns-per-s", o->vel_limit, "Velocity limit (Set_Limits overrides)")
       ->capture_default_str();
   cmd->add_option("--accel-limit-turns-per-s2", o->accel_limit, "Acceleration limit")->capture_default_str();

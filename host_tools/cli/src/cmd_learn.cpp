@@ -54,7 +54,10 @@ void run_learn(const LearnCommandOptions& o) {
   roam_host::write_model_file(model, o.out);
   std::cerr << "roam learn: " << set.demos.size() << " demonstrations, " << model.training.samples
             << " samples -> " << model.cluster_count << " clusters, " << model.support_vector_count()
-            << " support vectors, " << model.training.training_time_s << " s; wrote " << o.out << "\n";
+            << " support vectors, " << model.training.training_time_s << " s; attractor (";
+  const std::vector<double> a = model.physical_attractor();
+  for (std::size_t i = 0; i < a.size(); ++i) std::cerr << (i ? ", " : "") << a[i];
+  std::cerr << "); wrote " << o.out << "\n";
 }
 
 }  // namespace

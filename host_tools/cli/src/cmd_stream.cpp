@@ -704,6 +704,17 @@ void run_robot_stream(const StreamOptions& given) {
     const roam_host::Scene<D>* s = scene ? &std::get<roam_host::Scene<D>>(*scene) : nullptr;
     roam::ObstacleView<double, D> obstacles{nullptr, 0};
     if (s != nullptr) obstacles = s->obstacles.view();  // the links: every obstacle of the file
+    // The tool avoids the obstacles grown by its own link's allowance, or its link would graze
+    // them (and stop the arm) wherever the tool passes close.
+    std::optional<roam_host::Scene<D>> grown;
+    if (s != nullptr) {
+      grown = *s;
+      const double grow_m = tool_link_allowance_m(chain) + kToolSlack_m;
+      for (int i = 0; i < grown->obstacles.size(); ++i) {
+        if (!grown->obstacles[i].boundary) grown->obstacles[i].margin += grow_m;
+      }
+      s = &*grown;
+    }
     typename ArmField<Chain>::Task task;
     std::optional<roam_host::ModelField<D>> mf;
     if (model) {
