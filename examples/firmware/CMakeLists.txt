@@ -25,7 +25,7 @@ endif()
 
 find_package(roam 0.1 REQUIRED)
 
-add_executable(roam-firmware main.cpp board/startup.cpp)
+add_executable(roam-firmware main.cpp arm_bench.cpp board/startup.cpp)
 set_target_properties(roam-firmware PROPERTIES SUFFIX ".elf")
 target_include_directories(roam-firmware PRIVATE board)
 target_compile_features(roam-firmware PRIVATE cxx_std_17)

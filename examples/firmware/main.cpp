@@ -2,8 +2,9 @@
 // initial dynamics) with an exported obstacle scene avoided by ROAM — run along a rollout from
 // the model's farthest region to its attractor, then timed, stack-measured and sampled on a
 // grid for three workloads: one ellipse ROAM, the learned model alone, the learned model with
-// the two obstacles. Prints over semihosting; exit status 0 when the rollout reached the
-// attractor without a fault or entering an obstacle.
+// the two obstacles. Then a planar 3-link arm whose tool follows that field (arm_bench.cpp).
+// Prints over semihosting; exit status 0 when both rollouts reached the attractor without a
+// fault or entering an obstacle.
 //
 // Output lines (the host test parses them; hex numbers are the scalar's raw bits):
 //   roam-firmware board=… scalar=… clusters=K support_vectors=N table_bytes=B obstacles=M
@@ -11,16 +12,18 @@
 //   rollout reached=0|1 steps=I min_gamma=… final_distance=…
 //   sample <case> x <x0> <x1> v <v0> <v1> status <s>  each grid point of each workload
 //   bench <case> evaluations=N instructions_mean=… instructions_max=… stack_bytes_max=…
+//   (the arm's lines: arm_bench.cpp)
 //   done status=<exit status> fixed_point_overflows=<count>
 #include <cstdint>
-#include <cstring>
 #include <type_traits>
 
 #include <roam/fixed_point.hpp>
 #include <roam/roam.hpp>
 
+#include "arm_bench.hpp"
 #include "console.hpp"
 #include "instruction_counter.hpp"
+#include "scalar_text.hpp"
 #include "stack_meter.hpp"
 
 #include "firmware_ellipse.hpp"    // one ellipse, linear dynamics (roam export --scene)
@@ -45,24 +48,8 @@ constexpr bool kFixed = std::is_same<S, roam::q16_16>::value;
 static_assert(kFixed || std::is_same<S, float>::value, "the firmware is written for float or q16.16 tables");
 constexpr const char* kScalarName = kFixed ? "q16.16" : "float";
 
-template <typename T>  // a template, so that if constexpr discards the other scalar's branch
-std::uint32_t bits(T v) {
-  if constexpr (std::is_same<T, roam::q16_16>::value) {
-    return static_cast<std::uint32_t>(v.raw());
-  } else {
-    std::uint32_t u;
-    std::memcpy(&u, &v, sizeof u);
-    return u;
-  }
-}
-template <typename T>
-std::int64_t thousandths(T v) {
-  if constexpr (std::is_same<T, roam::q16_16>::value) {
-    return (std::int64_t(v.raw()) * 1000) / 65536;
-  } else {
-    return static_cast<std::int32_t>(v * 1000.f);  // int32: a float → int64 cast would pull in soft double
-  }
-}
+using firmware::bits;
+using firmware::thousandths;
 
 roam::Scene<S, 2, 2> g_obstacles;  // loaded once at start-up: no heap, fixed capacity
 roam::Scene<S, 2, 1> g_ellipse;
@@ -200,7 +187,9 @@ int firmware_main() {
   bench("learned", lo, hi, learned_alone);
   bench("learned_obstacles", lo, hi, control_step);
 
-  const int status = reached ? 0 : 1;
+  const bool arm_reached = arm_bench::run(g_obstacles);
+
+  const int status = reached && arm_reached ? 0 : 1;
   line.text("done status=").integer(status).text(" fixed_point_overflows=").integer(roam::fixed_point_overflows());
   line.text("\n").write();
   return status;

@@ -1,8 +1,9 @@
 # On the target (label target): the Cortex-M firmware of examples/firmware, cross-built for two
 # boards — mps2-an386 (Cortex-M4F, float tables) and mps2-an385 (Cortex-M3 without FPU, Q16.16
 # tables) — with the LASA Angle model learned at build time and the obstacles of
-# examples/scenes/angle_obstacle.json, run in qemu-system-arm and compared with the host's
-# evaluation of the same tables. Figures: build/target/report.json.
+# examples/scenes/angle_obstacle.json (and a planar 3-link arm following them), run in
+# qemu-system-arm and compared with the host's evaluation of the same tables. Figures:
+# build/target/report.json.
 find_program(ROAM_ARM_CXX arm-none-eabi-g++)
 find_program(ROAM_ARM_NM arm-none-eabi-nm)
 find_program(ROAM_ARM_SIZE arm-none-eabi-size)
@@ -33,6 +34,8 @@ roam_lasa_model(${shape} model)
 # The host side of the comparison: the same model and scenes, exported for the host.
 add_executable(roam-target-check target_check.cpp)
 target_link_libraries(roam-target-check PRIVATE roam::schema roam_warnings)
+# The arm workload's definition, shared with the firmware (examples/firmware/arm_workload.hpp).
+target_include_directories(roam-target-check PRIVATE ${PROJECT_SOURCE_DIR}/examples/firmware)
 add_dependencies(roam-target-check roam_lasa_model_${shape})
 foreach(scalar IN ITEMS float q16.16)
   string(REPLACE "." "_" tag ${scalar})

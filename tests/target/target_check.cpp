@@ -6,7 +6,10 @@
 //   q16.16  bit for bit (integer arithmetic is the same everywhere)
 // and reports (the export tests assert it) how far the learned workload is from the double
 // model file.
-// It also requires the banner, the rollout to have reached the attractor, every workload's
+// The arm workload (examples/firmware/arm_workload.hpp, compiled here from the same source):
+// every `arm` and `arm_sample` line's joint velocities, status and goal flag, recomputed at the
+// line's joint positions, with the same bounds.
+// It also requires the banner, both rollouts to have reached the attractor, every workload's
 // bench line and `done status=0`, and writes the figures as JSON for build/target/report.json.
 //   roam-target-check --log LOG --scalar float|q16.16 --image NAME --model MODEL.json
 //                     --size TEXT,DATA,BSS --json OUT.json
@@ -23,6 +26,7 @@
 #include <roam/fixed_point.hpp>
 #include <roam/roam.hpp>
 
+#include "arm_workload.hpp"
 #include "roam_schema/model.hpp"
 #include "target_ellipse_float.hpp"
 #include "target_ellipse_q16_16.hpp"
@@ -38,13 +42,19 @@ struct Sample {
   std::uint32_t x[2], v[2], status;
 };
 
+struct ArmSample {
+  std::string kind;  // "arm" (rollout) or "arm_sample" (timed)
+  std::uint32_t q[3], qdot[3], status, goal;
+};
+
 struct Bench {
   long long evaluations = 0, mean = 0, max = 0, stack = 0;
 };
 
 struct Log {
-  std::map<std::string, std::string> banner, rollout, done;
+  std::map<std::string, std::string> banner, rollout, arm_rollout, done;
   std::vector<Sample> samples;
+  std::vector<ArmSample> arm_samples;
   std::map<std::string, Bench> benches;
   std::vector<std::string> faults;
 };
@@ -63,6 +73,13 @@ bool parse_vectors(std::istringstream& in, Sample* s) {
   std::string x, v, st;
   in >> x >> std::hex >> s->x[0] >> s->x[1] >> v >> s->v[0] >> s->v[1] >> st >> s->status >> std::dec;
   return bool(in) && x == "x" && v == "v" && st == "status";
+}
+
+bool parse_arm(std::istringstream& in, ArmSample* s) {
+  std::string q, qdot, st, goal;
+  in >> q >> std::hex >> s->q[0] >> s->q[1] >> s->q[2] >> qdot >> s->qdot[0] >> s->qdot[1] >> s->qdot[2] >> st >> s->status >>
+      std::dec >> goal >> s->goal;
+  return bool(in) && q == "q" && qdot == "qdot" && st == "status" && goal == "goal";
 }
 
 Log read_log(const std::string& path, int* bad_lines) {
@@ -98,8 +115,23 @@ Log read_log(const std::string& path, int* bad_lines) {
         continue;
       }
       log.samples.push_back(s);
+    } else if (head == "arm" || head == "arm_sample") {
+      ArmSample s;
+      s.kind = head;
+      if (head == "arm") {
+        long long step;
+        in >> step;
+      }
+      if (!parse_arm(in, &s)) {
+        std::fprintf(stderr, "%s:%d: malformed line: %s\n", path.c_str(), n, line.c_str());
+        ++*bad_lines;
+        continue;
+      }
+      log.arm_samples.push_back(s);
     } else if (head == "rollout") {
       log.rollout = key_values(in);
+    } else if (head == "arm_rollout") {
+      log.arm_rollout = key_values(in);
     } else if (head == "bench") {
       std::string name;
       in >> name;
@@ -139,14 +171,19 @@ std::uint32_t to_bits(S v) {
   }
 }
 
-/// The firmware's three workloads on the host, from the same tables.
+/// The firmware's four workloads on the host, from the same tables.
 template <typename S, typename Model, typename Obstacles, typename Ellipse>
 struct HostTarget {
   roam::Scene<S, 2, 2> obstacles;
   roam::Scene<S, 2, 1> ellipse;
+  arm_workload::Arm<S, 2> arm;
   HostTarget() {
     roam::load_scene(Obstacles::scene, &obstacles);
     roam::load_scene(Ellipse::scene, &ellipse);
+    arm_workload::make_arm(obstacles.obstacles, arm_workload::physical(Model::model, Model::model.attractor), &arm);
+  }
+  roam::ArmStep<S, 2, 3> arm_step(const arm_workload::Q<S>& q) const {
+    return arm_workload::step(arm, Model::model, obstacles.roam, q);
   }
   bool evaluate(const std::string& kind, const roam::Vector<S, 2>& x, roam::Vector<S, 2>* v, std::uint32_t* status) const {
     if (kind == "ellipse") {
@@ -193,6 +230,7 @@ double angle_between(const roam::Vector<double, 2>& a, const roam::Vector<double
 
 struct Comparison {
   int compared = 0, mismatches = 0;
+  int arm_compared = 0, arm_timed = 0;
   double worst_relative = 0;            // float: against host float
   double worst_angle_vs_double = 0;     // against the double model file / scene file
   double worst_speed_vs_double = 0;
@@ -243,6 +281,36 @@ Comparison compare(const Log& log, const Host& host, const roam_host::ModelData&
       }
     }
   }
+  // The arm: joint velocities at the printed joint positions, the same bounds.
+  for (const ArmSample& s : log.arm_samples) {
+    const arm_workload::Q<S> q(from_bits<S>(s.q[0]), from_bits<S>(s.q[1]), from_bits<S>(s.q[2]));
+    const roam::ArmStep<S, 2, 3> r = host.arm_step(q);
+    ++c.compared;
+    ++c.arm_compared;
+    if (s.kind == "arm_sample") ++c.arm_timed;
+    const roam::Vector<double, 3> dt(double(from_bits<S>(s.qdot[0])), double(from_bits<S>(s.qdot[1])),
+                                     double(from_bits<S>(s.qdot[2])));
+    const roam::Vector<double, 3> dh(static_cast<double>(r.qdot[0]), static_cast<double>(r.qdot[1]),
+                                     static_cast<double>(r.qdot[2]));
+    bool ok = r.status == s.status && std::uint32_t(r.goal) == s.goal;
+    if (fixed) {
+      for (int k = 0; k < 3; ++k) ok = ok && to_bits(r.qdot[k]) == s.qdot[k];
+    } else {
+      const double rel = (dt - dh).norm() / std::max(dh.norm(), 1e-30);
+      if (dh.norm() > 0) c.worst_relative = std::max(c.worst_relative, rel);
+      ok = ok && (dt - dh).norm() <= 1e-5 * dh.norm() + 1e-30;
+    }
+    if (!ok) {
+      ++c.mismatches;
+      if (c.mismatches <= 10) {
+        std::fprintf(stderr,
+                     "mismatch %s at q (%.9g, %.9g, %.9g): target qdot (%.9g, %.9g, %.9g) status %#x goal %u, "
+                     "host (%.9g, %.9g, %.9g) status %#x goal %d\n",
+                     s.kind.c_str(), double(q[0]), double(q[1]), double(q[2]), dt[0], dt[1], dt[2], s.status, s.goal, dh[0],
+                     dh[1], dh[2], r.status, int(r.goal));
+      }
+    }
+  }
   return c;
 }
 
@@ -283,11 +351,18 @@ int main(int argc, char** argv) {
   if (log.banner.empty()) failures.push_back("no banner line");
   if (log.banner.count("scalar") && log.banner.at("scalar") != scalar) failures.push_back("the image runs " + log.banner.at("scalar"));
   if (log.rollout.empty() || log.rollout.at("reached") != "1") failures.push_back("the rollout did not reach the attractor");
-  for (const char* w : {"ellipse", "learned", "learned_obstacles"}) {
+  if (log.arm_rollout.empty() || log.arm_rollout.at("reached") != "1") {
+    failures.push_back("the arm's rollout did not reach the attractor");
+  }
+  for (const char* w : {"ellipse", "learned", "learned_obstacles", "arm", "arm_fk", "arm_field", "arm_dls", "arm_links"}) {
     if (!log.benches.count(w) || log.benches.at(w).evaluations != 100) failures.push_back(std::string("no bench line for ") + w);
   }
   if (log.done.empty() || log.done.at("status") != "0") failures.push_back("no `done status=0` line");
-  if (c.compared < 300) failures.push_back("only " + std::to_string(c.compared) + " samples compared");
+  if (c.compared - c.arm_compared < 300) failures.push_back("only " + std::to_string(c.compared - c.arm_compared) + " samples compared");
+  if (c.arm_timed != 100 || c.arm_compared < 150) {
+    failures.push_back("only " + std::to_string(c.arm_compared) + " arm cycles compared (" + std::to_string(c.arm_timed) +
+                       " timed ones)");
+  }
   if (c.mismatches) failures.push_back(std::to_string(c.mismatches) + " velocities differ from the host's");
 
   std::ostringstream json;
@@ -308,8 +383,17 @@ int main(int argc, char** argv) {
        << ", \"steps\": " << (log.rollout.count("steps") ? log.rollout.at("steps") : "0") << "},\n"
        << "  \"evaluation\": {\"ellipse_roam\": " << bench_json("ellipse") << ",\n"
        << "                 \"learned\": " << bench_json("learned") << ",\n"
-       << "                 \"learned_two_obstacles\": " << bench_json("learned_obstacles") << "},\n"
-       << "  \"compared_with_host\": {\"samples\": " << c.compared << ", \"mismatches\": " << c.mismatches
+       << "                 \"learned_two_obstacles\": " << bench_json("learned_obstacles") << ",\n"
+       << "                 \"arm_step\": " << bench_json("arm") << "},\n"
+       << "  \"arm\": {\"rollout\": {\"reached\": " << (log.arm_rollout.count("reached") ? log.arm_rollout.at("reached") : "0")
+       << ", \"steps\": " << (log.arm_rollout.count("steps") ? log.arm_rollout.at("steps") : "0")
+       << ", \"min_clearance_mm\": " << (log.arm_rollout.count("min_clearance") ? log.arm_rollout.at("min_clearance") : "0")
+       << "},\n          \"parts\": {\"fk\": " << bench_json("arm_fk") << ",\n"
+       << "                    \"field\": " << bench_json("arm_field") << ",\n"
+       << "                    \"dls\": " << bench_json("arm_dls") << ",\n"
+       << "                    \"link_check\": " << bench_json("arm_links") << "}},\n"
+       << "  \"compared_with_host\": {\"samples\": " << c.compared << ", \"arm_cycles\": " << c.arm_compared
+       << ", \"mismatches\": " << c.mismatches
        << ", \"worst_relative_float\": " << c.worst_relative << "},\n"
        << "  \"learned_vs_double_model\": {\"samples\": " << c.compared_vs_double
        << ", \"worst_direction_rad\": " << c.worst_angle_vs_double << ", \"worst_speed_relative\": " << c.worst_speed_vs_double
@@ -318,9 +402,9 @@ int main(int argc, char** argv) {
        << ",\n  \"passed\": " << (failures.empty() ? "true" : "false") << "\n}\n";
   std::ofstream(json_path) << json.str();
 
-  std::printf("%s: %d samples compared with the host (%d mismatches; worst float relative %.2e); learned vs double: "
-              "%.2e rad, speed %.2e over %d samples\n",
-              image.c_str(), c.compared, c.mismatches, c.worst_relative, c.worst_angle_vs_double, c.worst_speed_vs_double,
+  std::printf("%s: %d samples compared with the host, %d of them arm cycles (%d mismatches; worst float relative %.2e); "
+              "learned vs double: %.2e rad, speed %.2e over %d samples\n",
+              image.c_str(), c.compared, c.arm_compared, c.mismatches, c.worst_relative, c.worst_angle_vs_double, c.worst_speed_vs_double,
               c.compared_vs_double);
   for (const auto& f : failures) std::fprintf(stderr, "%s: FAIL: %s\n", image.c_str(), f.c_str());
   return failures.empty() ? 0 : 1;
