@@ -1,11 +1,13 @@
 #include <doctest/doctest.h>
 
+#include <roam/fixed_point.hpp>
 #include <roam/obstacle.hpp>
 #include <roam/pose.hpp>
 
 #include <Eigen/LU>
 
 #include <cmath>
+#include <random>
 
 using roam::Obstacle;
 using roam::Vector;
@@ -158,4 +160,50 @@ TEST_CASE("float obstacles agree with double") {
     CHECK(double(roam::gamma_at(f, Vector<float, 2>(float(x), 0.7f))) ==
           doctest::Approx(g).epsilon(1e-5));
   }
+}
+
+namespace {
+
+// Random obstacles of every kind (ellipse, box; boundary or not; with a margin or none) and
+// random points in and around them: gamma_at must give surface_at's Γ to the bit.
+template <typename S, int D>
+int gamma_alone_mismatches(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1), pos(0.05, 2);
+  int mismatches = 0;
+  for (int n = 0; n < 200; ++n) {
+    Obstacle<S, D> o;
+    o.shape = n % 2 ? roam::Shape::box : roam::Shape::ellipse;
+    o.boundary = n % 4 == 3;
+    for (int i = 0; i < D; ++i) {
+      o.center[i] = S(u(rng));
+      o.semi_axes[i] = S(pos(rng));
+    }
+    o.margin = n % 3 == 0 ? S(0) : S(0.2 * pos(rng));
+    if constexpr (D == 2) {
+      o.rotation = roam::rotation_2d(S(3 * u(rng)));
+    } else {
+      const Vector<double, 4> q = Vector<double, 4>(u(rng), u(rng), u(rng), u(rng)).normalized();
+      o.rotation = roam::rotation_from_quaternion(S(q[0]), S(q[1]), S(q[2]), S(q[3]));
+    }
+    for (int k = 0; k < 20; ++k) {
+      Vector<S, D> x;
+      for (int i = 0; i < D; ++i) x[i] = o.center[i] + S(3 * u(rng));
+      if (k == 0) x = o.center;
+      const S alone = roam::gamma_at(o, x), full = roam::surface_at(o, x).gamma;
+      if (!(alone == full)) ++mismatches;
+    }
+  }
+  return mismatches;
+}
+
+}  // namespace
+
+TEST_CASE("gamma_at is surface_at's Γ to the bit, for every shape, scalar and dimension") {
+  CHECK(gamma_alone_mismatches<double, 2>(1) == 0);
+  CHECK(gamma_alone_mismatches<double, 3>(2) == 0);
+  CHECK(gamma_alone_mismatches<float, 2>(3) == 0);
+  CHECK(gamma_alone_mismatches<float, 3>(4) == 0);
+  CHECK(gamma_alone_mismatches<roam::q16_16, 2>(5) == 0);
+  CHECK(gamma_alone_mismatches<roam::q16_16, 3>(6) == 0);
 }

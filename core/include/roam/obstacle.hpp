@@ -63,20 +63,29 @@ constexpr S gamma_max() {
   return std::numeric_limits<S>::max();
 }
 
+// Semi-axes kept positive (a zero one would divide by zero).
+template <typename S, int D>
+inline Vector<S, D> positive_axes(Vector<S, D> a) {
+  const S tiny = std::numeric_limits<S>::min();
+  for (int i = 0; i < D; ++i) a[i] = math::max(a[i], tiny);
+  return a;
+}
+
+// Ellipse Γ in the obstacle frame, from x_o and scaled = x_o ⊘ a.
+template <typename S, int D>
+inline S ellipse_gamma(const Vector<S, D>& xo, const Vector<S, D>& scaled) {
+  const S pn = math::norm(scaled);
+  // ‖x_o − x_o/pn‖ = ‖x_o‖ (1 − 1/pn): the distance along the ray from the center.
+  return pn > S(1) ? S(1) + math::norm(xo) * (S(1) - S(1) / pn) : pn;
+}
+
 // Ellipse Γ and normal in the obstacle frame.
 template <typename S, int D>
 inline void ellipse_gamma_normal(const Vector<S, D>& xo, Vector<S, D> a, S* gamma,
                                  Vector<S, D>* normal_o) {
-  const S tiny = std::numeric_limits<S>::min();
-  for (int i = 0; i < D; ++i) a[i] = math::max(a[i], tiny);
+  a = positive_axes(a);
   const Vector<S, D> scaled = xo.cwiseQuotient(a);
-  const S pn = math::norm(scaled);
-  if (pn > S(1)) {
-    // ‖x_o − x_o/pn‖ = ‖x_o‖ (1 − 1/pn): the distance along the ray from the center.
-    *gamma = S(1) + math::norm(xo) * (S(1) - S(1) / pn);
-  } else {
-    *gamma = pn;
-  }
+  *gamma = ellipse_gamma(xo, scaled);
   // The normal is the direction of the gradient x_o ⊘ a²; dividing by a/max(a) instead of a
   // keeps it the size of `scaled`: for large semi-axes x_o ⊘ a² is a few LSB in fixed point
   // (underflows in float) and its direction is lost (found by tests/fuzz/fixed_point).
@@ -99,6 +108,33 @@ inline void ellipse_gamma_normal(const Vector<S, D>& xo, Vector<S, D> a, S* gamm
   }
   const S nn = math::normalizing_norm(n);
   *normal_o = nn > S(0) ? math::unit(n, nn) : Vector<S, D>(Vector<S, D>::Unit(0));
+}
+
+// Box Γ alone in the obstacle frame: box_gamma_normal's Γ, without the normal.
+template <typename S, int D>
+inline S box_gamma(const Vector<S, D>& xo, const Vector<S, D>& a, S margin) {
+  Vector<S, D> rel;
+  bool outside_core = false;
+  for (int i = 0; i < D; ++i) {
+    rel[i] = math::abs(xo[i]) - a[i];
+    if (rel[i] > S(0)) outside_core = true;
+  }
+  S depth;
+  if (outside_core) {
+    const Vector<S, D> out = rel.cwiseMax(S(0));
+    const S dist = math::normalizing_norm(out);
+    if (dist > margin) return S(1) + (dist - margin);
+    depth = margin - dist;
+  } else {
+    int nearest = 0;
+    for (int i = 1; i < D; ++i) {
+      if (-rel[i] < -rel[nearest]) nearest = i;
+    }
+    depth = margin - rel[nearest];
+  }
+  const S r = math::norm(xo);
+  const S denom = r + depth;
+  return denom > S(0) ? r / denom : S(0);
 }
 
 // Box Γ and normal in the obstacle frame; `a` are the core semi-axes, the margin rounds them.
@@ -173,10 +209,23 @@ inline Surface<S, D> surface_at(const Obstacle<S, D>& obs, const Vector<S, D>& x
   return out;
 }
 
-/// Γ alone (same conventions as `surface_at`).
+/// Γ alone: `surface_at(obs, x).gamma` to the bit, without the normal and the reference
+/// direction (the link check of an arm evaluates it at dozens of points per cycle).
 template <typename S, int D>
 inline S gamma_at(const Obstacle<S, D>& obs, const Vector<S, D>& x) {
-  return surface_at(obs, x).gamma;
+  const Vector<S, D> xo = obs.rotation.transpose() * (x - obs.center);
+  S gamma;
+  if (obs.shape == Shape::box) {
+    gamma = obs.boundary
+                ? detail::box_gamma<S, D>(xo, obs.semi_axes - Vector<S, D>::Constant(obs.margin), S(0))
+                : detail::box_gamma<S, D>(xo, obs.semi_axes, obs.margin);
+  } else {
+    const S m = obs.boundary ? -obs.margin : obs.margin;
+    const Vector<S, D> a = detail::positive_axes<S, D>(obs.semi_axes + Vector<S, D>::Constant(m));
+    gamma = detail::ellipse_gamma<S, D>(xo, Vector<S, D>(xo.cwiseQuotient(a)));
+  }
+  if (obs.boundary) gamma = gamma > S(0) ? S(1) / gamma : detail::gamma_max<S>();
+  return gamma;
 }
 
 }  // namespace roam
