@@ -404,6 +404,81 @@ TEST_CASE("link clearance: distances of the links from obstacles") {
   CHECK(roam::link_clearance(u, roam::Vector<double, 6>::Zero(), far.view()) > 0.3);
 }
 
+namespace {
+
+// link_clearance as it was first written: every sample of every link against every obstacle.
+template <typename Chain>
+typename Chain::Scalar every_sample_clearance(const Chain& chain, const roam::Vector<typename Chain::Scalar, Chain::kJoints>& q,
+                                              roam::ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles) {
+  using S = typename Chain::Scalar;
+  constexpr int D = Chain::kTaskDim;
+  roam::Vector<S, D> origins[Chain::kOrigins];
+  const int n = roam::joint_origins(chain, q, origins);
+  S least = std::numeric_limits<S>::max();
+  for (int k = 0; k + 1 < n; ++k) {
+    const roam::Vector<S, D> a = origins[k];
+    const roam::Vector<S, D> step = (origins[k + 1] - a) / S(roam::kLinkSamples - 1);
+    const S half_spacing = roam::math::norm(step) / S(2);
+    for (int s = 0; s < roam::kLinkSamples; ++s) {
+      const roam::Vector<S, D> p = a + S(s) * step;
+      for (int i = 0; i < obstacles.size(); ++i) {
+        if (obstacles[i].boundary) continue;
+        least = roam::math::min(least, roam::gamma_at(obstacles[i], p) - S(1) - roam::link_radius(chain, k) - half_spacing);
+      }
+    }
+  }
+  return least;
+}
+
+// Random obstacles around a chain's reach, random poses: the bounded link check must give the
+// every-sample value to the bit. Returns the mismatches; *near counts poses within 5 cm of
+// touching (where skipping a pair wrongly would show).
+template <typename Chain>
+int clearance_mismatches(Chain chain, double reach, unsigned seed, int* near) {
+  using S = typename Chain::Scalar;
+  constexpr int D = Chain::kTaskDim;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1), size(0.02, 0.25);
+  for (int k = 0; k < Chain::kOrigins - 1; ++k) chain.link_radius[k] = S(0.01 + 0.03 * (u(rng) + 1) / 2);
+  int mismatches = 0;
+  for (int n = 0; n < 400; ++n) {
+    roam::ObstacleSet<S, D, 4> obs;
+    const int count = 1 + n % 4;
+    for (int i = 0; i < count; ++i) {
+      roam::Obstacle<S, D> o;
+      o.shape = (n + i) % 2 ? roam::Shape::box : roam::Shape::ellipse;
+      o.boundary = (n + i) % 7 == 6;
+      for (int j = 0; j < D; ++j) {
+        o.center[j] = S(reach * u(rng));
+        o.semi_axes[j] = S(o.boundary ? 3 * reach : size(rng));
+      }
+      o.margin = S(0.02 * (u(rng) + 1));
+      if constexpr (D == 2) o.rotation = roam::rotation_2d(S(3 * u(rng)));
+      obs.push_back(o);
+    }
+    roam::Vector<S, Chain::kJoints> q;
+    for (int k = 0; k < Chain::kJoints; ++k) q[k] = S(2.5 * u(rng));
+    const S fast = roam::link_clearance(chain, q, obs.view());
+    const S every = every_sample_clearance(chain, q, obs.view());
+    if (!(fast == every)) ++mismatches;
+    if (every > S(-0.05) && every < S(0.05)) ++*near;
+  }
+  return mismatches;
+}
+
+}  // namespace
+
+TEST_CASE("link clearance: the bounded check gives every sample's least clearance, to the bit") {
+  int near = 0;
+  CHECK(clearance_mismatches(planar3<double>(), 0.9, 1, &near) == 0);
+  CHECK(clearance_mismatches(planar3<float>(), 0.9, 2, &near) == 0);
+  CHECK(clearance_mismatches(planar3<roam::q16_16>(), 0.9, 3, &near) == 0);
+  CHECK(clearance_mismatches(ur5<double>(), 0.9, 4, &near) == 0);
+  CHECK(clearance_mismatches(ur5<float>(), 0.9, 5, &near) == 0);
+  CHECK(clearance_mismatches(ur5<roam::q16_16>(), 0.9, 6, &near) == 0);
+  CHECK(near > 100);  // the cases where a wrongly skipped pair would change the sign
+}
+
 TEST_CASE("kinematics: float and Q16.16 agree with double") {
   std::mt19937 rng(13);
   const auto pd = planar3<double>();
@@ -425,7 +500,7 @@ TEST_CASE("kinematics: float and Q16.16 agree with double") {
     const auto xq = roam::tool_position(pq, qq);
     fk_q = std::fmax(fk_q, (V2(double(xq[0]), double(xq[1])) - roam::tool_position(pd, q)).norm());
     roam::Vector<double, 3> qdd;
-    roam::Vector<float, 3> qdf;
+    roam::Vector<float, 3> qdf = roam::Vector<float, 3>::Zero();  // GCC 12 -Wmaybe-uninitialized (false)
     roam::Vector<roam::q16_16, 3> qdq;
     const auto id = roam::joint_velocities(pd, q, v, cd, &qdd);
     REQUIRE(id.ok());

@@ -247,12 +247,67 @@ inline typename Chain::Scalar inverse_kinematics(
 /// Samples per link for link_clearance (the ends included).
 constexpr int kLinkSamples = 9;
 
+namespace detail {
+
+// Radius of the ball about the obstacle's center that holds all of it, margin included.
+template <typename S, int D>
+inline S bounding_radius(const Obstacle<S, D>& o) {
+  return (o.shape == Shape::box ? math::norm(o.semi_axes) : o.semi_axes.maxCoeff()) + o.margin;
+}
+
+// Distance from c to the segment a → b (projection along the unit direction: no squared
+// lengths, which Q16.16 could not hold for long segments).
+template <typename S, int D>
+inline S segment_distance(const Vector<S, D>& a, const Vector<S, D>& b, const Vector<S, D>& c) {
+  const Vector<S, D> ab = b - a;
+  const S len = math::norm(ab);
+  Vector<S, D> nearest = a;
+  if (len > S(0)) {
+    const S along = math::clamp((c - a).dot(ab) / len, S(0), len);
+    nearest += ab * (along / len);
+  }
+  return math::norm(Vector<S, D>(nearest - c));
+}
+
+// A lower bound of every sample's clearance of link a → b from `obs`: a point at distance
+// d ≥ R (the bounding radius) from the center is outside the obstacle with Γ − 1 ≥ d − R
+// (ellipse: Γ − 1 = d − ρ along the ray, ρ ≤ R; box: the distance to the core is at least
+// d − ‖a‖). Less 1/1024 of the distances for rounding; the scalar's lowest value (no bound)
+// when the link comes within R.
+template <typename S, int D>
+inline S link_bound(const Vector<S, D>& a, const Vector<S, D>& b, const Obstacle<S, D>& obs, S radius,
+                    S half_spacing) {
+  const S d = segment_distance(a, b, obs.center);
+  const S r = bounding_radius(obs);
+  if (!(d >= r)) return std::numeric_limits<S>::lowest();
+  return (d - r) - radius - half_spacing - (d + r) / S(1024);
+}
+
+// The least clearance over the kLinkSamples samples of link a → b from `obs`.
+template <typename S, int D>
+inline S link_samples(const Vector<S, D>& a, const Vector<S, D>& b, const Obstacle<S, D>& obs, S radius,
+                      S half_spacing) {
+  const Vector<S, D> step = (b - a) / S(kLinkSamples - 1);
+  S least = std::numeric_limits<S>::max();
+  for (int s = 0; s < kLinkSamples; ++s) {
+    const S c = gamma_at(obs, Vector<S, D>(a + S(s) * step)) - S(1) - radius - half_spacing;
+    if (!math::isfinite(c)) return c;
+    least = math::min(least, c);
+  }
+  return least;
+}
+
+}  // namespace detail
+
 /// Clearance of the arm's links from the obstacles: the least (Γ − 1) − radius − h/2 over
-/// kLinkSamples points along every link (h: their spacing) and every obstacle that is not a
-/// boundary (the tool's avoidance keeps the arm inside hulls). Γ − 1 is the distance outside an
-/// obstacle (box: exact; ellipse: along the ray to its centre, exact for a circle or sphere),
-/// and h/2 covers the points between samples, so < 0 means a link may touch an obstacle.
+/// kLinkSamples points along every link and every obstacle that is not a boundary (the tool's
+/// avoidance keeps the arm inside hulls). Γ − 1 is the distance outside an obstacle (box: exact;
+/// ellipse: along the ray to its centre, exact for a circle or sphere), and h/2 covers the
+/// points between samples, so < 0 means a link may touch an obstacle.
 /// +∞-like (the scalar's max) without obstacles; a non-finite input gives a non-finite value.
+/// The same value as sampling every link against every obstacle, for less: a (link, obstacle)
+/// pair is sampled only when a lower bound from the obstacle's bounding ball does not already
+/// show it cannot hold the least clearance; the pair with the lowest bound goes first.
 template <typename Chain>
 inline typename Chain::Scalar link_clearance(const Chain& chain,
                                              const Vector<typename Chain::Scalar, Chain::kJoints>& q,
@@ -261,20 +316,36 @@ inline typename Chain::Scalar link_clearance(const Chain& chain,
   constexpr int D = Chain::kTaskDim;
   Vector<S, D> origins[Chain::kOrigins];
   const int n = joint_origins(chain, q, origins);
-  S least = std::numeric_limits<S>::max();
+  S half_spacing[Chain::kOrigins];  // of link k's samples (as link_samples steps: same rounding)
   for (int k = 0; k + 1 < n; ++k) {
-    const Vector<S, D> a = origins[k];
-    const Vector<S, D> step = (origins[k + 1] - a) / S(kLinkSamples - 1);
-    const S half_spacing = math::norm(step) / S(2);
-    const S radius = link_radius(chain, k);
-    for (int s = 0; s < kLinkSamples; ++s) {
-      const Vector<S, D> p = a + S(s) * step;
-      for (int i = 0; i < obstacles.size(); ++i) {
-        if (obstacles[i].boundary) continue;
-        const S c = gamma_at(obstacles[i], p) - S(1) - radius - half_spacing;
-        if (!math::isfinite(c)) return c;
-        least = math::min(least, c);
+    half_spacing[k] = math::norm(Vector<S, D>((origins[k + 1] - origins[k]) / S(kLinkSamples - 1))) / S(2);
+  }
+  // The pair with the lowest bound first (NaN bounds count as lowest: they must be sampled).
+  int first_k = -1, first_i = -1;
+  S first_bound = std::numeric_limits<S>::max();
+  for (int k = 0; k + 1 < n; ++k) {
+    for (int i = 0; i < obstacles.size(); ++i) {
+      if (obstacles[i].boundary) continue;
+      const S b = detail::link_bound(origins[k], origins[k + 1], obstacles[i], link_radius(chain, k), half_spacing[k]);
+      if (first_k < 0 || !(b >= first_bound)) {
+        first_k = k;
+        first_i = i;
+        first_bound = b;
       }
+    }
+  }
+  if (first_k < 0) return std::numeric_limits<S>::max();
+  S least = detail::link_samples(origins[first_k], origins[first_k + 1], obstacles[first_i], link_radius(chain, first_k),
+                                 half_spacing[first_k]);
+  if (!math::isfinite(least)) return least;
+  for (int k = 0; k + 1 < n; ++k) {
+    for (int i = 0; i < obstacles.size(); ++i) {
+      if (obstacles[i].boundary || (k == first_k && i == first_i)) continue;
+      const S radius = link_radius(chain, k);
+      if (detail::link_bound(origins[k], origins[k + 1], obstacles[i], radius, half_spacing[k]) >= least) continue;
+      const S c = detail::link_samples(origins[k], origins[k + 1], obstacles[i], radius, half_spacing[k]);
+      if (!math::isfinite(c)) return c;
+      least = math::min(least, c);
     }
   }
   return least;
