@@ -14,14 +14,8 @@ SCENE=$SRC/tests/hil/arm_post_2d.json
 # Start q = (0.3, 0.6, 0.4) rad; 1.5915 motor turns per rad.
 TURNS=(--start-turns 1=0.47746 --start-turns 2=0.95493 --start-turns 3=0.63662)
 start_candump
-if [ "$PROTOCOL" = cia402 ]; then
-  start_sim --protocol cia402 --node 1 --node 2 --node 3 "${TURNS[@]}"
-  OPTS=(--protocol cia402 "${CIA_VM_OPTS[@]}" --master-node 100)
-else
-  start_sim --node 1 --node 2 --node 3 "${TURNS[@]}" --watchdog-timeout-ms 200
-  OPTS=()
-fi
-"$BIN/roam" stream "${STREAM_VM_OPTS[@]}" "${OPTS[@]}" --iface vcan0 --robot "$ROBOT" --scene "$SCENE" \
+start_arm "$PROTOCOL" --node 1 --node 2 --node 3 "${TURNS[@]}"
+"$BIN/roam" stream "${STREAM_VM_OPTS[@]}" "${ARM_OPTS[@]}" --iface vcan0 --robot "$ROBOT" --scene "$SCENE" \
   --rate-hz "$RATE_HZ" --tolerance 0.01 --duration-s 30 --log "$OUT.run.csv" > "$OUT.stream.out" 2>&1
 rc=$?
 stop_sim

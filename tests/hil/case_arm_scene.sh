@@ -37,15 +37,10 @@ else
   SPEED=()
   SIM_SPEED=()
 fi
+[ "$PROTOCOL" = cia402 ] && SIM_SPEED=()  # a CiA 402 drive's limits come from the master (0x607F, 0x6083)
 start_candump
-if [ "$PROTOCOL" = cia402 ]; then
-  start_sim --protocol cia402 "${NODES[@]}" "${TURNS[@]}"  # its limits: the master's 0x607F/0x6083
-  OPTS=(--protocol cia402 "${CIA_VM_OPTS[@]}" --master-node 100)
-else
-  start_sim "${NODES[@]}" "${TURNS[@]}" "${SIM_SPEED[@]}" --watchdog-timeout-ms 200
-  OPTS=()
-fi
-"$BIN/roam" stream "${STREAM_VM_OPTS[@]}" "${OPTS[@]}" --iface vcan0 --robot "$ROBOT" --scene "$SCENE" "${SPEED[@]}" \
+start_arm "$PROTOCOL" "${NODES[@]}" "${TURNS[@]}" "${SIM_SPEED[@]}"
+"$BIN/roam" stream "${STREAM_VM_OPTS[@]}" "${ARM_OPTS[@]}" --iface vcan0 --robot "$ROBOT" --scene "$SCENE" "${SPEED[@]}" \
   --rate-hz "$RATE_HZ" --tolerance 0.01 --duration-s 30 --log "$OUT.run.csv" > "$OUT.stream.out" 2>&1
 rc=$?
 stop_sim

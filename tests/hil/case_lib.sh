@@ -107,6 +107,20 @@ start_two_drives() {
     AXES=(--axis x=0 --axis y=1)
   fi
 }
+# start_arm PROTOCOL ARGS...: the simulated drives of an arm (ARGS: --node/--robot,
+# --start-turns, ...; odrive: with a 200 ms watchdog) and ARM_OPTS, the matching `roam stream`
+# options (cia402: the master on node 100, off the example arms' nodes 1-6)
+start_arm() {
+  local protocol=$1
+  shift
+  if [ "$protocol" = cia402 ]; then
+    start_sim --protocol cia402 "$@"
+    ARM_OPTS=(--protocol cia402 "${CIA_VM_OPTS[@]}" --master-node 100)
+  else
+    start_sim "$@" --watchdog-timeout-ms 200
+    ARM_OPTS=()
+  fi
+}
 stop_sim() {
   kill -TERM "$SIM" 2>/dev/null
   wait "$SIM" 2>/dev/null

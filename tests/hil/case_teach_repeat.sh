@@ -25,7 +25,7 @@ use_shm
 if [ "${ARM:-planar3}" = ur5 ]; then
   ROBOT=$SRC/examples/robots/ur5.json
   DIM=3
-  "$BIN/roam-make-arm-demos" --synthetic3d --offset -0.3,-0.45,0.2 --scale 0.2 --duration-s 3 --rate-hz 100 \
+  "$BIN/roam-make-arm-demos" --synthetic3d --offset -0.3,-0.45,0.2 --scale 0.2 --duration-s 2.5 --rate-hz 100 \
     --out "$OUT.play.csv" || fail "no demonstrations to play"
   # The elbow-up pose the hand starts from (inverse kinematics follows from there).
   SIM_START=(--start-turns 2=-19.28958 --start-turns 3=24.11197 --start-turns 4=-30.05959 --start-turns 5=-25.23720)
@@ -43,7 +43,7 @@ else
   DIM=2
   [ -f "$LASA/Angle.mat" ] || fail "LASA dataset not found at $LASA (set ROAM_LASA_DIR)"
   "$BIN/roam-make-arm-demos" --lasa "$LASA/Angle.mat" --demos 1,2,3,4 --scale 0.008 --offset 0.45,0.3 \
-    --duration-s 4 --rate-hz 100 --out "$OUT.play.csv" || fail "no demonstrations to play"
+    --duration-s 3 --rate-hz 100 --out "$OUT.play.csv" || fail "no demonstrations to play"
   # The pose the hand starts from: q = (0.5, 1, 1) rad, elbow bent (1.5915 turns per rad).
   SIM_START=(--start-turns 1=0.79577 --start-turns 2=1.59155 --start-turns 3=1.59155)
   IK_FROM=0.5,1,1
@@ -62,7 +62,7 @@ else
 fi
 
 # ---- 1. teach ----
-start_sim "${SIM_OPTS[@]}" --robot "$ROBOT" "${SIM_START[@]}" --play "$OUT.play.csv" --play-start-delay-s 4 --play-pause-s 1.5
+start_sim "${SIM_OPTS[@]}" --robot "$ROBOT" "${SIM_START[@]}" --play "$OUT.play.csv" --play-start-delay-s 2.5 --play-pause-s 1.2
 "$BIN/roam" record --iface vcan0 "${REC[@]}" --robot "$ROBOT" --rate-hz 100 --rest-s 0.5 --demos 4 --duration-s 60 \
   --heartbeat-timeout-ms 600 --feedback-timeout-ms 600 --out "$OUT.demos.csv" > "$OUT.record.out" 2>&1
 rc=$?

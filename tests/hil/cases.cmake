@@ -29,10 +29,19 @@ endfunction()
 # the setpoint timeout); tx_refusal: every send refused for 1 s (tx-failure; the send buffer's
 # size).
 foreach(hil_case closed_loop obstacle heartbeat_loss sigkill_watchdog bus_noise odrive_no_watchdog
-                 odrive_watchdog_proof stop_signals link_down tx_refusal arm_scene arm_ur5_scene arm_link_collision teach_repeat teach_repeat_ur5)
+                 odrive_watchdog_proof stop_signals link_down tx_refusal)
   roam_add_hil_case(${hil_case})
 endforeach()
-# Kinesthetic teaching: roam drive-sim --play as the hand, roam record, roam learn --csv.
-foreach(hil_case record record_robot record_faults)
+# Arms (roam stream --robot): a planar arm around an obstacle, the link-collision stop, teach
+# and repeat end to end. Kinesthetic teaching: roam drive-sim --play as the hand, roam record,
+# roam learn --csv.
+set(ROAM_HIL_ARM_CASES arm_scene arm_link_collision teach_repeat record record_faults)
+# The release tier also runs the six-drive UR5 variants (the same code as the planar arm's,
+# with twice the drives) and record_robot (the robot-mode recorder, whose code teach_repeat
+# runs too); the sanitize tier leaves them out, to keep the whole suite within its time.
+if(NOT ROAM_SANITIZE)
+  list(APPEND ROAM_HIL_ARM_CASES arm_ur5_scene teach_repeat_ur5 record_robot)
+endif()
+foreach(hil_case IN LISTS ROAM_HIL_ARM_CASES)
   roam_add_hil_case(${hil_case})
 endforeach()

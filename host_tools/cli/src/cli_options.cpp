@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <sstream>
+#include <stdexcept>
 
 #include <unistd.h>
 
@@ -75,6 +76,33 @@ void check_option_range(double value, const std::string& option, double lo, doub
   s << option << ": must be a finite number " << (lo_open ? "> " : ">= ") << lo << " and <= " << hi
     << (unit.empty() ? "" : " ") << unit << " (got " << value << ")";
   throw roam_host::InputError(s.str());
+}
+
+namespace {
+const OptionBound* find_bound(const OptionBound* bounds, std::size_t count, const char* option) {
+  for (std::size_t i = 0; i < count; ++i) {
+    if (std::strcmp(bounds[i].option, option) == 0) return &bounds[i];
+  }
+  return nullptr;
+}
+}  // namespace
+
+void check_bound(const OptionBound* bounds, std::size_t count, double value, const char* option) {
+  const OptionBound* b = find_bound(bounds, count, option);
+  if (b == nullptr) throw std::logic_error(std::string("no bound for ") + option);
+  check_option_range(value, option, b->lo, b->hi, b->unit, b->lo_open);
+}
+
+std::string range_text(const OptionBound* bounds, std::size_t count, const char* option) {
+  const OptionBound* b = find_bound(bounds, count, option);
+  if (b == nullptr) return "";
+  std::ostringstream s;
+  if (b->lo_open) {
+    s << " (> " << b->lo << ", <= " << b->hi << " " << b->unit << ")";
+  } else {
+    s << " (" << b->lo << ".." << b->hi << " " << b->unit << ")";
+  }
+  return s.str();
 }
 
 void check_output_destination(const std::string& path, const std::string& option) {

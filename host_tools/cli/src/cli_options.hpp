@@ -4,6 +4,7 @@
 #define ROAM_CLI_OPTIONS_HPP_INCLUDED
 
 #include <CLI/CLI.hpp>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +35,19 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
 /// by being huge.
 void check_option_range(double value, const std::string& option, double lo, double hi,
                         const std::string& unit, bool lo_open);
+
+/// A number option's documented range: what --help says (range_text) and what the check
+/// enforces (check_bound) come from one table per command.
+struct OptionBound {
+  const char* option;
+  double lo, hi;
+  const char* unit;
+  bool lo_open;  ///< "> lo" rather than ">= lo"
+};
+/// check_option_range with `option`'s entry of `bounds` (a logic_error if it has none).
+void check_bound(const OptionBound* bounds, std::size_t count, double value, const char* option);
+/// " (> LO, <= HI UNIT)" or " (LO..HI UNIT)" for `option`'s --help text ("" if it has none).
+std::string range_text(const OptionBound* bounds, std::size_t count, const char* option);
 
 /// An output file written at the end of a long run, checked before the run starts (so that a
 /// missing or read-only directory is not found only at the end): a file can be created next

@@ -32,6 +32,7 @@
 #include <functional>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -99,13 +100,7 @@ struct RecordOptions : Cia402Units {  // cia402: --counts-per-turn, --vel-units-
   bool given(const char* option) const { return cmd != nullptr && cmd->count(option) > 0; }
 };
 
-struct Bound {
-  const char* option;
-  double lo, hi;
-  const char* unit;
-  bool lo_open;
-};
-constexpr Bound kBounds[] = {
+constexpr OptionBound kBounds[] = {
     {"--rate-hz", 0, 1000, "Hz", true},
     {"--start-speed", 0, 1e6, "task units/s", true},
     {"--rest-speed", 0, 1e6, "task units/s", false},
@@ -122,26 +117,8 @@ constexpr Bound kBounds[] = {
     {"--sdo-timeout-ms", 0, 10000, "ms", true},
 };
 
-const Bound& bound_of(const char* option) {
-  for (const Bound& b : kBounds) {
-    if (std::strcmp(b.option, option) == 0) return b;
-  }
-  throw std::logic_error(std::string("no bound for ") + option);
-}
-void check_bound(double v, const char* option) {
-  const Bound& b = bound_of(option);
-  check_option_range(v, option, b.lo, b.hi, b.unit, b.lo_open);
-}
-std::string range_text(const char* option) {
-  const Bound& b = bound_of(option);
-  std::ostringstream s;
-  if (b.lo_open) {
-    s << " (> " << b.lo << ", <= " << b.hi << " " << b.unit << ")";
-  } else {
-    s << " (" << b.lo << ".." << b.hi << " " << b.unit << ")";
-  }
-  return s.str();
-}
+void check_bound(double v, const char* option) { roam_cli::check_bound(kBounds, std::size(kBounds), v, option); }
+std::string range_text(const char* option) { return roam_cli::range_text(kBounds, std::size(kBounds), option); }
 
 /// How drive positions become a tool position: which nodes, in which order, and the map.
 struct TaskMap {

@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -127,13 +128,7 @@ struct Axis {
 
 // The documented ranges of the number options (docs/can.md §1.1, --help): every timeout and
 // rate has an upper bound, so no int64(ms · 1000) overflows and no check is off by being huge.
-struct Bound {
-  const char* option;
-  double lo, hi;
-  const char* unit;
-  bool lo_open;
-};
-constexpr Bound kBounds[] = {
+constexpr OptionBound kBounds[] = {
     {"--rate-hz", 0, 10000, "Hz", true},
     {"--duration-s", 0, 604800, "s", false},
     {"--max-vel-turns-per-s", 0, 10000, "turns/s", true},
@@ -155,31 +150,9 @@ constexpr Bound kBounds[] = {
     {"--link-lookahead-s", 0, 10, "s", false},
 };
 
-void check_bound(double v, const char* option) {
-  for (const Bound& b : kBounds) {
-    if (std::strcmp(b.option, option) == 0) {
-      roam_cli::check_option_range(v, option, b.lo, b.hi, b.unit, b.lo_open);
-      return;
-    }
-  }
-  throw std::logic_error(std::string("no bound for ") + option);
-}
-
+void check_bound(double v, const char* option) { roam_cli::check_bound(kBounds, std::size(kBounds), v, option); }
 // " (LO..HI UNIT)" for an option's --help text.
-std::string range_text(const char* option) {
-  for (const Bound& b : kBounds) {
-    if (std::strcmp(b.option, option) == 0) {
-      std::ostringstream s;
-      if (b.lo_open) {
-        s << " (> " << b.lo << ", <= " << b.hi << " " << b.unit << ")";
-      } else {
-        s << " (" << b.lo << ".." << b.hi << " " << b.unit << ")";
-      }
-      return s.str();
-    }
-  }
-  return "";
-}
+std::string range_text(const char* option) { return roam_cli::range_text(kBounds, std::size(kBounds), option); }
 
 // --log: checked before anything is armed (a missing directory or a read-only one must not be
 // found only at the end, where its error would hide the run's exit code): a file can be
