@@ -24,9 +24,6 @@ if [ "${ARM:-planar3}" = ur5 ]; then
   # Six drives at 2/5 of the usual rate (200 Hz): six CiA 402 drives answering every SYNC with
   # two TPDOs at 500 Hz would need more than a real 1 Mbit/s bus carries (about 9,500 frames/s).
   RATE_HZ=$((RATE_HZ * 2 / 5))
-  # Six simulated drives in one process share the VM's one emulated CPU with the streamer: their
-  # heartbeats come late now and then (the heartbeat timing has its own cases), so 600 ms.
-  SPEED+=(--heartbeat-timeout-ms 600)
 else
   ROBOT=$SRC/examples/robots/planar_3link.json
   SCENE=$SRC/examples/scenes/arm_planar_2d.json

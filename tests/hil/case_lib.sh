@@ -109,16 +109,23 @@ start_two_drives() {
 }
 # start_arm PROTOCOL ARGS...: the simulated drives of an arm (ARGS: --node/--robot,
 # --start-turns, ...; odrive: with a 200 ms watchdog) and ARM_OPTS, the matching `roam stream`
-# options (cia402: the master on node 100, off the example arms' nodes 1-6)
+# options (cia402: the master on node 100, off the example arms' nodes 1-6). ARM_OPTS allows a
+# heartbeat 600 ms late (ARM_HEARTBEAT_OPTS): three to six simulated drives in one process share
+# the VM's one emulated CPU with the streamer, and on a loaded host their heartbeats come late
+# now and then; the arm cases test the arm, the heartbeat timing has its own cases. For the same
+# reason the CiA 402 drives' own timeouts (the RPDO timer and the master-heartbeat consumer,
+# tested by the cia402 fault cases) are 1 s there: a starved VM missed the 300 ms consumer.
+ARM_HEARTBEAT_OPTS=(--heartbeat-timeout-ms 600)
+ARM_CIA402_TIMEOUTS=(--rpdo-timeout-ms 1000 --master-heartbeat-timeout-ms 1000)
 start_arm() {
   local protocol=$1
   shift
   if [ "$protocol" = cia402 ]; then
     start_sim --protocol cia402 "$@"
-    ARM_OPTS=(--protocol cia402 "${CIA_VM_OPTS[@]}" --master-node 100)
+    ARM_OPTS=(--protocol cia402 "${ARM_CIA402_TIMEOUTS[@]}" --master-node 100 "${ARM_HEARTBEAT_OPTS[@]}")
   else
     start_sim "$@" --watchdog-timeout-ms 200
-    ARM_OPTS=()
+    ARM_OPTS=("${ARM_HEARTBEAT_OPTS[@]}")
   fi
 }
 stop_sim() {

@@ -34,10 +34,8 @@ if [ "${ARM:-planar3}" = ur5 ]; then
   SPEED=(--max-vel-turns-per-s 20 --max-accel-turns-per-s2 200)
   SIM_SPEED=(--vel-limit-turns-per-s 40 --accel-limit-turns-per-s2 400)
   RADIUS=0.04
-  # Six drives: 200 Hz (six CiA 402 drives at 500 Hz exceed a 1 Mbit/s bus), and late
-  # heartbeats from six simulated drives sharing the VM's one emulated CPU (600 ms).
+  # Six drives: 200 Hz (six CiA 402 drives at 500 Hz exceed a 1 Mbit/s bus).
   RATE_HZ=$((RATE_HZ * 2 / 5))
-  SPEED+=(--heartbeat-timeout-ms 600)
 else
   ROBOT=$SRC/examples/robots/planar_3link.json
   DIM=2
@@ -55,14 +53,18 @@ fi
 if [ "$PROTOCOL" = cia402 ]; then
   start_candump_big
   SIM_OPTS=(--protocol cia402) REC=(--protocol cia402 --master-node 100)
+  STREAM_ARM_OPTS=("${ARM_CIA402_TIMEOUTS[@]}")  # as start_arm's (case_lib.sh)
   SIM_SPEED=()  # a CiA 402 drive's limits come from the master (0x607F, 0x6083)
 else
   start_candump
-  SIM_OPTS=(--watchdog-timeout-ms 200) REC=()
+  SIM_OPTS=(--watchdog-timeout-ms 200) REC=() STREAM_ARM_OPTS=()
 fi
 
 # ---- 1. teach ----
-start_sim "${SIM_OPTS[@]}" --robot "$ROBOT" "${SIM_START[@]}" --play "$OUT.play.csv" --play-start-delay-s 2.5 --play-pause-s 1.2
+# The hand rests half of --play-pause-s at each end (0.8 s): longer than the recorder's --rest-s
+# (0.5 s) and its 0.1 s speed window, also when the VM runs late, so each demonstration ends
+# before the hand lifts the arm to the next start.
+start_sim "${SIM_OPTS[@]}" --robot "$ROBOT" "${SIM_START[@]}" --play "$OUT.play.csv" --play-start-delay-s 2.5 --play-pause-s 1.6
 "$BIN/roam" record --iface vcan0 "${REC[@]}" --robot "$ROBOT" --rate-hz 100 --rest-s 0.5 --demos 4 --duration-s 60 \
   --heartbeat-timeout-ms 600 --feedback-timeout-ms 600 --out "$OUT.demos.csv" > "$OUT.record.out" 2>&1
 rc=$?
@@ -119,7 +121,7 @@ START_TURNS=$("$BIN/roam" robot "$ROBOT" --ik "$NEW_START" --q "$IK_FROM" --prin
   || fail "no joint positions for the new start"
 read -r -a NEW_TURNS <<< "$START_TURNS"
 start_sim "${SIM_OPTS[@]}" --robot "$ROBOT" "${NEW_TURNS[@]}" "${SIM_SPEED[@]}"
-"$BIN/roam" stream "${STREAM_VM_OPTS[@]}" "${REC[@]}" --iface vcan0 --robot "$ROBOT" --model "$OUT.model.json" \
+"$BIN/roam" stream "${STREAM_VM_OPTS[@]}" "${REC[@]}" "${STREAM_ARM_OPTS[@]}" "${ARM_HEARTBEAT_OPTS[@]}" --iface vcan0 --robot "$ROBOT" --model "$OUT.model.json" \
   --obstacles "$OUT.obstacle.json" "${SPEED[@]}" --rate-hz "$RATE_HZ" --tolerance 0.01 --duration-s 40 \
   --log "$OUT.run.csv" > "$OUT.stream.out" 2>&1
 rc=$?
