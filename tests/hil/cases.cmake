@@ -35,12 +35,18 @@ endforeach()
 # Arms (roam stream --robot): a planar arm around an obstacle, the link-collision stop, teach
 # and repeat end to end. Kinesthetic teaching: roam drive-sim --play as the hand, roam record,
 # roam learn --csv.
-set(ROAM_HIL_ARM_CASES arm_scene arm_link_collision teach_repeat record record_faults)
-# The release tier also runs the six-drive UR5 variants (the same code as the planar arm's,
-# with twice the drives) and record_robot (the robot-mode recorder, whose code teach_repeat
-# runs too); the sanitize tier leaves them out, to keep the whole suite within its time.
-if(NOT ROAM_SANITIZE)
-  list(APPEND ROAM_HIL_ARM_CASES arm_ur5_scene teach_repeat_ur5 record_robot)
+# The release tier runs them all on both protocols. The sanitize tier (2-4 times slower) runs
+# each new code path once, to keep the whole suite within its time: the arm stream (link check,
+# link-collision latch) and the whole teaching loop (play, record, learn, stream) on ODrive —
+# the stream and the recorder's splitter are protocol-neutral, and the protocols' own sanitized
+# paths run in the cases above — plus both recorders' readers under their faults.
+if(ROAM_SANITIZE)
+  set(ROAM_HIL_ARM_CASES arm_link_collision teach_repeat record_faults)
+  set(ROAM_HIL_ARM_CASES_CIA402 record_faults)
+else()
+  set(ROAM_HIL_ARM_CASES arm_scene arm_ur5_scene arm_link_collision teach_repeat teach_repeat_ur5 record record_robot
+                         record_faults)
+  set(ROAM_HIL_ARM_CASES_CIA402 ${ROAM_HIL_ARM_CASES})
 endif()
 foreach(hil_case IN LISTS ROAM_HIL_ARM_CASES)
   roam_add_hil_case(${hil_case})

@@ -6,7 +6,7 @@ foreach(hil_case closed_loop obstacle heartbeat_loss reboot sdo_abort sigkill dr
                  link_down tx_refusal)
   roam_add_hil_case(cia402_${hil_case})
 endforeach()
-# The arm and teaching cases of cases.cmake (ROAM_HIL_ARM_CASES, per tier), on CiA 402 drives.
-foreach(hil_case IN LISTS ROAM_HIL_ARM_CASES)
+# The arm and teaching cases of cases.cmake (ROAM_HIL_ARM_CASES_CIA402, per tier), on CiA 402 drives.
+foreach(hil_case IN LISTS ROAM_HIL_ARM_CASES_CIA402)
   roam_add_hil_case(cia402_${hil_case})
 endforeach()
