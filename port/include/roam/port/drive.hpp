@@ -139,6 +139,23 @@ inline const char* drive_state_name(DriveState s) {
   return "?";
 }
 
+namespace detail {
+/// The set bits of `bits` as the words names[bit], space-separated, into buf (always
+/// terminated, cut at size − 1 characters).
+inline const char* bit_names(std::uint32_t bits, const char* const* names, int count, char* buf, int size) {
+  int n = 0;
+  if (size <= 0) return buf;
+  buf[0] = '\0';
+  for (int bit = 0; bit < count; ++bit) {
+    if (!(bits & (1u << bit))) continue;
+    for (const char* p = n ? " " : ""; *p && n < size - 1; ++p) buf[n++] = *p;
+    for (const char* p = names[bit]; *p && n < size - 1; ++p) buf[n++] = *p;
+  }
+  buf[n] = '\0';
+  return buf;
+}
+}  // namespace detail
+
 /// The fault bits as words ("heartbeat-lost bus-off"), written into buf (always terminated).
 inline const char* drive_fault_names(std::uint32_t faults, char* buf, int size) {
   static constexpr const char* kNames[] = {"heartbeat-lost", "drive-error",   "unexpected-state",
@@ -146,16 +163,7 @@ inline const char* drive_fault_names(std::uint32_t faults, char* buf, int size) 
                                            "non-finite",     "setpoint-timeout", "tx-failure",
                                            "clock-backwards", "watchdog-unproven",
                                            "error-passive",  "link-collision", "joint-limit"};
-  int n = 0;
-  if (size <= 0) return buf;
-  buf[0] = '\0';
-  for (int bit = 0; bit < int(sizeof kNames / sizeof kNames[0]); ++bit) {
-    if (!(faults & (1u << bit))) continue;
-    for (const char* p = n ? " " : ""; *p && n < size - 1; ++p) buf[n++] = *p;
-    for (const char* p = kNames[bit]; *p && n < size - 1; ++p) buf[n++] = *p;
-  }
-  buf[n] = '\0';
-  return buf;
+  return detail::bit_names(faults, kNames, int(sizeof kNames / sizeof kNames[0]), buf, size);
 }
 
 }  // namespace roam::port

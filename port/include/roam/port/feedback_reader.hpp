@@ -82,16 +82,7 @@ struct FeedbackReading {
 inline const char* feedback_fault_names(std::uint32_t faults, char* buf, int size) {
   static constexpr const char* kNames[] = {"heartbeat-lost", "powered", "rebooted", "configuration-failed",
                                            "not-operational"};
-  int n = 0;
-  if (size <= 0) return buf;
-  buf[0] = '\0';
-  for (int bit = 0; bit < int(sizeof kNames / sizeof kNames[0]); ++bit) {
-    if (!(faults & (1u << bit))) continue;
-    for (const char* p = n ? " " : ""; *p && n < size - 1; ++p) buf[n++] = *p;
-    for (const char* p = kNames[bit]; *p && n < size - 1; ++p) buf[n++] = *p;
-  }
-  buf[n] = '\0';
-  return buf;
+  return detail::bit_names(faults, kNames, int(sizeof kNames / sizeof kNames[0]), buf, size);
 }
 
 namespace detail {
