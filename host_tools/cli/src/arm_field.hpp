@@ -77,7 +77,6 @@ class ArmField {
     const roam::Vector<double, N> qv = Eigen::Map<const roam::Vector<double, N>>(q);
     const roam::ArmStep<double, D, N> s = roam::arm_step(chain_, cfg_, obstacles_, task_, qv);
     ++cycles_;
-    last_status_ = s.status;
     roam::port::FieldVerdict v;
     for (int k = 0; k < N; ++k) qdot[k] = s.qdot[k];
     if (s.goal) {
@@ -129,7 +128,6 @@ class ArmField {
   Task task_;
   std::uint64_t cycles_ = 0, held_ = 0, scaled_ = 0, damped_ = 0, link_collisions_ = 0;
   double least_clearance_m_ = std::numeric_limits<double>::max();
-  std::uint32_t last_status_ = 0;
 };
 
 }  // namespace roam_cli
