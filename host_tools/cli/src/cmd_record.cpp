@@ -393,8 +393,7 @@ void run_record(const RecordOptions& o) {
   for (const int node : map.nodes) {
     const std::uint8_t n = std::uint8_t(node);
     if (o.cia402()) {
-      for (const std::uint32_t cob : {canopen::kCobEmcy, canopen::kCobTpdo1, canopen::kCobTpdo2, canopen::kCobSdoTx,
-                                      canopen::kCobHeartbeat}) {
+      for (const std::uint32_t cob : canopen::kDriveToMasterCobs) {
         filters.push_back(CanFilter{cob + n, 0x7FF, false});
       }
     } else {

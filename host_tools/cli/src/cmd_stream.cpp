@@ -320,13 +320,12 @@ void stream(const StreamOptions& o, const std::vector<Axis>& axes, Field& field,
     throw roam_host::InputError(std::string("roam stream: cannot install the stop signal handlers "
                                             "(SIGINT, SIGTERM, SIGHUP, SIGQUIT): ") + std::strerror(err));
   }
-  CanFilter filters[5 * D];
+  CanFilter filters[canopen::kDriveToMasterCobCount * D];  // ODrive needs 2 per axis
   int nf = 0;
   for (int k = 0; k < D; ++k) {
     const std::uint8_t n = std::uint8_t(axes[std::size_t(k)].node);
-    if (o.cia402()) {  // what Cia402Drive consumes: EMCY, TPDO1, TPDO2, SDO replies, heartbeat
-      for (std::uint32_t cob : {canopen::kCobEmcy, canopen::kCobTpdo1, canopen::kCobTpdo2, canopen::kCobSdoTx,
-                                canopen::kCobHeartbeat}) {
+    if (o.cia402()) {  // what Cia402Drive consumes
+      for (const std::uint32_t cob : canopen::kDriveToMasterCobs) {
         filters[nf++].id = cob + n;
       }
     } else {

@@ -47,6 +47,22 @@ inline constexpr std::uint32_t kCobSdoTx = 0x580;  ///< server (drive) → clien
 inline constexpr std::uint32_t kCobSdoRx = 0x600;  ///< client → server
 inline constexpr std::uint32_t kCobHeartbeat = 0x700;
 
+/// What a CiA 402 drive sends that its master consumes (each + the node ID): EMCY, TPDO1, TPDO2,
+/// SDO replies, heartbeat — the adapter's and the feedback reader's frames, and the receive
+/// filters of whoever runs them.
+inline constexpr std::uint32_t kDriveToMasterCobs[] = {kCobEmcy, kCobTpdo1, kCobTpdo2, kCobSdoTx, kCobHeartbeat};
+inline constexpr int kDriveToMasterCobCount = int(sizeof kDriveToMasterCobs / sizeof kDriveToMasterCobs[0]);
+
+/// True when `f` is a standard-ID frame of kDriveToMasterCobs from drive `node_id` (malformed
+/// or not: the caller counts a malformed one as its own).
+inline bool is_from_drive(const CanFrame& f, std::uint8_t node_id) {
+  if ((f.flags & kFlagExtended) || f.id > kCanStandardIdMask) return false;
+  for (const std::uint32_t cob : kDriveToMasterCobs) {
+    if (f.id == cob + node_id) return true;
+  }
+  return false;
+}
+
 enum NmtCommand : std::uint8_t {
   kNmtStart = 0x01,
   kNmtStop = 0x02,

@@ -283,13 +283,9 @@ class Cia402FeedbackReader : public detail::FeedbackState {
   }
 
   bool on_frame(const CanFrame& frame, std::int64_t now_us) {
-    if ((frame.flags & kFlagExtended) || frame.id > kCanStandardIdMask) return false;
+    if (!canopen::is_from_drive(frame, config_.node_id)) return false;
     const std::uint8_t n = config_.node_id;
     const std::uint32_t id = frame.id;
-    if (id != canopen::kCobEmcy + n && id != canopen::kCobTpdo1 + n && id != canopen::kCobTpdo2 + n &&
-        id != canopen::kCobSdoTx + n && id != canopen::kCobHeartbeat + n) {
-      return false;
-    }
     if (!is_classic_standard_data(frame)) {
       ++malformed_;
       return true;
