@@ -128,6 +128,26 @@ start_arm() {
     ARM_OPTS=("${ARM_HEARTBEAT_OPTS[@]}")
   fi
 }
+# check_recording PLAYED RECORDED N TOL: the N demonstrations of RECORDED (demo,t,x,y) against
+# the PLAYED ones: each has −20 % / +10 samples of its played duration × 100 Hz, starts and ends
+# within TOL (task units) of the played start and end, and there is no demonstration N+1.
+check_recording() {
+  awk -F, -v count="$3" -v tol="$4" 'FNR == 1 { next }
+  FILENAME == ARGV[1] { k = $1; if (!(k in pn)) { psx[k] = $3; psy[k] = $4; pt0[k] = $2 } pn[k]++; pex[k] = $3; pey[k] = $4; pt1[k] = $2; next }
+  { k = $1; if (!(k in n)) { sx[k] = $3; sy[k] = $4 } n[k]++; ex[k] = $3; ey[k] = $4 }
+  function off(a, b, c, d) { return sqrt((a - c) ^ 2 + (b - d) ^ 2) }
+  END {
+    for (k = 1; k <= count; k++) {
+      want = (pt1[k] - pt0[k]) * 100
+      printf "demo %d: %d samples (played %.0f), start off by %.5f, end off by %.5f\n", k, n[k], want,
+             off(sx[k], sy[k], psx[k], psy[k]), off(ex[k], ey[k], pex[k], pey[k]) > "/dev/stderr"
+      if (n[k] < 0.8 * want || n[k] > want + 10) bad = 1
+      if (off(sx[k], sy[k], psx[k], psy[k]) > tol || off(ex[k], ey[k], pex[k], pey[k]) > tol) bad = 1
+    }
+    if ((count + 1) in n) bad = 1
+    exit bad
+  }' "$1" "$2"
+}
 stop_sim() {
   kill -TERM "$SIM" 2>/dev/null
   wait "$SIM" 2>/dev/null

@@ -50,21 +50,7 @@ cat "$OUT.record.out" >&2
 grep -q "roam record: stopped: --demos reached .* 3 demonstrations" "$OUT.record.out" || fail "not 3 demonstrations"
 [ "$(grep -c '^demo [123]: ' "$OUT.record.out")" = 3 ] || fail "not 3 demonstrations printed"
 # per demonstration: samples, start and end against the played file
-awk -F, 'FNR == 1 { next }
-  FILENAME == ARGV[1] { k = $1; if (!(k in pn)) { psx[k] = $3; psy[k] = $4; pt0[k] = $2 } pn[k]++; pex[k] = $3; pey[k] = $4; pt1[k] = $2; next }
-  { k = $1; if (!(k in n)) { sx[k] = $3; sy[k] = $4 } n[k]++; ex[k] = $3; ey[k] = $4 }
-  function off(a, b, c, d) { return sqrt((a - c) ^ 2 + (b - d) ^ 2) }
-  END {
-    for (k = 1; k <= 3; k++) {
-      want = (pt1[k] - pt0[k]) * 100
-      printf "demo %d: %d samples (played %.0f), start off by %.3f, end off by %.3f\n", k, n[k], want,
-             off(sx[k], sy[k], psx[k], psy[k]), off(ex[k], ey[k], pex[k], pey[k]) > "/dev/stderr"
-      if (n[k] < 0.8 * want || n[k] > want + 10) bad = 1
-      if (off(sx[k], sy[k], psx[k], psy[k]) > 0.5 || off(ex[k], ey[k], pex[k], pey[k]) > 0.5) bad = 1
-    }
-    if (4 in n) bad = 1
-    exit bad
-  }' "$OUT.play.csv" "$OUT.demos.csv" || fail "recorded demonstrations do not match the played ones"
+check_recording "$OUT.play.csv" "$OUT.demos.csv" 3 0.5 || fail "recorded demonstrations do not match the played ones"
 if [ "$PROTOCOL" = cia402 ]; then
   frames | awk '$2 == "202" || $2 == "203" || $2 == "302" || $2 == "303" { n++ } END { exit n > 0 }' \
     || fail "an RPDO went to a drive"

@@ -50,21 +50,7 @@ cat "$OUT.record.out" >&2
 grep "play\|link\|end stop\|reach" "$OUT.sim.err" >&2
 [ $rc -eq 0 ] || fail "roam record exited $rc"
 grep -q "roam record: stopped: --demos reached .* 3 demonstrations" "$OUT.record.out" || fail "not 3 demonstrations"
-awk -F, 'FNR == 1 { next }
-  FILENAME == ARGV[1] { k = $1; if (!(k in pn)) { psx[k] = $3; psy[k] = $4; pt0[k] = $2 } pn[k]++; pex[k] = $3; pey[k] = $4; pt1[k] = $2; next }
-  { k = $1; if (!(k in n)) { sx[k] = $3; sy[k] = $4 } n[k]++; ex[k] = $3; ey[k] = $4 }
-  function off(a, b, c, d) { return sqrt((a - c) ^ 2 + (b - d) ^ 2) }
-  END {
-    for (k = 1; k <= 3; k++) {
-      want = (pt1[k] - pt0[k]) * 100
-      printf "demo %d: %d samples (played %.0f), start off by %.5f m, end off by %.5f m\n", k, n[k], want,
-             off(sx[k], sy[k], psx[k], psy[k]), off(ex[k], ey[k], pex[k], pey[k]) > "/dev/stderr"
-      if (n[k] < 0.8 * want || n[k] > want + 10) bad = 1
-      if (off(sx[k], sy[k], psx[k], psy[k]) > 0.005 || off(ex[k], ey[k], pex[k], pey[k]) > 0.005) bad = 1
-    }
-    if (4 in n) bad = 1
-    exit bad
-  }' "$OUT.play.csv" "$OUT.demos.csv" || fail "recorded demonstrations do not match the played ones"
+check_recording "$OUT.play.csv" "$OUT.demos.csv" 3 0.005 || fail "recorded demonstrations do not match the played ones"
 grep -q "link collision: a link of the arm entered an obstacle" "$OUT.sim.err" || fail "the link entering the obstacle was not reported"
 ! grep -q "end stop\|cannot reach" "$OUT.sim.err" || fail "a joint hit its end stop, or the arm could not reach the path"
 if [ "$PROTOCOL" = cia402 ]; then
