@@ -1,5 +1,6 @@
-# roam_demonstrations: recorded motions in. LASA .mat files (mat_integrity.cpp checks the file,
-# matio_reader.cpp wraps libmatio, lasa.cpp reads the demos) and CSV (demonstration_csv.cpp,
+# roam_demonstrations: recorded motions in. MAT-files, LASA and ds-opt layouts (mat_integrity.cpp
+# checks the file, matio_reader.cpp wraps libmatio, lasa.cpp and ds_opt.cpp read the demos;
+# ds_opt.cpp also tells the layouts apart) and CSV (demonstration_csv.cpp,
 # through roam_schema's CSV reader).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)  # GLOBAL: the tests link it too
@@ -9,6 +10,7 @@ add_library(roam_demonstrations STATIC
   src/demo_splitter.cpp
   src/demonstration_csv.cpp
   src/demonstration_set.cpp
+  src/ds_opt.cpp
   src/lasa.cpp
   src/mat_integrity.cpp
   src/matio_reader.cpp)

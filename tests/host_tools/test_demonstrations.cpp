@@ -517,6 +517,180 @@ TEST_CASE("LASA: wrong variables, classes, shapes and numbers are named in the m
   fs::remove_all(dir);
 }
 
+// ---- ds-opt MAT-files and load_mat -------------------------------------------------------------
+
+namespace {
+
+// One ds-opt cell: n samples of a dim-D line, [position; velocity] rows, ending at `end`.
+std::vector<double> ds_opt_cell(std::size_t dim, std::size_t n, const std::vector<double>& end) {
+  std::vector<double> data;  // column-major (2·dim)×n
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto s = static_cast<double>(n - 1 - k);
+    for (std::size_t d = 0; d < dim; ++d) data.push_back(end[d] + s * static_cast<double>(d + 1));
+    for (std::size_t d = 0; d < dim; ++d) data.push_back(-static_cast<double>(d + 1));
+  }
+  return data;
+}
+
+// A cell array `data` (N×1, as the 3D KUKA files store it, or 1×N) of the given matrices.
+MatVar data_cell(const std::vector<std::pair<std::size_t, std::vector<double>>>& cells,
+                 bool column = true) {
+  size_t dims[2] = {column ? cells.size() : 1, column ? 1 : cells.size()};
+  MatVar cell{Mat_VarCreate("data", MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0)};
+  REQUIRE(cell);
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const std::size_t rows = cells[i].first;
+    Mat_VarSetCell(cell.get(), static_cast<int>(i),
+                   double_var(nullptr, rows, cells[i].second.size() / rows, cells[i].second).release());
+  }
+  return cell;
+}
+
+}  // namespace
+
+TEST_CASE("ds-opt: a 3D file written here loads, ends aligned to their mean, dt from the file") {
+  const fs::path dir = scratch_directory("ds_opt");
+  const fs::path file = dir / "kuka.mat";
+  for (const bool column : {true, false}) {
+    CAPTURE(column);
+    std::vector<MatVar> variables;
+    variables.push_back(data_cell({{6, ds_opt_cell(3, 5, {0.5, 0.0, 0.25})},
+                                   {6, ds_opt_cell(3, 4, {0.5, 0.5, 0.25})},
+                                   {6, ds_opt_cell(3, 3, {0.5, 0.25, 1.0})}},
+                                  column));
+    variables.push_back(double_var("dt", 1, 1, {0.02}));
+    write_mat(file, std::move(variables));
+
+    const DemonstrationSet raw = roam_host::load_ds_opt(file.string(), {}, 1);
+    REQUIRE(raw.dimension == 3);
+    REQUIRE(raw.demos.size() == 3);
+    CHECK(raw.end_shift.empty());
+    const Demonstration& a = raw.demos[0];
+    REQUIRE(a.size() == 5);
+    CHECK(a.t == std::vector<double>{0.0, 0.02, 0.04, 0.06, 0.08});
+    CHECK(at(a.position, 0, 0, 3) == 4.5);   // 0.5 + 4·1
+    CHECK(at(a.position, 0, 2, 3) == 12.25);  // 0.25 + 4·3
+    CHECK(at(a.velocity, 2, 1, 3) == -2.0);
+    CHECK(a.end_position == std::vector<double>{0.5, 0.0, 0.25});
+
+    // load_mat tells the layout by content and aligns the ends to their mean (0.5, 0.25, 0.5).
+    const DemonstrationSet set = roam_host::load_mat(file.string(), {}, 2);
+    REQUIRE(set.demos.size() == 3);
+    CHECK(set.end_shift == std::vector<double>{0, 0.25, 0.25, 0, -0.25, 0.25, 0, 0, -0.5});
+    for (const Demonstration& d : set.demos) {
+      CHECK(d.end_position == std::vector<double>{0.5, 0.25, 0.5});
+    }
+    CHECK(set.demos[0].size() == 3);  // samples 0, 2, 4
+    CHECK(at(set.demos[0].position, 2, 1, 3) == 0.25);  // the last sample, shifted
+    CHECK(at(set.demos[0].position, 0, 1, 3) == 8.25);  // 0 + 4·2 + 0.25
+    CHECK(at(set.demos[0].velocity, 1, 2, 3) == -3.0);  // velocities are not shifted
+
+    // --demos picks in both layouts, 1-based, in the order given; the mean is of those picked.
+    const DemonstrationSet picked = roam_host::load_mat(file.string(), {3, 1}, 1);
+    REQUIRE(picked.demos.size() == 2);
+    CHECK(picked.demos[0].size() == 3);
+    CHECK(picked.demos[0].end_position == std::vector<double>{0.5, 0.125, 0.625});
+    CHECK(contains(error_of([&] { (void)roam_host::load_mat(file.string(), {4}, 1); }),
+                   "demo 4 out of range: the file has 3 demos (1..3)"));
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("ds-opt: without dt the samples are 0.01 s apart; a 2D file is 2D") {
+  const fs::path dir = scratch_directory("ds_opt_2d");
+  const fs::path file = dir / "snake.mat";
+  std::vector<MatVar> variables;
+  variables.push_back(data_cell({{4, ds_opt_cell(2, 3, {1.0, 2.0})}, {4, ds_opt_cell(2, 4, {1.0, 2.0})}}));
+  write_mat(file, std::move(variables), MAT_COMPRESSION_NONE);
+  const DemonstrationSet set = roam_host::load_mat(file.string(), {}, 1);
+  CHECK(set.dimension == 2);
+  REQUIRE(set.demos.size() == 2);
+  CHECK(set.demos[1].t == std::vector<double>{0.0, 0.01, 0.02, 0.03});
+  CHECK(set.end_shift.empty());  // both end at (1, 2): nothing moved
+  fs::remove_all(dir);
+}
+
+TEST_CASE("load_mat: a LASA file reads as load_lasa does, with nothing shifted") {
+  const fs::path dir = scratch_directory("mat_lasa");
+  const fs::path file = dir / "lasa.mat";
+  write_lasa_like(file, {line_demo(5), line_demo(4)});
+  const DemonstrationSet a = roam_host::load_mat(file.string(), {2, 1}, 2);
+  const DemonstrationSet b = roam_host::load_lasa(file.string(), {2, 1}, 2);
+  REQUIRE(a.demos.size() == 2);
+  CHECK(same_demo(a.demos[0], b.demos[0]));
+  CHECK(same_demo(a.demos[1], b.demos[1]));
+  CHECK(a.hash() == b.hash());
+  CHECK(a.end_shift.empty());
+  fs::remove_all(dir);
+}
+
+TEST_CASE("ds-opt: wrong layouts are named by their MAT element") {
+  const fs::path dir = scratch_directory("ds_opt_wrong");
+  const fs::path file = dir / "wrong.mat";
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto error = [&](std::vector<MatVar> variables, std::vector<int> demos = {}) {
+    write_mat(file, std::move(variables));
+    return error_of([&] { (void)roam_host::load_mat(file.string(), demos, 1); });
+  };
+  const std::string name = file.string() + ": ";
+  const auto vars = [](MatVar a, MatVar b = nullptr) {
+    std::vector<MatVar> v;
+    v.push_back(std::move(a));
+    if (b) v.push_back(std::move(b));
+    return v;
+  };
+  const auto good = ds_opt_cell(3, 4, {0, 0, 0});
+  {
+    std::vector<double> five(5 * 4, 0.0);
+    CHECK(error(vars(data_cell({{6, good}, {6, good}, {5, five}}))) ==
+          name + "data{3}: expected a 6×T double matrix (3D like data{1}), got 5×4 double");
+    CHECK(error(vars(data_cell({{6, good}, {6, good}, {5, five}})), {3}) ==
+          name + "data{3}: expected a 4×T or 6×T double matrix (position rows, then velocity "
+                 "rows), got 5×4 double");
+  }
+  {
+    auto bad = good;
+    bad[6 * 2 + 4] = nan;  // the 3rd sample's vy: row 5
+    CHECK(error(vars(data_cell({{6, good}, {6, bad}}))) == name + "data{2}(5,3): not finite (nan)");
+  }
+  CHECK(error(vars(data_cell({{6, good}, {6, ds_opt_cell(3, 1, {0, 0, 0})}}))) ==
+        name + "data{2}: has 1 sample(s), needs at least 2");
+  CHECK(error(vars(data_cell({{6, good}}), double_var("dt", 1, 1, {-0.01}))) ==
+        name + "dt: expected a positive 1×1 double, got -0.01");
+  CHECK(error(vars(data_cell({{6, good}}), double_var("dt", 1, 2, {0.01, 0.01}))) ==
+        name + "dt: expected a positive 1×1 double, got 1×2 double");
+  CHECK(error(vars(double_var("data", 6, 4, good))) ==
+        name + "data: expected an N×1 or 1×N cell array, got 6×4 double");
+  CHECK(error(vars(double_var("Data", 6, 4, good), double_var("dt", 1, 1, {0.01}))) ==
+        name + "neither \"demos\" (LASA layout) nor \"data\" (ds-opt layout) (the file holds: "
+               "Data, dt)");
+  fs::remove_all(dir);
+}
+
+// The real KUKA sets (3D, metres): every demonstration loads and their ends are moved together.
+TEST_CASE("ds-opt: the four 3D KUKA sets load as 3D demonstrations in metres") {
+  struct Set {
+    const char* file;
+    std::size_t demos;
+  };
+  for (const Set s : {Set{"3D_sink.mat", 11}, Set{"3D_Cshape_top.mat", 12}, Set{"3D-cube-pick.mat", 14},
+                      Set{"3D_viapoint_1.mat", 21}}) {
+    CAPTURE(s.file);
+    const DemonstrationSet set = roam_host::load_mat((ds_opt_dir() / s.file).string(), {}, 1);
+    CHECK(set.dimension == 3);
+    CHECK(set.demos.size() == s.demos);
+    REQUIRE(set.end_shift.size() == 3 * s.demos);  // their ends differ: all were shifted
+    double largest = 0;
+    for (double v : set.end_shift) largest = std::max(largest, std::abs(v));
+    CHECK(largest > 0.001);  // metres: the spread is centimetres, not millimetres or metres
+    CHECK(largest < 0.2);
+    for (const Demonstration& d : set.demos) {
+      CHECK(d.end_position == set.demos.front().end_position);
+      CHECK(d.size() > 200);
+    }
+  }
+}
+
 // ---- CSV ---------------------------------------------------------------------------------------
 
 TEST_CASE("CSV: a 2D file with velocity columns") {

@@ -183,6 +183,20 @@ TEST_CASE("model file: a 3D model reads back exactly") {
   check_same(m, back);
   const json doc = json::parse(read_bytes(dir / "m3.json"));
   CHECK(doc.at("clusters").at(0).at("regressors").size() == 3);
+  CHECK(!doc.at("training").contains("end_shift"));  // ends at one point: no key (LASA's bytes)
+
+  // Robot demonstrations ending apart were shifted to their mean: the shifts are recorded.
+  m.training.end_shift = {0.01, -0.02, 0.0, -0.01, 0.02, 0.0};
+  roam_host::write_model_file(m, (dir / "m3_shifted.json").string());
+  const json shifted = json::parse(read_bytes(dir / "m3_shifted.json"));
+  CHECK(shifted.at("training").at("end_shift") == json::parse("[[0.01,-0.02,0.0],[-0.01,0.02,0.0]]"));
+  const ModelData back_shifted = roam_host::read_model_file((dir / "m3_shifted.json").string());
+  CHECK(back_shifted.training.end_shift == m.training.end_shift);
+  check_same(m, back_shifted);
+  json bad = shifted;
+  bad["training"]["end_shift"][1] = json::parse("[0.01, 0.02]");
+  std::ofstream((dir / "bad_shift.json").string()) << bad.dump();
+  CHECK(contains(read_error(dir / "bad_shift.json"), "training.end_shift[1]: expected 3 numbers, got 2"));
   fs::remove_all(dir);
 }
 

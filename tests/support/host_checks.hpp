@@ -65,6 +65,20 @@ inline fs::path lasa_dir() {
   return dir;
 }
 
+// The ds-opt robot demonstrations (3D KUKA sets): $ROAM_DSOPT_DIR, else ../shared/datasets/ds-opt
+// beside the checkout. Missing is a failure, like the LASA dataset, never a skip.
+inline fs::path ds_opt_dir() {
+  const char* env = std::getenv("ROAM_DSOPT_DIR");
+  const fs::path dir = env != nullptr && *env != '\0'
+                           ? fs::path(env)
+                           : fs::path(ROAM_SOURCE_DIR) / ".." / "shared" / "datasets" / "ds-opt";
+  if (!fs::is_regular_file(dir / "3D_sink.mat")) {
+    FAIL("ds-opt dataset not found at " << dir.string()
+                                        << " (set ROAM_DSOPT_DIR to the directory of 3D_sink.mat, …)");
+  }
+  return dir;
+}
+
 }  // namespace roam_test
 
 #endif  // ROAM_TESTS_HOST_CHECKS_HPP_INCLUDED

@@ -55,6 +55,46 @@ void require_regular_file(const std::string& path) {
 }
 
 
+std::vector<int> select_demos(const std::string& source, const std::vector<int>& demos,
+                              std::size_t available) {
+  std::vector<int> selected = demos;
+  if (selected.empty()) {
+    for (std::size_t i = 1; i <= available; ++i) selected.push_back(static_cast<int>(i));
+  }
+  std::vector<bool> seen(available, false);
+  for (int index : selected) {
+    if (index < 1 || static_cast<std::size_t>(index) > available) {
+      fail(source, "demo " + std::to_string(index) + " out of range: the file has " +
+                       std::to_string(available) + " demos (1.." + std::to_string(available) +
+                       ")");
+    }
+    if (seen[static_cast<std::size_t>(index - 1)]) {
+      fail(source, "demo " + std::to_string(index) + " selected twice");
+    }
+    seen[static_cast<std::size_t>(index - 1)] = true;
+  }
+  return selected;
+}
+
+Demonstration subsample_demo(const MatSamples& s, std::size_t dim, int subsample) {
+  const auto step = static_cast<std::size_t>(subsample);
+  const std::size_t kept = subsampled_count(s.count, subsample);
+  Demonstration demo;
+  const double* last = s.position + (s.count - 1) * s.stride;
+  demo.end_position.assign(last, last + dim);
+  demo.t.reserve(kept);
+  demo.position.reserve(kept * dim);
+  demo.velocity.reserve(kept * dim);
+  for (std::size_t k = 0; k < s.count; k += step) {
+    demo.t.push_back(s.t != nullptr ? s.t[k] : static_cast<double>(k) * s.dt);
+    for (std::size_t d = 0; d < dim; ++d) {
+      demo.position.push_back(s.position[k * s.stride + d]);
+      demo.velocity.push_back(s.velocity[k * s.stride + d]);
+    }
+  }
+  return demo;
+}
+
 const char* skip_plus(std::string_view text) {
   const bool plus = text.size() >= 2 && text[0] == '+' && text[1] != '-';
   return plus ? text.data() + 1 : text.data();

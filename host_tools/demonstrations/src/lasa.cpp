@@ -4,7 +4,6 @@
 #include <vector>
 
 #include "loader_support.hpp"
-#include "mat_integrity.hpp"
 #include "matio_reader.hpp"
 #include "roam_demonstrations/demonstrations.hpp"
 
@@ -14,18 +13,10 @@ using namespace detail;
 
 DemonstrationSet load_lasa(const std::string& path, const std::vector<int>& demos, int subsample) {
   check_subsample(subsample);
-  require_regular_file(path);
-  const std::uintmax_t limit = check_mat_file_integrity(path);
-
-  const MatFile mat{Mat_Open(path.c_str(), MAT_ACC_RDONLY)};
-  if (!mat) fail(path, "libmatio cannot open it as a MAT-file (damaged header?)");
-  // Headers first (no data): they must not claim more than the file holds.
-  if (const MatVar info{Mat_VarReadInfo(mat.get(), "demos")}) {
-    check_claimed_sizes(path, *info, "demos", limit);
-  }
-  const MatVar cells{Mat_VarRead(mat.get(), "demos")};
+  const CheckedMatFile file = open_checked_mat_file(path);
+  const MatVar cells = read_checked_variable(path, file, "demos");
   if (!cells) {
-    const std::string names = variable_names(mat.get());
+    const std::string names = variable_names(file.mat.get());
     fail(path, "no variable \"demos\" (" +
                    (names.empty() ? std::string("the file holds no readable variables")
                                   : "the file holds: " + names) +
@@ -41,27 +32,12 @@ DemonstrationSet load_lasa(const std::string& path, const std::vector<int>& demo
                    " cell array without its cells (is the file damaged?)");
   }
 
-  std::vector<int> selected = demos;
-  if (selected.empty()) {
-    for (std::size_t i = 1; i <= available; ++i) selected.push_back(static_cast<int>(i));
-  }
-  std::vector<bool> seen(available, false);
-  for (int index : selected) {
-    if (index < 1 || static_cast<std::size_t>(index) > available) {
-      fail(path, "demo " + std::to_string(index) + " out of range: the file has " +
-                     std::to_string(available) + " demos (1.." + std::to_string(available) + ")");
-    }
-    if (seen[static_cast<std::size_t>(index - 1)]) {
-      fail(path, "demo " + std::to_string(index) + " selected twice");
-    }
-    seen[static_cast<std::size_t>(index - 1)] = true;
-  }
+  const std::vector<int> selected = select_demos(path, demos, available);
 
   DemonstrationSet set;
   set.dimension = 2;
   set.source = path;
   const std::size_t dim = 2;
-  const auto step = static_cast<std::size_t>(subsample);
   for (int index : selected) {
     const std::string name = "demos{" + std::to_string(index) + "}";
     matvar_t* cell = Mat_VarGetCell(cells.get(), index - 1);  // owned by `cells`
@@ -100,21 +76,14 @@ DemonstrationSet load_lasa(const std::string& path, const std::vector<int>& demo
     }
     const std::string too_few = too_few_samples(pos.columns, subsample);
     if (!too_few.empty()) fail(path, name + ": " + too_few);
-    const std::size_t kept = subsampled_count(pos.columns, subsample);
-
-    // Column-major 2×n is already row-major [n][2]: sample k is data[2k], data[2k+1].
-    Demonstration demo;
-    demo.end_position.assign(pos.data + (pos.columns - 1) * dim, pos.data + pos.columns * dim);
-    demo.t.reserve(kept);
-    demo.position.reserve(kept * dim);
-    demo.velocity.reserve(kept * dim);
-    for (std::size_t k = 0; k < pos.columns; k += step) {
-      demo.t.push_back(t.data[k]);
-      for (std::size_t d = 0; d < dim; ++d) {
-        demo.position.push_back(pos.data[k * dim + d]);
-        demo.velocity.push_back(vel.data[k * dim + d]);
-      }
-    }
+    // Column-major 2×n: sample k is data[2k], data[2k+1].
+    MatSamples samples;
+    samples.position = pos.data;
+    samples.velocity = vel.data;
+    samples.stride = dim;
+    samples.t = t.data;
+    samples.count = pos.columns;
+    Demonstration demo = subsample_demo(samples, dim, subsample);
     set.demos.push_back(std::move(demo));
   }
   return set;

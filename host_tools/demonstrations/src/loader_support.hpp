@@ -6,6 +6,9 @@
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <vector>
+
+#include "roam_demonstrations/demonstrations.hpp"
 
 namespace roam_host::detail {
 
@@ -21,6 +24,24 @@ void check_subsample(int subsample);
 std::size_t subsampled_count(std::size_t n, int subsample);
 /// Empty when the `n` samples of a demo, subsampled, leave enough; else what is wrong.
 std::string too_few_samples(std::size_t n, int subsample);
+
+/// The 1-based demo numbers to load out of `available` (`demos` empty: all, in order);
+/// InputError naming `source` for a number out of range or given twice.
+std::vector<int> select_demos(const std::string& source, const std::vector<int>& demos,
+                              std::size_t available);
+
+/// Samples 0, s, 2s, … of a demo of n samples as the MAT-files store it, column-major:
+/// sample k's position at position[k·stride + d], its velocity at velocity[k·stride + d], its
+/// time at t[k] (t null: k·dt). end_position is sample n − 1's position.
+struct MatSamples {
+  const double* position = nullptr;
+  const double* velocity = nullptr;
+  std::size_t stride = 0;
+  const double* t = nullptr;
+  double dt = 0.0;
+  std::size_t count = 0;
+};
+Demonstration subsample_demo(const MatSamples& samples, std::size_t dim, int subsample);
 
 /// Missing files and directories get their own message instead of the reader's vaguer one (a
 /// directory even "opens" as a stream on Linux and fails only on the first read); a file over

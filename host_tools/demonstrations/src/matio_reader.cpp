@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "loader_support.hpp"
+#include "mat_integrity.hpp"
 
 namespace roam_host::detail {
 
@@ -199,6 +200,28 @@ void require_finite(const std::string& source, const std::string& where, const D
       }
     }
   }
+}
+
+CheckedMatFile open_checked_mat_file(const std::string& path) {
+  require_regular_file(path);
+  CheckedMatFile file;
+  file.limit = check_mat_file_integrity(path);
+  file.mat.reset(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
+  if (!file.mat) fail(path, "libmatio cannot open it as a MAT-file (damaged header?)");
+  return file;
+}
+
+bool has_variable(const CheckedMatFile& file, const char* name) {
+  return MatVar{Mat_VarReadInfo(file.mat.get(), name)} != nullptr;
+}
+
+// Headers first (no data): they must not claim more than the file holds.
+MatVar read_checked_variable(const std::string& path, const CheckedMatFile& file,
+                             const char* name) {
+  if (const MatVar info{Mat_VarReadInfo(file.mat.get(), name)}) {
+    check_claimed_sizes(path, *info, name, file.limit);
+  }
+  return MatVar{Mat_VarRead(file.mat.get(), name)};
 }
 
 // The names of the top-level variables, for the "no variable demos" message.

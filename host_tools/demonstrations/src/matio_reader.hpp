@@ -1,4 +1,4 @@
-// matio_reader.hpp — libmatio for the LASA loader: handles that free themselves, a variable
+// matio_reader.hpp — libmatio for the MAT-file loaders (LASA, ds-opt): handles that free themselves, a variable
 // described for messages, and checks that a container read from a file is whole before
 // libmatio's accessors (which trust their argument) are called. Private to roam_demonstrations.
 #ifndef ROAM_DEMONSTRATIONS_MATIO_READER_HPP_INCLUDED
@@ -55,6 +55,19 @@ DoubleMatrix double_matrix(const std::string& source, const std::string& where, 
 /// InputError naming the first non-finite element, MATLAB-style `where(row,column)`.
 void require_finite(const std::string& source, const std::string& where, const DoubleMatrix& matrix,
                     std::size_t rows);
+
+/// A MAT-file opened for reading after check_mat_file_integrity (mat_integrity.hpp) passed;
+/// `limit` is the bound it returned. InputError naming `path` when it cannot be opened.
+struct CheckedMatFile {
+  MatFile mat;
+  std::uintmax_t limit = 0;
+};
+CheckedMatFile open_checked_mat_file(const std::string& path);
+/// Whether the file has a top-level variable `name` (headers only, nothing read).
+bool has_variable(const CheckedMatFile& file, const char* name);
+/// Reads the variable `name` after check_claimed_sizes passed on its headers; null when absent.
+MatVar read_checked_variable(const std::string& path, const CheckedMatFile& file,
+                             const char* name);
 
 /// The names of the top-level variables, for the "no variable demos" message.
 std::string variable_names(mat_t* mat);

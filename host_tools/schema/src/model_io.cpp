@@ -69,6 +69,13 @@ void write_model_file(const ModelData& m, const std::string& path) {
   t["seed"] = m.training.seed;
   t["samples"] = m.training.samples;
   t["clipped_fraction"] = m.training.clipped_fraction;
+  if (!m.training.end_shift.empty()) {  // absent for data that ended at one point (LASA)
+    json shifts = json::array();
+    for (std::size_t i = 0; i + std::size_t(d) <= m.training.end_shift.size(); i += std::size_t(d)) {
+      shifts.push_back(vec_json(&m.training.end_shift[i], d));
+    }
+    t["end_shift"] = shifts;
+  }
   j["training"] = t;
   j["normalization"] = {{"mean", m.position_mean}, {"scale", m.position_scale}};
   j["attractor"] = m.attractor;
@@ -133,7 +140,7 @@ ModelData read_model_file(const std::string& path) {
 
   const JsonNode t = root.member("training");
   t.expect_object_with_keys({"source", "data_hash", "demos", "subsample", "clusters", "seed", "samples",
-                             "clipped_fraction"});
+                             "clipped_fraction", "end_shift"});
   m.training.source = t.member("source").string();
   {
     const JsonNode h = t.member("data_hash");
@@ -159,6 +166,13 @@ ModelData read_model_file(const std::string& path) {
   }
   m.training.samples = int(t.member("samples").integer());
   m.training.clipped_fraction = t.member("clipped_fraction").number();
+  if (const auto shifts = t.optional_member("end_shift")) {
+    if (shifts->array_size() == 0) shifts->fail("expected one shift per demonstration (leave it out for none)");
+    for (std::size_t i = 0; i < shifts->array_size(); ++i) {
+      const auto v = read_vector(shifts->element(i), d);
+      m.training.end_shift.insert(m.training.end_shift.end(), v.begin(), v.end());
+    }
+  }
 
   const JsonNode norm = root.member("normalization");
   norm.expect_object_with_keys({"mean", "scale"});

@@ -22,6 +22,10 @@ struct TrainingInfo {
   std::uint64_t seed = 0;
   int samples = 0;
   double clipped_fraction = 0.0;   // training samples whose deviation exceeded the clip
+  /// [demos][D]: what was added to each training demonstration's positions so that all end at
+  /// the mean end point (DemonstrationSet::end_shift); empty when they ended at one point. In
+  /// the file as `end_shift` (an array of D-vectors), written only when not empty.
+  std::vector<double> end_shift;
   double training_time_s = 0.0;   // measured by the learner; not stored in model files
 };
 
