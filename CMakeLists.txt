@@ -38,6 +38,7 @@ target_link_libraries(roam_example_scenes INTERFACE roam::core)
 
 include(cmake/RoamModel.cmake)
 include(cmake/RoamLasaModels.cmake)  # roam_lasa_model(): LASA models learned at build time
+include(cmake/RoamDsOptData.cmake)  # the ds-opt robot demonstrations, read from a path
 if(ROAM_BUILD_PORT)
   add_subdirectory(port)
 endif()

@@ -4,10 +4,12 @@ find_package(CLI11 REQUIRED)
 add_executable(roam
   src/main.cpp
   src/cli_options.cpp
+  src/bench_support.cpp
   src/cmd_export.cpp
   src/cmd_field.cpp
   src/cmd_lasa_bench.cpp
   src/cmd_learn.cpp
+  src/cmd_learn_bench.cpp
   src/cmd_plot.cpp
   src/cmd_robot.cpp
   src/cmd_rollout.cpp)

@@ -374,6 +374,60 @@ roam_cli_test(plot_model_schema_99
   OUTPUT ${cli_out}/never_written_model.png OUTPUT_KIND absent
   FIXTURES_REQUIRED corrupt_model)
 
+# ---- robot demonstrations (ds-opt, 3D, metres): learn --mat and learn-bench ------------------
+# The four KUKA sets from $ROAM_DSOPT_DIR (cmake/RoamDsOptData.cmake); without them these tests
+# fail saying so, as the LASA ones do.
+roam_dsopt_missing(dsopt_missing SETS ${ROAM_DSOPT_KUKA_SETS})
+if(dsopt_missing)
+  message(WARNING "ds-opt dataset not found (${ROAM_DSOPT_DIR}; set ROAM_DSOPT_DIR): the "
+                  "robot-demonstration CLI tests will fail")
+  roam_dsopt_missing_test(cli_learn_mat_3d MISSING ${dsopt_missing} FIXTURES_SETUP dsopt_model)
+  roam_dsopt_missing_test(cli_learn_bench_kuka MISSING ${dsopt_missing})
+else()
+  set(dsopt_model ${models}/cshape_top.json)
+  roam_cli_test(learn_mat_3d
+    ARGS learn --mat ${ROAM_DSOPT_DIR}/3D_Cshape_top.mat --demos 1,3,5,7,9,11 --out ${dsopt_model}
+    EXIT_CODE 0
+    STDERR "roam learn: 6 demonstrations, .* ends shifted to their mean \\(at most 0\\.0[0-9]+\\); attractor \\("
+    OUTPUT ${dsopt_model} OUTPUT_KIND file
+    FIXTURES_SETUP dsopt_model)
+  # Same input and seed, same bytes, in 3D too.
+  roam_cli_test(learn_mat_3d_again
+    ARGS learn --mat ${ROAM_DSOPT_DIR}/3D_Cshape_top.mat --demos 1,3,5,7,9,11
+         --out ${models}/cshape_top_again.json
+    EXIT_CODE 0 OUTPUT ${models}/cshape_top_again.json OUTPUT_KIND file
+    FIXTURES_SETUP dsopt_model_again)
+  add_test(NAME cli_learn_mat_3d_same_bytes
+           COMMAND ${CMAKE_COMMAND} -E compare_files ${dsopt_model} ${models}/cshape_top_again.json)
+  set_tests_properties(cli_learn_mat_3d_same_bytes PROPERTIES
+                       FIXTURES_REQUIRED "dsopt_model;dsopt_model_again")
+  # From half a metre away, a rollout of the 3D model ends within 1 mm of the attractor (the
+  # command's "within 1" is LASA's unit; metres need the distance itself).
+  roam_cli_test(rollout_3d_model
+    ARGS rollout --model ${dsopt_model} --from -0.2,-0.2,0.5 --dt 0.01 --steps 3000
+         --out ${cli_out}/rollout_3d_model.csv
+    EXIT_CODE 0 STDERR "final distance to the attractor ([0-9.]+e-[0-9]+|0\\.000[0-9]*) "
+    OUTPUT ${cli_out}/rollout_3d_model.csv OUTPUT_FIRST_LINE "t,x,y,z,vx,vy,vz" OUTPUT_LINES 3002
+    FIXTURES_REQUIRED dsopt_model)
+  # learn-bench on the four KUKA sets: "4 of 4" = every train, test and random start of every
+  # set reaches 1 cm of its attractor. About a second in the release build.
+  roam_cli_test(learn_bench_kuka
+    ARGS learn-bench --data ${ROAM_DSOPT_DIR} --sets 3D_sink,3D_Cshape_top,3D-cube-pick,3D_viapoint_1
+         --out ${cli_out}/learn_bench.csv
+    EXIT_CODE 0 STDERR "roam learn-bench: wrote .*; 4 of 4 sets converge from every start"
+    OUTPUT ${cli_out}/learn_bench.csv
+    OUTPUT_FIRST_LINE "set,dimension,train_demos,test_demos,clusters,support_vectors,table_bytes_float,train_time_s,max_end_shift,rmse_train,rmse_test,edot_train,edot_test,dtwd_train,dtwd_test,train_starts,train_reached,test_starts,test_reached,random_starts,random_reached,all_converged"
+    OUTPUT_LINES 5)
+endif()
+roam_cli_test(learn_bench_unknown_set
+  ARGS learn-bench --data ${data} --sets nothing_here --out ${cli_out}/never_written_bench.csv
+  EXIT_CODE 2 STDERR "^roam: error: --sets: no file .*nothing_here\\.mat"
+  OUTPUT ${cli_out}/never_written_bench.csv OUTPUT_KIND absent)
+roam_cli_test(learn_bench_no_mat_files
+  ARGS learn-bench --data ${scenes} --out ${cli_out}/never_written_bench.csv
+  EXIT_CODE 2 STDERR "^roam: error: --data: no \\.mat files in "
+  OUTPUT ${cli_out}/never_written_bench.csv OUTPUT_KIND absent)
+
 # ---- roam stream / roam drive-sim: bounded options, no silent opt-out (issue 14 items 4, 5) ---
 # Refused at the command line, before any CAN interface is opened: the interface named here
 # does not exist, so a check that is missing shows as a different error (the interface's).

@@ -744,6 +744,55 @@ TEST_CASE("learner: 3D helices learn a model whose every rollout converges") {
   fs::remove_all(dir);
 }
 
+// Real robot demonstrations: the four 3D KUKA sets of ds-opt (metres), learned from their
+// odd-numbered demonstrations as roam learn-bench does. The tree, the local-attractor invariant,
+// rollouts from every demonstration start (train and test) and random starts within 1 cm, a
+// model file round trip and byte-identical output for the same input and seed, in 3D.
+TEST_CASE("learner: the 3D KUKA sets (ds-opt) learn models whose every rollout reaches 1 cm") {
+  const fs::path dir = scratch_directory("kuka");
+  std::ostringstream report;
+  for (const char* name : {"3D_sink", "3D_Cshape_top", "3D-cube-pick", "3D_viapoint_1"}) {
+    CAPTURE(std::string(name));
+    const std::string file = (ds_opt_dir() / (std::string(name) + ".mat")).string();
+    const DemonstrationSet all = roam_host::load_ds_opt(file, {}, 2);
+    DemonstrationSet train, test;
+    train.dimension = test.dimension = 3;
+    for (std::size_t i = 0; i < all.demos.size(); ++i) (i % 2 == 0 ? train : test).demos.push_back(all.demos[i]);
+    roam_host::align_end_points(train);
+    roam_host::align_end_points(test, train.demos.front().end_position);
+    const ModelData m = roam_host::learn_model(train, LearnOptions{});
+    REQUIRE(m.dimension == 3);
+    REQUIRE(roam::model_is_valid(m.view<3>()));
+    check_tree(m);
+    check_local_attractors<3>(m, name);
+    CHECK((physical_attractor<3>(m) - Vec<3>(Eigen::Map<const Vec<3>>(train.demos[0].end_position.data()))).norm() <
+          1e-9);
+    RolloutStats stats;
+    check_rollouts<3>(m, demo_starts<3>(train), std::string(name) + " train starts", 0.01, &stats);
+    check_rollouts<3>(m, demo_starts<3>(test), std::string(name) + " test starts", 0.01, &stats);
+    check_rollouts<3>(m, random_starts<3>(m, 30, 99), std::string(name) + " random starts", 0.01, &stats);
+    report << name << " K=" << m.cluster_count << " " << stats.worst_steps << " steps; ";
+
+    const std::string a = (dir / "a.json").string(), b = (dir / "b.json").string();
+    roam_host::write_model_file(m, a);
+    const ModelData back = roam_host::read_model_file(a);
+    CHECK(back.centers == m.centers);
+    CHECK(back.support_vectors == m.support_vectors);
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(-2.0, 2.0);
+    int same = 0;
+    for (int i = 0; i < 200; ++i) {
+      const Vec<3> x = to_physical<3>(m, Vec<3>(u(rng), u(rng), u(rng)));
+      same += roam::evaluate_learned(back.view<3>(), x).velocity == roam::evaluate_learned(m.view<3>(), x).velocity;
+    }
+    CHECK(same == 200);
+    roam_host::write_model_file(roam_host::learn_model(train, LearnOptions{}), b);
+    CHECK(read_bytes(a) == read_bytes(b));  // same input and seed: same bytes
+  }
+  MESSAGE("KUKA sets: " << report.str());
+  fs::remove_all(dir);
+}
+
 // The bound is what is asserted, and the name says it. Measured in the release build on a
 // loaded 2-core machine: 0.003–0.11 s a shape, 1.1 s for all 30; the sanitize tier runs this
 // too, several times slower, hence the margin.

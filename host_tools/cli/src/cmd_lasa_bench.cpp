@@ -3,23 +3,20 @@
 // DTW distance of rollouts from sample 20 (train 1–4, test 5–7); plus convergence of rollouts
 // from the 7 demonstration starts and from 100 seeded random starts in the region of influence.
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "commands.hpp"
 #include "roam_codegen/export.hpp"
 #include "roam_demonstrations/demonstrations.hpp"
 #include "roam_learning/learner.hpp"
 #include "roam_learning/metrics.hpp"
-#include "roam_schema/atomic_file.hpp"
-#include "roam_schema/csv_io.hpp"
 #include "roam_schema/errors.hpp"
 
 namespace roam_cli {
@@ -52,41 +49,6 @@ struct ShapeResult {
   int demo_starts = 0, demo_reached = 0, random_starts = 0, random_reached = 0;
 };
 
-metrics::Trajectory stack(const roam_host::DemonstrationSet& set, bool velocity) {
-  metrics::Trajectory t;
-  t.dim = set.dimension;
-  for (const auto& d : set.demos) {
-    const auto& v = velocity ? d.velocity : d.position;
-    t.x.insert(t.x.end(), v.begin(), v.end());
-  }
-  return t;
-}
-
-std::vector<metrics::Trajectory> each(const roam_host::DemonstrationSet& set) {
-  std::vector<metrics::Trajectory> out;
-  for (const auto& d : set.demos) out.push_back(metrics::Trajectory{set.dimension, d.position});
-  return out;
-}
-
-double mean_dtwd(const metrics::VectorField& f, const roam_host::DemonstrationSet& set) {
-  const auto results = metrics::dtwd_split(f, each(set));
-  double sum = 0;
-  for (const auto& r : results) sum += r.value;
-  return sum / double(results.size());
-}
-
-// Reached = within 1 unit of the attractor within 3000 Euler steps of 0.01 s.
-bool converges(const roam::LearnedModel<double, 2>& m, roam::Vector<double, 2> x,
-               const roam::Vector<double, 2>& attractor) {
-  for (int step = 0; step < 3000; ++step) {
-    if ((x - attractor).norm() <= 1.0) return true;
-    const auto s = roam::evaluate_learned(m, x);
-    if (!s.ok()) return false;
-    x += 0.01 * s.velocity;
-  }
-  return (x - attractor).norm() <= 1.0;
-}
-
 ShapeResult bench_shape(const std::string& dir, const std::string& name, bool multi,
                         const BenchOptions& o) {
   const std::string path = (std::filesystem::path(dir) / (name + ".mat")).string();
@@ -96,12 +58,7 @@ ShapeResult bench_shape(const std::string& dir, const std::string& name, bool mu
   roam_host::LearnOptions lo;
   lo.seed = o.seed;
   const roam_host::ModelData model = roam_host::learn_model(train, lo);
-  const auto view = model.view<2>();
-  const metrics::VectorField field = [&view](const double* x, double* v) {
-    const auto s = roam::evaluate_learned(view, roam::Vector<double, 2>(x[0], x[1]));
-    v[0] = s.velocity[0];
-    v[1] = s.velocity[1];
-  };
+  const metrics::VectorField field = learned_field(model);
   ShapeResult r;
   r.name = name;
   r.multi = multi;
@@ -109,40 +66,22 @@ ShapeResult bench_shape(const std::string& dir, const std::string& name, bool mu
   r.support_vectors = model.support_vector_count();
   r.table_bytes_float = roam_codegen::table_bytes(model, roam_codegen::ScalarType::float32);
   r.train_time_s = model.training.training_time_s;
-  r.rmse_train = metrics::velocity_rmse(field, stack(train, false), stack(train, true));
-  r.rmse_test = metrics::velocity_rmse(field, stack(test, false), stack(test, true));
-  r.edot_train = metrics::edot(field, stack(train, false), stack(train, true));
-  r.edot_test = metrics::edot(field, stack(test, false), stack(test, true));
-  r.dtwd_train = mean_dtwd(field, train);
-  r.dtwd_test = mean_dtwd(field, test);
+  const SplitAccuracy on_train = split_accuracy(field, train, 0.1);
+  const SplitAccuracy on_test = split_accuracy(field, test, 0.1);
+  r.rmse_train = on_train.rmse;
+  r.rmse_test = on_test.rmse;
+  r.edot_train = on_train.edot;
+  r.edot_test = on_test.edot;
+  r.dtwd_train = on_train.dtwd;
+  r.dtwd_test = on_test.dtwd;
 
-  const auto a = model.physical_attractor();
-  const roam::Vector<double, 2> attractor(a[0], a[1]);
-  for (const auto& d : all.demos) {
-    ++r.demo_starts;
-    if (converges(view, roam::Vector<double, 2>(d.position[0], d.position[1]), attractor)) ++r.demo_reached;
-  }
-  // Random starts, uniform over the union of the regions of influence.
-  std::mt19937_64 rng(o.seed * 7919 + 17);
-  roam::Vector<double, 2> lo_n = roam::Vector<double, 2>::Constant(1e300), hi_n = -lo_n;
-  for (int k = 0; k < model.cluster_count; ++k) {
-    const roam::Vector<double, 2> c(model.centers[2 * k], model.centers[2 * k + 1]);
-    lo_n = lo_n.cwiseMin(c - roam::Vector<double, 2>::Constant(model.region_radius));
-    hi_n = hi_n.cwiseMax(c + roam::Vector<double, 2>::Constant(model.region_radius));
-  }
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (int tries = 0; r.random_starts < o.random_starts && tries < 1000 * o.random_starts; ++tries) {
-    const roam::Vector<double, 2> xn(lo_n[0] + u(rng) * (hi_n[0] - lo_n[0]), lo_n[1] + u(rng) * (hi_n[1] - lo_n[1]));
-    double best = 1e300;
-    for (int k = 0; k < model.cluster_count; ++k) {
-      best = std::min(best, (xn - roam::Vector<double, 2>(model.centers[2 * k], model.centers[2 * k + 1])).norm());
-    }
-    if (best > model.region_radius) continue;
-    const roam::Vector<double, 2> x(model.position_mean[0] + model.position_scale[0] * xn[0],
-                                    model.position_mean[1] + model.position_scale[1] * xn[1]);
-    ++r.random_starts;
-    if (converges(view, x, attractor)) ++r.random_reached;
-  }
+  // Reached = within 1 unit (LASA's millimetre-like units) of the attractor.
+  const auto starts = demo_starts(all);
+  r.demo_starts = int(starts.size());
+  r.demo_reached = count_converged(model, starts, 1.0);
+  const auto randoms = random_starts(model, o.seed, o.random_starts);
+  r.random_starts = int(randoms.size());
+  r.random_reached = count_converged(model, randoms, 1.0);
   return r;
 }
 
@@ -217,34 +156,21 @@ void run_bench(const BenchOptions& o) {
   print_mean(single, "mean (single)");
   print_mean(multi, "mean (multi)");
 
-  roam_host::NumberTable table;
-  table.columns = 16;
-  std::vector<std::string> names;
+  std::vector<ReportRow> rows;
   for (const auto& r : results) {
-    names.push_back(r.name);
-    for (double v : {double(r.multi), double(r.clusters), double(r.support_vectors), r.train_time_s, r.rmse_train,
-                     r.rmse_test, r.edot_train, r.edot_test, r.dtwd_train, r.dtwd_test, double(r.demo_starts),
-                     double(r.demo_reached), double(r.random_starts), double(r.random_reached),
+    rows.push_back({r.name,
+                    {double(r.multi), double(r.clusters), double(r.support_vectors), r.train_time_s,
+                     r.rmse_train, r.rmse_test, r.edot_train, r.edot_test, r.dtwd_train, r.dtwd_test,
+                     double(r.demo_starts), double(r.demo_reached), double(r.random_starts),
+                     double(r.random_reached),
                      double(r.demo_reached == r.demo_starts && r.random_reached == r.random_starts),
-                     double(r.table_bytes_float)}) {
-      table.values.push_back(v);
-    }
+                     double(r.table_bytes_float)}});
   }
-  // The shape name is not a number: write the report by hand, atomically via csv writer rows.
-  std::ostringstream csv;
-  csv << "shape,multi_model,clusters,support_vectors,train_time_s,rmse_train,rmse_test,edot_train,edot_test,"
-         "dtwd_train,dtwd_test,demo_starts,demo_reached,random_starts,random_reached,all_converged,"
-         "table_bytes_float\n";
-  for (std::size_t r = 0; r < results.size(); ++r) {
-    csv << names[r];
-    for (std::size_t c = 0; c < std::size_t(table.columns); ++c) {
-      char buf[40];
-      std::snprintf(buf, sizeof buf, ",%.10g", table.values[r * std::size_t(table.columns) + c]);
-      csv << buf;
-    }
-    csv << "\n";
-  }
-  roam_host::write_text_file_atomically(o.out, csv.str());
+  write_report_csv(o.out,
+                   "shape,multi_model,clusters,support_vectors,train_time_s,rmse_train,rmse_test,"
+                   "edot_train,edot_test,dtwd_train,dtwd_test,demo_starts,demo_reached,"
+                   "random_starts,random_reached,all_converged,table_bytes_float",
+                   rows);
   bool all = true;
   for (const auto& r : results) all &= r.demo_reached == r.demo_starts && r.random_reached == r.random_starts;
   std::fprintf(stderr, "roam lasa-bench: wrote %s; convergence %s\n", o.out.c_str(), all ? "100%" : "NOT 100%");

@@ -17,6 +17,7 @@ void add_field_command(CLI::App& roam);
 void add_rollout_command(CLI::App& roam);
 void add_plot_command(CLI::App& roam);
 void add_lasa_bench_command(CLI::App& roam);
+void add_learn_bench_command(CLI::App& roam);
 void add_export_command(CLI::App& roam);
 void add_robot_command(CLI::App& roam);
 #ifdef ROAM_HAVE_PORT
@@ -29,7 +30,8 @@ using AddCommand = void (*)(CLI::App& roam);
 /// In the order `roam --help` lists them.
 inline constexpr AddCommand kCommands[] = {add_learn_command, add_field_command,
                                             add_rollout_command, add_plot_command,
-                                            add_lasa_bench_command, add_export_command,
+                                            add_lasa_bench_command, add_learn_bench_command,
+                                            add_export_command,
                                             add_robot_command
 #ifdef ROAM_HAVE_PORT
                                             , add_drive_sim_command, add_stream_command, add_record_command
