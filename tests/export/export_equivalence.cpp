@@ -8,6 +8,7 @@
 #include <doctest/doctest.h>
 
 #include "exported_scenes.hpp"
+#include "dsopt_models.hpp"
 #include "lasa_models.hpp"
 #include "roam_codegen/export.hpp"
 #include "roam_schema/model.hpp"
@@ -74,19 +75,28 @@ struct Worst {
   }
 };
 
+// The angle between two vectors of any dimension, from |a|²|b|² − (a·b)² (accurate near 0).
+template <int D>
+double angle_between(const roam::Vector<double, D>& a, const roam::Vector<double, D>& b) {
+  const double dot = a.dot(b);
+  const double cross2 = std::max(0.0, a.squaredNorm() * b.squaredNorm() - dot * dot);
+  return std::atan2(std::sqrt(cross2), dot);
+}
+
 // Whether the double field itself is smooth enough at x to be compared with a quantized
 // evaluation: direction and relative speed change by less than 20 per unit length around x
 // (at 1e-3 units, 65 LSB of Q16.16). Where the field is steeper (cell faces, the ball's border,
 // the fade at the attractor), rounding the input alone moves the answer by a lot.
-bool well_conditioned(const roam::LearnedModel<double, 2>& m, const roam::Vector<double, 2>& x,
-                      const roam::Vector<double, 2>& v) {
+template <int D>
+bool well_conditioned(const roam::LearnedModel<double, D>& m, const roam::Vector<double, D>& x,
+                      const roam::Vector<double, D>& v) {
 #if defined(ROAM_EXPORT_SCALAR_q16_16)
   const double h = 1e-3;
-  for (const auto& dx : {roam::Vector<double, 2>(h, 0), roam::Vector<double, 2>(0, h)}) {
+  for (int axis = 0; axis < D; ++axis) {
     for (double sign : {-1.0, 1.0}) {
-      const roam::Vector<double, 2> w = roam::evaluate_learned(m, roam::Vector<double, 2>(x + sign * dx)).velocity;
-      const double cross = std::abs(v[0] * w[1] - v[1] * w[0]);
-      if (std::atan2(cross, v.dot(w)) > 20 * h) return false;
+      const roam::Vector<double, D> dx = sign * h * roam::Vector<double, D>::Unit(axis);
+      const roam::Vector<double, D> w = roam::evaluate_learned(m, roam::Vector<double, D>(x + dx)).velocity;
+      if (angle_between<D>(v, w) > 20 * h) return false;
       if (std::abs(w.norm() - v.norm()) > 20 * h * v.norm()) return false;
     }
   }
@@ -96,56 +106,59 @@ bool well_conditioned(const roam::LearnedModel<double, 2>& m, const roam::Vector
   return true;
 }
 
-template <typename Table>
-void check_model(const Table& table, const char* file, const char* name) {
+// `reach`: the rollouts' "arrived" distance in the model's units (LASA 1, robot data 1 cm).
+template <int D, typename Table>
+void check_model(const Table& table, const char* file, const char* name, double reach) {
   using S = std::remove_cv_t<std::remove_reference_t<decltype(table.position_mean[0])>>;
+  using V = roam::Vector<double, D>;
   const roam_host::ModelData m = roam_host::read_model_file(file);
-  REQUIRE(m.dimension == 2);
-  const auto ref = m.view<2>();
+  REQUIRE(m.dimension == D);
+  const auto ref = m.view<D>();
   REQUIRE(roam::model_is_valid(table));
   Worst grid;
   // Dense grid over the regions of influence (and a margin outside them).
-  double lo[2], hi[2];
-  for (int i = 0; i < 2; ++i) {
+  double lo[D], hi[D];
+  for (int i = 0; i < D; ++i) {
     lo[i] = 1e300;
     hi[i] = -1e300;
     for (int k = 0; k < m.cluster_count; ++k) {
-      const double c = m.position_mean[i] + m.position_scale[i] * m.centers[std::size_t(2 * k + i)];
+      const double c = m.position_mean[i] + m.position_scale[i] * m.centers[std::size_t(D * k + i)];
       const double r = 1.2 * m.position_scale[i] * m.region_radius;
       lo[i] = std::min(lo[i], c - r);
       hi[i] = std::max(hi[i], c + r);
     }
   }
+  const int n = D == 2 ? 120 : 32;
+  int total = 1;
+  for (int i = 0; i < D; ++i) total *= n;
   int skipped_faces = 0, steep = 0;
   int inside = 0;  // compared points inside a region of influence (where the model acts)
-  for (int j = 0; j < 120; ++j) {
-    for (int i = 0; i < 120; ++i) {
-      const roam::Vector<double, 2> x(lo[0] + (hi[0] - lo[0]) * (i + 0.5) / 120,
-                                      lo[1] + (hi[1] - lo[1]) * (j + 0.5) / 120);
-      const auto a = roam::evaluate_learned(ref, x);
-      const auto b = roam::evaluate_learned(table, from_double<S, 2>(x));
-      REQUIRE(a.ok());
-      REQUIRE(b.ok());
-      // The field changes cluster across a cell face: a point that the rounded tables put in
-      // the neighbouring cell is compared there, not counted as an error.
-      if (a.cluster != b.cluster) {
-        ++skipped_faces;
-        continue;
-      }
-      if (a.velocity.norm() < 1e-3 * m.min_speed) continue;  // at the attractor: no direction
-      if (!well_conditioned(ref, x, a.velocity)) {
-        ++steep;
-        continue;
-      }
-      grid.add(to_double<S, 2>(b.velocity), a.velocity);
-      if ((a.status & roam::kInfoOutsideRegions) == 0) ++inside;
+  for (int idx = 0; idx < total; ++idx) {
+    V x;
+    for (int i = 0, rest = idx; i < D; ++i, rest /= n) x[i] = lo[i] + (hi[i] - lo[i]) * ((rest % n) + 0.5) / n;
+    const auto a = roam::evaluate_learned(ref, x);
+    const auto b = roam::evaluate_learned(table, from_double<S, D>(x));
+    REQUIRE(a.ok());
+    REQUIRE(b.ok());
+    // The field changes cluster across a cell face: a point that the rounded tables put in
+    // the neighbouring cell is compared there, not counted as an error.
+    if (a.cluster != b.cluster) {
+      ++skipped_faces;
+      continue;
     }
+    if (a.velocity.norm() < 1e-3 * m.min_speed) continue;  // at the attractor: no direction
+    if (!well_conditioned<D>(ref, x, a.velocity)) {
+      ++steep;
+      continue;
+    }
+    grid.add(to_double<S, D>(b.velocity), a.velocity);
+    if ((a.status & roam::kInfoOutsideRegions) == 0) ++inside;
   }
   std::printf("%-24s grid %5d points (%5d in the regions): worst direction %.2e rad, speed %.2e; %d on cell faces, %d steep\n",
               name, grid.points, inside, grid.angle, grid.speed, skipped_faces, steep);
   // The bounds below mean something only over a grid that really covers the regions: at least
-  // a quarter of the 120 × 120 points compared inside them.
-  CHECK(inside >= 120 * 120 / 4);
+  // a quarter (2D) or an eighth (3D: balls fill less of their bounding box) compared inside.
+  CHECK(inside >= total / (D == 2 ? 4 : 8));
   CHECK(grid.angle <= kDirectionTol);
   CHECK(grid.speed <= kSpeedTol);
   CHECK(skipped_faces <= grid.points / 500);
@@ -153,17 +166,17 @@ void check_model(const Table& table, const char* file, const char* name) {
 
   // Rollouts from the demonstration region: both converge, paths stay close.
   const auto a_phys = m.physical_attractor();
-  const roam::Vector<double, 2> attractor(a_phys[0], a_phys[1]);
+  const V attractor = Eigen::Map<const V>(a_phys.data());
   for (int k = 0; k < m.cluster_count; ++k) {
-    roam::Vector<double, 2> x(m.position_mean[0] + m.position_scale[0] * m.centers[std::size_t(2 * k)],
-                              m.position_mean[1] + m.position_scale[1] * m.centers[std::size_t(2 * k + 1)]);
-    roam::Vector<S, 2> y = from_double<S, 2>(x);
+    V x;
+    for (int i = 0; i < D; ++i) x[i] = m.position_mean[i] + m.position_scale[i] * m.centers[std::size_t(D * k + i)];
+    roam::Vector<S, D> y = from_double<S, D>(x);
     bool reached_a = false, reached_b = false;
     for (int step = 0; step < 3000 && !(reached_a && reached_b); ++step) {
       if (!reached_a) x += 0.01 * roam::evaluate_learned(ref, x).velocity;
       if (!reached_b) y += S(0.01) * roam::evaluate_learned(table, y).velocity;
-      reached_a = reached_a || (x - attractor).norm() <= 1.0;
-      reached_b = reached_b || (to_double<S, 2>(y) - attractor).norm() <= 1.0;
+      reached_a = reached_a || (x - attractor).norm() <= reach;
+      reached_b = reached_b || (to_double<S, D>(y) - attractor).norm() <= reach;
     }
     INFO(name, " rollout from the center of cluster ", k);
     CHECK(reached_a);
@@ -217,8 +230,15 @@ void check_scene(const Table& table, const char* file, const char* name) {
 }  // namespace
 
 TEST_CASE("exported model tables evaluate like their model files") {
-#define X(ns, shape, file) check_model(ns::model, file, #ns);
+#define X(ns, shape, file) check_model<2>(ns::model, file, #ns, 1.0);
   ROAM_LASA_MODELS(X)
+#undef X
+}
+
+// A 3D model learned from robot demonstrations (ds-opt, metres): arrived = within 1 cm.
+TEST_CASE("exported 3D model tables evaluate like their model files") {
+#define X(ns, shape, file) check_model<3>(ns::model, file, #ns, 0.01);
+  ROAM_DSOPT_MODELS(X)
 #undef X
 }
 
@@ -241,6 +261,10 @@ TEST_CASE("exported model tables report their size") {
     if (scalar != roam_codegen::ScalarType::float64) CHECK(ns::kTableBytes <= 8 * 1024);         \
   }
   ROAM_LASA_MODELS(X)
+#undef X
+  // The 3D robot model: its size is what the exporter predicts (3D models are larger; no bound).
+#define X(ns, shape, file) CHECK(ns::kTableBytes == roam_codegen::table_bytes(roam_host::read_model_file(file), scalar));
+  ROAM_DSOPT_MODELS(X)
 #undef X
 }
 
