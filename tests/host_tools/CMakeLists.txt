@@ -409,6 +409,18 @@ else()
     EXIT_CODE 0 STDERR "final distance to the attractor ([0-9.]+e-[0-9]+|0\\.000[0-9]*) "
     OUTPUT ${cli_out}/rollout_3d_model.csv OUTPUT_FIRST_LINE "t,x,y,z,vx,vy,vz" OUTPUT_LINES 3002
     FIXTURES_REQUIRED dsopt_model)
+  # The 3D picture: three orthographic views of the model, its demonstrations and rollouts.
+  roam_cli_test(plot_3d_model
+    ARGS plot --model ${dsopt_model} --mat ${ROAM_DSOPT_DIR}/3D_Cshape_top.mat --width 900 --height 320
+         --out ${cli_out}/cshape_top_3d.png
+    EXIT_CODE 0 OUTPUT ${cli_out}/cshape_top_3d.png OUTPUT_KIND png
+    FIXTURES_REQUIRED dsopt_model)
+  roam_cli_test(plot_3d_model_2d_demos
+    ARGS plot --model ${dsopt_model} --mat ${ROAM_DSOPT_DIR}/2D_messy-snake.mat
+         --out ${cli_out}/never_written_3d.png
+    EXIT_CODE 2 STDERR "^roam: error: .*2D_messy-snake.mat: 2D demonstrations, but the model is 3D"
+    OUTPUT ${cli_out}/never_written_3d.png OUTPUT_KIND absent
+    FIXTURES_REQUIRED dsopt_model)
   # learn-bench on the four KUKA sets: "4 of 4" = every train, test and random start of every
   # set reaches 1 cm of its attractor. About a second in the release build.
   roam_cli_test(learn_bench_kuka

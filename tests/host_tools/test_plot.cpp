@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "host_checks.hpp"
 #include "roam_plot/plot.hpp"
 #include "roam_schema/atomic_file.hpp"
 #include "roam_schema/errors.hpp"
@@ -219,4 +220,19 @@ TEST_CASE("a learned model's streamlines and rollouts reach its attractor; its P
   plot.model = &three_d;
   CHECK_THROWS_AS(roam_host::plot_model_png(plot, options, out), roam_host::InputError);
   CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("the 3D views need a 3D model and fit their own range") {
+  const roam_host::ModelData model =
+      two_cluster_model(roam::Vector<double, 2>(0.0, 0.0), roam::Vector<double, 2>(1.0, 1.0));
+  using roam_test::contains;
+  using roam_test::error_of;
+  const fs::path dir = roam_test::scratch_directory("plot3d");
+  roam_host::ModelPlot3d plot;
+  plot.model = &model;
+  CHECK(contains(error_of([&] { roam_host::plot_model_3d_png(plot, {}, dir / "a.png"); }),
+                 "the model is 2D; the 3D views need a 3D model"));
+  CHECK(contains(error_of([&] { (void)roam_host::model_rollout_3d(model, {0, 0, 0}); }), "not 3D"));
+  CHECK(!fs::exists(dir / "a.png"));
+  fs::remove_all(dir);
 }

@@ -665,12 +665,11 @@ void draw_rollouts(cairo_t* cr, const Frame& f, const std::vector<Polyline>& rol
 }
 
 // The cluster tree: a thin arrow from each center to its local attractor.
-void draw_tree(cairo_t* cr, const Frame& f, const ModelData& model) {
+// `arrows`: (center, local attractor) per cluster, in the frame's coordinates.
+void draw_tree_arrows(cairo_t* cr, const Frame& f, const std::vector<std::pair<Vec2, Vec2>>& arrows) {
   set_color(cr, kTree);
   cairo_set_line_width(cr, 1.1);
-  for (int k = 0; k < model.cluster_count; ++k) {
-    const Vec2 from = to_physical(model, table_row(model.centers, k));
-    const Vec2 to = to_physical(model, table_row(model.local_attractor, k));
+  for (const auto& [from, to] : arrows) {
     const double x0 = f.px(from[0]);
     const double y0 = f.py(from[1]);
     const double x1 = f.px(to[0]);
@@ -686,11 +685,12 @@ void draw_tree(cairo_t* cr, const Frame& f, const ModelData& model) {
   }
 }
 
-void draw_centers(cairo_t* cr, const Frame& f, const ModelData& model) {
+// The centers as numbered dots (index k = position in `centers`).
+void draw_center_dots(cairo_t* cr, const Frame& f, const std::vector<Vec2>& centers) {
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, 10.0);
-  for (int k = 0; k < model.cluster_count; ++k) {
-    const Vec2 c = to_physical(model, table_row(model.centers, k));
+  for (std::size_t k = 0; k < centers.size(); ++k) {
+    const Vec2& c = centers[k];
     const double x = f.px(c[0]);
     const double y = f.py(c[1]);
     cairo_new_path(cr);
@@ -712,6 +712,21 @@ void draw_centers(cairo_t* cr, const Frame& f, const ModelData& model) {
     set_color(cr, kTree);
     cairo_show_text(cr, label.c_str());
   }
+}
+
+void draw_tree(cairo_t* cr, const Frame& f, const ModelData& model) {
+  std::vector<std::pair<Vec2, Vec2>> arrows;
+  for (int k = 0; k < model.cluster_count; ++k) {
+    arrows.emplace_back(to_physical(model, table_row(model.centers, k)),
+                        to_physical(model, table_row(model.local_attractor, k)));
+  }
+  draw_tree_arrows(cr, f, arrows);
+}
+
+void draw_centers(cairo_t* cr, const Frame& f, const ModelData& model) {
+  std::vector<Vec2> centers;
+  for (int k = 0; k < model.cluster_count; ++k) centers.push_back(to_physical(model, table_row(model.centers, k)));
+  draw_center_dots(cr, f, centers);
 }
 
 // Tick spacing of 1, 2 or 5 times a power of ten giving about `target` ticks over `span`.
@@ -742,7 +757,8 @@ void show_text_centered(cairo_t* cr, const std::string& text, double x, double y
   cairo_show_text(cr, text.c_str());
 }
 
-void draw_axes(cairo_t* cr, const Frame& f) {
+void draw_axes(cairo_t* cr, const Frame& f, const char* x_name = "x\u2081",
+               const char* y_name = "x\u2082") {
   set_color(cr, kBlack);
   cairo_set_line_width(cr, 1.0);
   // Half-pixel offsets put one-pixel lines on pixel centers (crisp, not smeared over two).
@@ -774,11 +790,11 @@ void draw_axes(cairo_t* cr, const Frame& f) {
     show_text_centered(cr, tick_label(v, step), l - 7.0, y, 1.0, 0.5);
   }
   cairo_set_font_size(cr, 15.0);
-  show_text_centered(cr, "x\u2081", 0.5 * (l + r), b + 26.0, 0.5, 0.0);
+  show_text_centered(cr, x_name, 0.5 * (l + r), b + 26.0, 0.5, 0.0);
   cairo_save(cr);
   cairo_translate(cr, l - 44.0, 0.5 * (t + b));
   cairo_rotate(cr, -kPi / 2);
-  show_text_centered(cr, "x\u2082", 0.0, 0.0, 0.5, 0.5);
+  show_text_centered(cr, y_name, 0.0, 0.0, 0.5, 0.5);
   cairo_restore(cr);
 }
 
@@ -826,10 +842,17 @@ Frame plot_frame(const PlotOptions& options, const PlotRange& default_range) {
                kTop + 0.5 * (area_h - scale * range.height()), scale};
 }
 
-// A white picture; `draw_inside` draws the layers clipped to the axes box, then the axes come
-// on top and the PNG is written atomically.
-void render_png(const PlotOptions& options, const Frame& frame,
-                const std::function<void(cairo_t*)>& draw_inside,
+// One axes box of a picture: its frame, what to draw inside it, the names of its axes.
+struct Panel {
+  Frame frame;
+  std::function<void(cairo_t*)> draw_inside;
+  const char* x_name = "x\u2081";
+  const char* y_name = "x\u2082";
+};
+
+// A white picture; each panel's layers are drawn clipped to its axes box, then its axes come
+// on top; the PNG is written atomically.
+void render_png(const PlotOptions& options, const std::vector<Panel>& panels,
                 const std::filesystem::path& file) {
   std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface(
       cairo_image_surface_create(CAIRO_FORMAT_RGB24, options.width, options.height));
@@ -842,13 +865,16 @@ void render_png(const PlotOptions& options, const Frame& frame,
 
   set_color(cr, kWhite);
   cairo_paint(cr);
-  cairo_save(cr);
-  cairo_rectangle(cr, frame.left, frame.top, frame.right() - frame.left,
-                  frame.bottom() - frame.top);
-  cairo_clip(cr);
-  draw_inside(cr);
-  cairo_restore(cr);
-  draw_axes(cr, frame);
+  for (const Panel& panel : panels) {
+    const Frame& frame = panel.frame;
+    cairo_save(cr);
+    cairo_rectangle(cr, frame.left, frame.top, frame.right() - frame.left,
+                    frame.bottom() - frame.top);
+    cairo_clip(cr);
+    panel.draw_inside(cr);
+    cairo_restore(cr);
+    draw_axes(cr, frame, panel.x_name, panel.y_name);
+  }
 
   if (cairo_status(cr) != CAIRO_STATUS_SUCCESS) {
     throw InputError(std::string("drawing failed: ") + cairo_status_to_string(cairo_status(cr)));
@@ -860,6 +886,12 @@ void render_png(const PlotOptions& options, const Frame& frame,
       throw InputError(file.string() + ": cannot write PNG: " + cairo_status_to_string(status));
     }
   });
+}
+
+void render_png(const PlotOptions& options, const Frame& frame,
+                const std::function<void(cairo_t*)>& draw_inside,
+                const std::filesystem::path& file) {
+  render_png(options, std::vector<Panel>{Panel{frame, draw_inside}}, file);
 }
 
 void check_model_plot(const ModelPlot& plot) {
@@ -1009,6 +1041,123 @@ void plot_model_png(const ModelPlot& plot, const PlotOptions& options,
         draw_attractor(cr, frame, field.attractor);
       },
       file);
+}
+
+// ---- 3D: three orthographic views -------------------------------------------------------------
+
+std::vector<roam::Vector<double, 3>> model_rollout_3d(const ModelData& model,
+                                                      const roam::Vector<double, 3>& start,
+                                                      double dt, int max_steps) {
+  if (model.dimension != 3) throw InputError("model_rollout_3d: the model is not 3D");
+  const auto view = model.view<3>();
+  const metrics::VectorField f = [&view](const double* x, double* v) {
+    const auto r = roam::evaluate_learned(view, roam::Vector<double, 3>(x[0], x[1], x[2]));
+    for (int d = 0; d < 3; ++d) v[d] = r.ok() ? r.velocity[d] : 0.0;  // a fault stops it
+  };
+  const metrics::Rollout r =
+      metrics::rollout(f, {start[0], start[1], start[2]}, dt, max_steps, 0.01 * model.min_speed);
+  std::vector<roam::Vector<double, 3>> path;
+  for (std::size_t k = 0; k < r.path.size(); ++k) {
+    path.emplace_back(r.path.point(k)[0], r.path.point(k)[1], r.path.point(k)[2]);
+  }
+  return path;
+}
+
+void plot_model_3d_png(const ModelPlot3d& plot, const PlotOptions& options,
+                       const std::filesystem::path& file) {
+  if (plot.model == nullptr) throw std::invalid_argument("plot_model_3d_png: no model");
+  const ModelData& model = *plot.model;
+  if (model.dimension != 3) {
+    throw InputError("the model is " + std::to_string(model.dimension) + "D; the 3D views need a 3D model");
+  }
+  check_plot_options(options);
+  if (options.range) throw InputError("a plot range is for 2D pictures only (3D: the views fit the data)");
+  using Vec3 = roam::Vector<double, 3>;
+  const auto physical3 = [&](const std::vector<double>& table, int k) {
+    Vec3 v;
+    for (int d = 0; d < 3; ++d) {
+      v[d] = model.position_mean[std::size_t(d)] +
+             model.position_scale[std::size_t(d)] * table[std::size_t(3 * k + d)];
+    }
+    return v;
+  };
+  const std::vector<double> a = model.physical_attractor();
+  const Vec3 attractor(a[0], a[1], a[2]);
+  std::vector<std::vector<Vec3>> rollouts;
+  if (plot.rollouts) {
+    for (const PlotDemonstration3d& demo : plot.demonstrations) {
+      if (!demo.path.empty()) rollouts.push_back(model_rollout_3d(model, demo.path.front()));
+    }
+  }
+
+  // The views: (horizontal axis, vertical axis) of each projection.
+  static constexpr int kAxes[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+  static const char* const kNames[3] = {"x [m]", "y [m]", "z [m]"};
+  const auto project = [](const Vec3& p, int view) {
+    return Vec2(p[kAxes[view][0]], p[kAxes[view][1]]);
+  };
+  // Bounding box of everything drawn (without demonstrations: the centers), padded.
+  Vec3 lo = attractor, hi = attractor;
+  const auto grow = [&](const Vec3& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  };
+  for (const auto& d : plot.demonstrations) for (const Vec3& p : d.path) grow(p);
+  for (const auto& r : rollouts) for (const Vec3& p : r) grow(p);
+  for (int k = 0; k < model.cluster_count; ++k) grow(physical3(model.centers, k));
+  const Vec3 pad = (0.08 * (hi - lo)).cwiseMax(Vec3::Constant(1e-6 + 0.02 * (hi - lo).maxCoeff()));
+  lo -= pad;
+  hi += pad;
+
+  // Panels side by side, one scale for all (the views show true proportions).
+  constexpr double kLeft = 70.0, kRight = 16.0, kTop = 16.0, kBottom = 52.0;
+  const double panel_w = options.width / 3.0;
+  const double area_w = panel_w - kLeft - kRight;
+  const double area_h = options.height - kTop - kBottom;
+  double scale = 1e300;
+  for (int v = 0; v < 3; ++v) {
+    const int h = kAxes[v][0], u = kAxes[v][1];
+    scale = std::min({scale, area_w / (hi[h] - lo[h]), area_h / (hi[u] - lo[u])});
+  }
+  std::vector<Panel> panels;
+  for (int v = 0; v < 3; ++v) {
+    const int h = kAxes[v][0], u = kAxes[v][1];
+    const double ch = 0.5 * (lo[h] + hi[h]), cu = 0.5 * (lo[u] + hi[u]);
+    PlotRange range{ch - 0.5 * area_w / scale, ch + 0.5 * area_w / scale, cu - 0.5 * area_h / scale,
+                    cu + 0.5 * area_h / scale};
+    const Frame frame{range, v * panel_w + kLeft, kTop, scale};
+    // What this view shows, projected.
+    std::vector<PlotDemonstration> demos;
+    for (const auto& d : plot.demonstrations) {
+      PlotDemonstration p;
+      p.trained = d.trained;
+      for (const Vec3& x : d.path) p.path.push_back(project(x, v));
+      demos.push_back(std::move(p));
+    }
+    std::vector<Polyline> paths;
+    for (const auto& r : rollouts) {
+      Polyline line;
+      for (const Vec3& x : r) line.push_back(project(x, v));
+      paths.push_back(std::move(line));
+    }
+    std::vector<std::pair<Vec2, Vec2>> arrows;
+    std::vector<Vec2> centers;
+    for (int k = 0; k < model.cluster_count; ++k) {
+      centers.push_back(project(physical3(model.centers, k), v));
+      arrows.emplace_back(centers.back(), project(physical3(model.local_attractor, k), v));
+    }
+    const Vec2 star = project(attractor, v);
+    panels.push_back(Panel{frame,
+                           [frame, demos, paths, arrows, centers, star](cairo_t* cr) {
+                             draw_demonstrations(cr, frame, demos);
+                             draw_rollouts(cr, frame, paths);
+                             draw_tree_arrows(cr, frame, arrows);
+                             draw_center_dots(cr, frame, centers);
+                             draw_attractor(cr, frame, star);
+                           },
+                           kNames[h], kNames[u]});
+  }
+  render_png(options, panels, file);
 }
 
 }  // namespace roam_host

@@ -129,6 +129,37 @@ Polyline model_rollout(const ModelData& model, const Scene2d* scene, const roam:
 void plot_model_png(const ModelPlot& plot, const PlotOptions& options,
                     const std::filesystem::path& file);
 
+// ---- learned 3D models: three orthographic views ---------------------------------------------
+
+/// A 3D demonstration to draw.
+struct PlotDemonstration3d {
+  std::vector<roam::Vector<double, 3>> path;
+  bool trained = false;
+};
+
+/// What a 3D model's picture shows. `model` (3D) must be set and outlive the call.
+struct ModelPlot3d {
+  const ModelData* model = nullptr;
+  std::vector<PlotDemonstration3d> demonstrations;
+  /// Rollouts of the field from each demonstration's first sample (explicit Euler, dt 0.01 s).
+  bool rollouts = true;
+};
+
+/// Rollout of the learned 3D field from `start`, as model_rollout above.
+std::vector<roam::Vector<double, 3>> model_rollout_3d(const ModelData& model,
+                                                      const roam::Vector<double, 3>& start,
+                                                      double dt = 0.01, int max_steps = 6000);
+
+/// Three orthographic projections side by side — x–y (from above), x–z and y–z (from the
+/// sides) — on one scale: the demonstrations (orange: trained on, grey: the others), red
+/// rollouts from their first samples, the cluster centers (numbered dots) and tree (arrows to
+/// the local attractors), the attractor (star). No streamlines or region outlines: in 3D they
+/// do not project to anything readable. `options.range` must be absent (the range is the
+/// drawn points' bounding box, padded). InputError when the model is not 3D, the options are
+/// out of range or the file cannot be written.
+void plot_model_3d_png(const ModelPlot3d& plot, const PlotOptions& options,
+                       const std::filesystem::path& file);
+
 }  // namespace roam_host
 
 #endif  // ROAM_PLOT_PLOT_HPP_INCLUDED
