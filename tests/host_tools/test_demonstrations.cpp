@@ -577,6 +577,7 @@ TEST_CASE("ds-opt: a 3D file written here loads, ends aligned to their mean, dt 
     const DemonstrationSet set = roam_host::load_mat(file.string(), {}, 2);
     REQUIRE(set.demos.size() == 3);
     CHECK(set.end_shift == std::vector<double>{0, 0.25, 0.25, 0, -0.25, 0.25, 0, 0, -0.5});
+    CHECK(roam_host::largest_end_shift(set) == 0.5);
     for (const Demonstration& d : set.demos) {
       CHECK(d.end_position == std::vector<double>{0.5, 0.25, 0.5});
     }

@@ -1,7 +1,5 @@
 // roam learn — a K-Means cluster model from demonstrations (MAT-file: LASA or ds-opt layout; or
 // CSV), as a model file.
-#include <algorithm>
-#include <cmath>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -36,18 +34,6 @@ int parse_clusters(const std::string& text) {
   return k;
 }
 
-// The largest end point shift of any demonstration (Euclidean), in the data's units.
-double largest_shift(const roam_host::DemonstrationSet& set) {
-  const auto dim = static_cast<std::size_t>(set.dimension);
-  double largest = 0;
-  for (std::size_t i = 0; i + dim <= set.end_shift.size(); i += dim) {
-    double sq = 0;
-    for (std::size_t d = 0; d < dim; ++d) sq += set.end_shift[i + d] * set.end_shift[i + d];
-    largest = std::max(largest, std::sqrt(sq));
-  }
-  return largest;
-}
-
 void run_learn(const LearnCommandOptions& o) {
   if (o.mat.empty() == o.csv.empty()) {
     throw roam_host::InputError("roam learn: give exactly one of --mat (or --lasa) and --csv");
@@ -73,7 +59,7 @@ void run_learn(const LearnCommandOptions& o) {
   std::cerr << "roam learn: " << set.demos.size() << " demonstrations, " << model.training.samples
             << " samples -> " << model.cluster_count << " clusters, " << model.support_vector_count()
             << " support vectors, " << model.training.training_time_s << " s; ";
-  if (!set.end_shift.empty()) std::cerr << "ends shifted to their mean (at most " << largest_shift(set) << "); ";
+  if (!set.end_shift.empty()) std::cerr << "ends shifted to their mean (at most " << roam_host::largest_end_shift(set) << "); ";
   std::cerr << "attractor (";
   const std::vector<double> a = model.physical_attractor();
   for (std::size_t i = 0; i < a.size(); ++i) std::cerr << (i ? ", " : "") << a[i];

@@ -4,7 +4,6 @@
 // seeded random starts in the region of influence; K, support vectors, table bytes, training
 // time. The measurements are lasa-bench's (bench_support.hpp).
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -56,16 +55,6 @@ roam_host::DemonstrationSet split(const roam_host::DemonstrationSet& all, bool o
   return s;
 }
 
-double largest_norm(const std::vector<double>& rows, int dim) {
-  double largest = 0;
-  for (std::size_t i = 0; i + std::size_t(dim) <= rows.size(); i += std::size_t(dim)) {
-    double sq = 0;
-    for (int d = 0; d < dim; ++d) sq += rows[i + std::size_t(d)] * rows[i + std::size_t(d)];
-    largest = std::max(largest, std::sqrt(sq));
-  }
-  return largest;
-}
-
 SetResult bench_set(const fs::path& file, const LearnBenchOptions& o) {
   const roam_host::DemonstrationSet all = roam_host::load_ds_opt(file.string(), {}, o.subsample);
   if (all.demos.size() < 2) {
@@ -93,7 +82,7 @@ SetResult bench_set(const fs::path& file, const LearnBenchOptions& o) {
   r.support_vectors = model.support_vector_count();
   r.table_bytes_float = roam_codegen::table_bytes(model, roam_codegen::ScalarType::float32);
   r.train_time_s = model.training.training_time_s;
-  r.max_end_shift = largest_norm(train.end_shift, all.dimension);
+  r.max_end_shift = roam_host::largest_end_shift(train);
   r.train = split_accuracy(field, train, o.stop_speed);
   r.test = split_accuracy(field, test, o.stop_speed);
   const auto train_starts = demo_starts(train);

@@ -1,5 +1,7 @@
 // ds-opt .mat files (cell array `data` of [position; velocity] matrices), the layout detection
 // of load_mat, and ds-opt's end point alignment.
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,11 +36,7 @@ DemonstrationSet load_ds_opt(const std::string& path, const std::vector<int>& de
   const CheckedMatFile file = open_checked_mat_file(path);
   const MatVar cells = read_checked_variable(path, file, "data");
   if (!cells) {
-    const std::string names = variable_names(file.mat.get());
-    fail(path, "no variable \"data\" (" +
-                   (names.empty() ? std::string("the file holds no readable variables")
-                                  : "the file holds: " + names) +
-                   "); expected a ds-opt file");
+    fail(path, "no variable \"data\" (" + holdings(file.mat.get()) + "); expected a ds-opt file");
   }
   const bool vector_shape = cells->rank == 2 && cells->dims != nullptr &&
                             (cells->dims[0] == 1 || cells->dims[1] == 1) &&
@@ -97,11 +95,8 @@ DemonstrationSet load_mat(const std::string& path, const std::vector<int>& demos
     lasa = has_variable(file, "demos");
     ds_opt = !lasa && has_variable(file, "data");
     if (!lasa && !ds_opt) {
-      const std::string names = variable_names(file.mat.get());
       fail(path, "neither \"demos\" (LASA layout) nor \"data\" (ds-opt layout) (" +
-                     (names.empty() ? std::string("the file holds no readable variables")
-                                    : "the file holds: " + names) +
-                     ")");
+                     holdings(file.mat.get()) + ")");
     }
   }
   DemonstrationSet set =
@@ -143,6 +138,17 @@ void align_end_points(DemonstrationSet& set, const std::vector<double>& target) 
     }
   }
   if (!any) set.end_shift.clear();
+}
+
+double largest_end_shift(const DemonstrationSet& set) {
+  const auto dim = static_cast<std::size_t>(set.dimension);
+  double largest = 0;
+  for (std::size_t i = 0; dim > 0 && i + dim <= set.end_shift.size(); i += dim) {
+    double sq = 0;
+    for (std::size_t d = 0; d < dim; ++d) sq += set.end_shift[i + d] * set.end_shift[i + d];
+    largest = std::max(largest, std::sqrt(sq));
+  }
+  return largest;
 }
 
 }  // namespace roam_host

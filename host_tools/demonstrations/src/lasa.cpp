@@ -16,10 +16,7 @@ DemonstrationSet load_lasa(const std::string& path, const std::vector<int>& demo
   const CheckedMatFile file = open_checked_mat_file(path);
   const MatVar cells = read_checked_variable(path, file, "demos");
   if (!cells) {
-    const std::string names = variable_names(file.mat.get());
-    fail(path, "no variable \"demos\" (" +
-                   (names.empty() ? std::string("the file holds no readable variables")
-                                  : "the file holds: " + names) +
+    fail(path, "no variable \"demos\" (" + holdings(file.mat.get()) +
                    "); expected a LASA handwriting file");
   }
   if (cells->class_type != MAT_C_CELL || cells->rank != 2 || cells->dims == nullptr ||

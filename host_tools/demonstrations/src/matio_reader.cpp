@@ -235,5 +235,10 @@ std::string variable_names(mat_t* mat) {
   return names;
 }
 
+std::string holdings(mat_t* mat) {
+  const std::string names = variable_names(mat);
+  return names.empty() ? std::string("the file holds no readable variables")
+                       : "the file holds: " + names;
+}
 
 }  // namespace roam_host::detail

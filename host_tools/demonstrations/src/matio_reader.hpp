@@ -71,6 +71,8 @@ MatVar read_checked_variable(const std::string& path, const CheckedMatFile& file
 
 /// The names of the top-level variables, for the "no variable demos" message.
 std::string variable_names(mat_t* mat);
+/// "the file holds: a, b" or "the file holds no readable variables", for those messages.
+std::string holdings(mat_t* mat);
 
 }  // namespace roam_host::detail
 

@@ -88,6 +88,9 @@ void align_end_points(DemonstrationSet& set);
 /// benchmark's test demonstrations moved to the end point the model was trained toward.
 void align_end_points(DemonstrationSet& set, const std::vector<double>& target);
 
+/// The length of the largest shift in `end_shift` (0 when empty), in the data's units.
+double largest_end_shift(const DemonstrationSet& set);
+
 /// CSV demonstrations (see the top of this file), in the order of their first rows.
 /// `subsample` as above (applied after the velocities are computed).
 DemonstrationSet load_demonstration_csv(const std::string& path, int subsample);
