@@ -16,6 +16,7 @@ option(ROAM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_
 option(ROAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ROAM_BUILD_PORT "Build the CAN port (roam::port, roam::port_linux, roam::port_sim) and its commands" ${PROJECT_IS_TOP_LEVEL})
 option(ROAM_FUZZ "Build the libFuzzer targets (needs clang): cmake --preset fuzz" OFF)
+include(cmake/RoamPython.cmake)  # ROAM_PYTHON: the Python module, where Python and pybind11 are
 
 # Warnings are part of the contract: the core must compile clean with these on every target.
 add_library(roam_warnings INTERFACE)
@@ -44,6 +45,9 @@ endif()
 if(ROAM_BUILD_TOOLS)
   add_subdirectory(host_tools)
   add_subdirectory(codegen)
+  if(ROAM_PYTHON)
+    add_subdirectory(host_tools/python)  # after codegen: it links every host library
+  endif()
 endif()
 
 if(ROAM_BUILD_TESTS)

@@ -5,6 +5,8 @@
 #   learning/        roam_learning        the motion learner (OpenCV core, libsvm) and metrics
 #   plot/            roam_plot            pictures of scenes and learned fields (cairo)
 #   cli/             roam                 the command: main.cpp and one cmd_<name>.cpp per command
+#   python/          roam_python          the Python module `roam` (ROAM_PYTHON; added by the top level,
+#                                         after codegen, whose library it links too)
 # Unlike the core, host code may allocate and throw: every user-facing error is a
 # roam_host::InputError (roam_schema/errors.hpp).
 add_subdirectory(schema)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages roam needs, only those missing. Run it as root.
-#   scripts/deps.sh                 build the library, the roam command, its tests and benchmarks
+#   scripts/deps.sh                 build the library, the roam command, the Python module, their
+#                                   tests and benchmarks
 #   scripts/deps.sh target hil fuzz ...and the test tiers that need more: the Cortex-M cross
 #                                   toolchain and QEMU (target), the vcan VM (hil), clang's
 #                                   libFuzzer (fuzz); `all` is every group
@@ -16,6 +17,10 @@ ROAM_PACKAGES=(
   nlohmann-json3-dev libcli11-dev libcairo2-dev libopencv-core-dev libsvm-dev libmatio-dev zlib1g-dev
   # tests and benchmarks
   doctest-dev libbenchmark-dev
+  # the Python module (import roam: pybind11 on Debian's python3, numpy), its tests (pytest,
+  # matplotlib for roam.plot) and its install test (a venv; pip with setuptools and wheel)
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib python3-venv
+  python3-pip python3-setuptools python3-wheel
 )
 # Cortex-M firmware: the cross toolchain with newlib, and QEMU's mps2 boards to run it.
 TARGET_PACKAGES=(gcc-arm-none-eabi binutils-arm-none-eabi libnewlib-arm-none-eabi libnewlib-dev

@@ -1,0 +1,62 @@
+"""The LASA benchmark's metrics, as `roam lasa-bench` computes them (ds-opt's definitions):
+
+- rmse(field, positions, velocities): mean over points of the per-point RMS velocity error
+- edot(field, positions, velocities): mean |1 − cos| between field and demonstrated velocity
+- dtwd(field, demo): DTW cost of a rollout from sample start_index (dt 0.01 s, ≤ 3000 steps,
+  ds-opt's stop rule) against the whole demonstration
+- dtw(a, b): the plain DTW cost of two trajectories
+
+field is a roam.Model (with an optional scene= for extra obstacles) or a roam.Scene.
+positions and velocities are (N, D) arrays, or lists of them (one per demonstration; stacked,
+as lasa-bench stacks a split).
+"""
+from __future__ import annotations
+
+from typing import Any, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _roam
+
+__all__ = ["rmse", "edot", "dtwd", "dtw"]
+
+
+def _field(field: Any) -> Any:
+    data = getattr(field, "_data", None)
+    if data is None:
+        raise ValueError(f"field: expected a roam.Model or a roam.Scene, got {type(field).__name__}")
+    return data
+
+
+def _scene(scene: Any) -> Any:
+    return None if scene is None else _field(scene)
+
+
+def _stacked(value: Any) -> Any:
+    if isinstance(value, (list, tuple)) and value and all(isinstance(v, np.ndarray) for v in value):
+        return np.concatenate([np.asarray(v, dtype=float) for v in value])
+    return value
+
+
+def rmse(field: Any, positions: Union[np.ndarray, Sequence[np.ndarray]],
+         velocities: Union[np.ndarray, Sequence[np.ndarray]], scene: Any = None) -> float:
+    """ds-opt velocity RMSE: mean over points of sqrt(mean over dimensions of the squared error)."""
+    return _roam.metric_rmse(_field(field), _scene(scene), _stacked(positions), _stacked(velocities))
+
+
+def edot(field: Any, positions: Union[np.ndarray, Sequence[np.ndarray]],
+         velocities: Union[np.ndarray, Sequence[np.ndarray]], scene: Any = None) -> float:
+    """ds-opt ė: mean |1 − f(x)·ẋ / (‖f(x)‖ ‖ẋ‖)| (a 0/0 term counts 0)."""
+    return _roam.metric_edot(_field(field), _scene(scene), _stacked(positions), _stacked(velocities))
+
+
+def dtwd(field: Any, demo: np.ndarray, start_index: int = 19, dt: float = 0.01, steps: int = 3000,
+         scene: Any = None) -> float:
+    """DTW cost of the rollout from demo[start_index] against the whole demo (positions (T, D));
+    NaN when the rollout turned non-finite."""
+    return _roam.metric_dtwd(_field(field), _scene(scene), demo, start_index, dt, steps)
+
+
+def dtw(a: np.ndarray, b: np.ndarray) -> float:
+    """Classic DTW accumulated cost of two (N, D) and (M, D) trajectories (Euclidean)."""
+    return _roam.metric_dtw(a, b)

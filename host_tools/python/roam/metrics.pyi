@@ -1,0 +1,14 @@
+from typing import Optional, Sequence, Union
+
+import numpy.typing as npt
+
+from . import Model, Scene
+
+Field = Union[Model, Scene]
+Samples = Union[npt.ArrayLike, Sequence[npt.ArrayLike]]
+
+def rmse(field: Field, positions: Samples, velocities: Samples, scene: Optional[Scene] = ...) -> float: ...
+def edot(field: Field, positions: Samples, velocities: Samples, scene: Optional[Scene] = ...) -> float: ...
+def dtwd(field: Field, demo: npt.ArrayLike, start_index: int = ..., dt: float = ..., steps: int = ...,
+         scene: Optional[Scene] = ...) -> float: ...
+def dtw(a: npt.ArrayLike, b: npt.ArrayLike) -> float: ...
