@@ -6,6 +6,9 @@ add_subdirectory(header_check)  # every public header compiles on its own (label
 if(ROAM_BUILD_TOOLS)
   add_subdirectory(host_tools)
   add_subdirectory(export)
+  if(ROAM_PYTHON)
+    add_subdirectory(python) # the Python module: pytest, the quickstart, venv installs (label python)
+  endif()
   if(NOT ROAM_SANITIZE)      # cross-built: nothing for the host's sanitizers to see
     add_subdirectory(target) # Cortex-M images under QEMU (label target)
   endif()

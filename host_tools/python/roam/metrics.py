@@ -3,7 +3,7 @@
 - rmse(field, positions, velocities): mean over points of the per-point RMS velocity error
 - edot(field, positions, velocities): mean |1 − cos| between field and demonstrated velocity
 - dtwd(field, demo): DTW cost of a rollout from sample start_index (dt 0.01 s, ≤ 3000 steps,
-  ds-opt's stop rule) against the whole demonstration
+  ds-opt's stop rule) against the whole demonstration; a list of demos: lock step, one each
 - dtw(a, b): the plain DTW cost of two trajectories
 
 field is a roam.Model (with an optional scene= for extra obstacles) or a roam.Scene.
@@ -12,7 +12,7 @@ as lasa-bench stacks a split).
 """
 from __future__ import annotations
 
-from typing import Any, Optional, Sequence, Union
+from typing import Any, List, Optional, Sequence, Union
 
 import numpy as np
 
@@ -50,10 +50,13 @@ def edot(field: Any, positions: Union[np.ndarray, Sequence[np.ndarray]],
     return _roam.metric_edot(_field(field), _scene(scene), _stacked(positions), _stacked(velocities))
 
 
-def dtwd(field: Any, demo: np.ndarray, start_index: int = 19, dt: float = 0.01, steps: int = 3000,
-         scene: Any = None) -> float:
+def dtwd(field: Any, demo: Union[np.ndarray, Sequence[np.ndarray]], start_index: int = 19,
+         dt: float = 0.01, steps: int = 3000, scene: Any = None) -> Union[float, List[float]]:
     """DTW cost of the rollout from demo[start_index] against the whole demo (positions (T, D));
-    NaN when the rollout turned non-finite."""
+    NaN when the rollout turned non-finite. Given a list of demos, one value per demo, their
+    rollouts run in lock step as ds-opt's evaluation (and `roam lasa-bench`) runs a split."""
+    if isinstance(demo, (list, tuple)):
+        return _roam.metric_dtwd_split(_field(field), _scene(scene), list(demo), start_index, dt, steps)
     return _roam.metric_dtwd(_field(field), _scene(scene), demo, start_index, dt, steps)
 
 

@@ -1,4 +1,4 @@
-from typing import Optional, Sequence, Union
+from typing import Any, List, Optional, Sequence, Union, overload
 
 import numpy.typing as npt
 
@@ -9,6 +9,10 @@ Samples = Union[npt.ArrayLike, Sequence[npt.ArrayLike]]
 
 def rmse(field: Field, positions: Samples, velocities: Samples, scene: Optional[Scene] = ...) -> float: ...
 def edot(field: Field, positions: Samples, velocities: Samples, scene: Optional[Scene] = ...) -> float: ...
-def dtwd(field: Field, demo: npt.ArrayLike, start_index: int = ..., dt: float = ..., steps: int = ...,
+@overload
+def dtwd(field: Field, demo: npt.NDArray[Any], start_index: int = ..., dt: float = ..., steps: int = ...,
          scene: Optional[Scene] = ...) -> float: ...
+@overload
+def dtwd(field: Field, demo: Sequence[npt.ArrayLike], start_index: int = ..., dt: float = ...,
+         steps: int = ..., scene: Optional[Scene] = ...) -> List[float]: ...
 def dtw(a: npt.ArrayLike, b: npt.ArrayLike) -> float: ...

@@ -275,6 +275,32 @@ PYBIND11_MODULE(_roam, m) {
       py::arg("field"), py::arg("scene"), py::arg("demo"), py::arg("start_index"), py::arg("dt"),
       py::arg("steps"));
   m.def(
+      "metric_dtwd_split",
+      [](const py::handle& field, const py::handle& scene, const py::handle& demos, int start_index,
+         double dt, int steps) {
+        int dimension = 0;
+        const metrics::VectorField f = any_field(field, scene, &dimension);
+        std::vector<metrics::Trajectory> split;
+        for (const py::handle d : demos.cast<py::sequence>()) {
+          split.push_back(as_trajectory(d, "demos[" + std::to_string(split.size()) + "]", dimension));
+          if (start_index < 0 || static_cast<std::size_t>(start_index) >= split.back().size()) {
+            fail("start_index: must be below every demo's length (got " + std::to_string(start_index) + ")");
+          }
+        }
+        if (split.empty()) fail("demos: expected at least one demonstration");
+        check_steps(dt, steps);
+        std::vector<double> values;
+        {
+          py::gil_scoped_release release;
+          for (const metrics::Dtwd& r : metrics::dtwd_split(f, split, static_cast<std::size_t>(start_index), dt, steps)) {
+            values.push_back(r.value);
+          }
+        }
+        return values;
+      },
+      py::arg("field"), py::arg("scene"), py::arg("demos"), py::arg("start_index"), py::arg("dt"),
+      py::arg("steps"));
+  m.def(
       "metric_dtw",
       [](const py::handle& a, const py::handle& b) {
         const Points pa = as_array(a, "a", 2, -1, "an (N, D) array");
