@@ -5,7 +5,7 @@ roam_python and packs the extension with the Python files of roam/.
 ROAM_CMAKE_BUILD_DIR=<build> reuses a configured build tree (the release build: nothing is
 rebuilt that is up to date); without it a release build of the module alone is configured in
 a scratch directory under the system's temporary directory. ROAM_BUILD_JOBS: parallel jobs
-(default 2). Nothing is written into the source tree.
+(default 2); CMAKE: the cmake program (default cmake from PATH). Nothing is written into the source tree.
 """
 import os
 import re
@@ -23,6 +23,7 @@ ROOT = HERE.parent.parent
 VERSION = re.search(r"project\(roam VERSION (\S+)", (ROOT / "CMakeLists.txt").read_text()).group(1)
 SCRATCH = Path(tempfile.gettempdir()) / f"roam-python-setup-{os.getuid()}"
 SCRATCH.mkdir(parents=True, exist_ok=True)
+CMAKE = os.environ.get("CMAKE", "cmake")
 
 
 class CMakeBuild(build_ext):
@@ -32,10 +33,10 @@ class CMakeBuild(build_ext):
         build = Path(os.environ.get("ROAM_CMAKE_BUILD_DIR") or SCRATCH / "cmake")
         if not (build / "CMakeCache.txt").exists():
             subprocess.check_call([
-                "cmake", "-S", str(ROOT), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release",
+                CMAKE, "-S", str(ROOT), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release",
                 "-DROAM_PYTHON=ON", "-DROAM_BUILD_TESTS=OFF", "-DROAM_BUILD_BENCHMARKS=OFF",
                 "-DROAM_BUILD_PORT=OFF", f"-DPython3_EXECUTABLE={sys.executable}"])
-        subprocess.check_call(["cmake", "--build", str(build), "--target", "roam_python",
+        subprocess.check_call([CMAKE, "--build", str(build), "--target", "roam_python",
                                "-j", os.environ.get("ROAM_BUILD_JOBS", "2")])
         built = sorted((build / "python" / "roam").glob("_roam*.so"))
         if not built:

@@ -3,7 +3,7 @@
 #   python_quickstart      examples/python/quickstart.py, then check_png.py on its picture
 #   python_install         the module installed into fresh venvs (cmake --install, pip) and imported
 set(roam_python_env
-    PYTHONPATH=${ROAM_PYTHON_BUILD_DIR} PYTHONDONTWRITEBYTECODE=1 MPLBACKEND=Agg
+    PYTHONPATH=${ROAM_PYTHON_BUILD_DIR} PYTHONDONTWRITEBYTECODE=1 MPLBACKEND=Agg CMAKE=${CMAKE_COMMAND}
     ROAM_CLI=$<TARGET_FILE:roam> ROAM_SOURCE_DIR=${PROJECT_SOURCE_DIR} ROAM_LASA_DIR=${ROAM_LASA_DIR})
 
 add_test(NAME python_pytest

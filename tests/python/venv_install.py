@@ -32,7 +32,7 @@ for how in ("cmake", "pip"):
     run(sys.executable, "-m", "venv", "--system-site-packages", "--without-pip", venv)
     python = venv / "bin" / "python"
     if how == "cmake":
-        run("cmake", "--install", build, "--component", "python", "--prefix", venv)
+        run(os.environ.get("CMAKE", "cmake"), "--install", build, "--component", "python", "--prefix", venv)
     else:
         run(python, "-m", "pip", "install", "--no-build-isolation", "--no-index", "--no-deps",
             "--no-cache-dir", "--quiet", source / "host_tools" / "python",
