@@ -153,3 +153,39 @@ def test_help_and_repr_say_what_things_are():
         "roam.Scene(2D, 2 obstacles, method='rotation')"
     assert roam.__version__.count(".") == 2
     assert math.isclose(roam.Scene([1.0, 2.0]).attractor[1], 2.0)
+
+
+def test_the_type_stubs_cover_the_api():
+    # Every public name and method of the package has its stub (roam/*.pyi), and no stub
+    # names something the package lacks.
+    import ast
+    import inspect
+    from pathlib import Path
+
+    def declared(tree):
+        names, members = set(), {}
+        for node in tree.body:
+            if isinstance(node, (ast.FunctionDef, ast.ClassDef)):
+                names.add(node.name)
+            if isinstance(node, ast.ClassDef):
+                members[node.name] = {n.name for n in node.body if isinstance(n, ast.FunctionDef)}
+            if isinstance(node, (ast.AnnAssign, ast.Assign)):
+                targets = [node.target] if isinstance(node, ast.AnnAssign) else node.targets
+                names.update(t.id for t in targets if isinstance(t, ast.Name))
+            if isinstance(node, ast.ImportFrom):
+                names.update(a.asname or a.name for a in node.names)
+        return names, members
+
+    package = Path(roam.__file__).parent
+    for module in (roam, roam.lasa, roam.metrics, roam.plot):
+        stub = package / (Path(module.__file__).stem + ".pyi")
+        names, members = declared(ast.parse(stub.read_text()))
+        public = set(getattr(module, "__all__"))
+        assert public <= names, f"{stub.name} lacks {public - names}"
+        for cls in members:
+            runtime = {n for n, _ in inspect.getmembers(getattr(module, cls)) if not n.startswith("_")}
+            runtime = {n for n in runtime if not isinstance(getattr(getattr(module, cls), n), (str, int, float))}
+            stubbed = {n for n in members[cls] if not n.startswith("_")}
+            assert stubbed <= runtime | set(getattr(getattr(module, cls), "_fields", ())), (cls, stubbed - runtime)
+            if cls in ("Scene", "Model"):
+                assert runtime <= stubbed, f"{stub.name}: {cls} lacks {runtime - stubbed}"
