@@ -12,7 +12,9 @@ The points are uniform in the field's plot range (seeded). Best of --repeats run
 --reference DIR (or $ROAM_REF_DIR): the author's Python implementation, fetched by you (three
 repositories, as tests/reference/README.md describes; never part of roam). The scene is then
 also evaluated by it, through tests/reference/generate_reference.py's scene builder (with its
-run-time patches), on the first --reference-points points, and the speed-up is printed.
+run-time patches), on the first --reference-points points, and the speed-up is printed; with
+the LASA dataset (and Debian's python3-sklearn) so is the author's K-Means motion learner,
+fitted to the same demonstrations and timed on the model's points.
 """
 import argparse
 import importlib.util
@@ -54,7 +56,7 @@ def main():
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--reference", default=os.environ.get("ROAM_REF_DIR"),
                         help="the author's implementation (default $ROAM_REF_DIR; none: skipped)")
-    parser.add_argument("--reference-points", type=int, default=2000)
+    parser.add_argument("--reference-points", type=int, default=1000)
     args = parser.parse_args()
     n = args.points
     cores = os.cpu_count() or 1
@@ -78,9 +80,11 @@ def main():
     obstacles = roam.Scene.from_json(ROOT / "examples" / "scenes" / "angle_obstacle.json")
     x_model = points_in(model._data.default_plot_range(None), n)
     label = f"model {name} ({model.cluster_count} clusters, {model.support_vector_count} SVs)"
+    model_per_point = 0.0
     for threads in (1, 0):
         t = best_time(lambda: model.evaluate(x_model, threads=threads), args.repeats)
-        report(f"{label}, threads={threads or cores}", t, n)
+        seconds = report(f"{label}, threads={threads or cores}", t, n)
+        model_per_point = model_per_point or seconds
     if lasa.exists():
         for threads in (1, 0):
             t = best_time(lambda: model.evaluate(x_model, scene=obstacles, threads=threads), args.repeats)
@@ -107,6 +111,32 @@ def main():
     one = per_point[("rotation", 1)]
     print(f"speed-up of roam, rotation: {ref_per_point / one:,.0f}x (1 thread), "
           f"{ref_per_point / per_point[('rotation', 0)]:,.0f}x ({cores} threads)")
+
+    if not lasa.exists():
+        print("reference learner: not measured (needs the LASA dataset)")
+        return
+    # The author's K-Means motion learner, fitted to the same demonstrations (LASA Angle, demos
+    # 1-4, subsample 2) handed over in the layout its HandwrittingHandler reads, its attractor
+    # set to the origin (where LASA ends; that handler leaves it unset), and its predict()
+    # timed on the model's points. Its model is its own, so this compares speed, not answers.
+    import vartools.handwritting_handler as handler
+    from nonlinear_avoidance.kmeans_learner import KMeansMotionLearner
+
+    demos = roam.lasa.load(lasa, demos=[1, 2, 3, 4], subsample=2)
+    cells = np.empty((1, len(demos)), dtype=object)
+    for i, d in enumerate(demos):
+        cells[0, i] = np.vstack([d.position.T, d.velocity.T])
+    handler.scipy.io.loadmat = lambda *_args, **_kwargs: {"data": cells}
+    np.random.seed(1)
+    data = handler.HandwrittingHandler(file_name=lasa.name, directory_name=str(lasa.parent))
+    data.attractor = data.attractor_position = np.zeros(2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        learner = KMeansMotionLearner(data)
+        subset = x_model[: args.reference_points]
+        t = best_time(lambda: [learner.predict(p) for p in subset], max(1, args.repeats // 2))
+    ref_model = report(f"reference K-Means learner, LASA Angle ({len(subset)} points)", t, len(subset))
+    print(f"speed-up of roam's learned model: {ref_model / model_per_point:,.0f}x (1 thread)")
 
 
 if __name__ == "__main__":
