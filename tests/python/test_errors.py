@@ -138,3 +138,19 @@ def test_scenes_that_cannot_go_with_a_model(model):
            model, [[0, 0], [1, 1]], [[0, 0]])
     raises(r"^positions\[0, 0\]: must be a finite number \(got nan\)$", roam.metrics.edot, model, [[np.nan, 0]], [[0, 0]])
     raises(r"^k: must be 0 to 3 \(got 9\)$", model.region_outline, 9)
+
+
+def test_options_of_the_wrong_type(model, scene):
+    # Not pybind11's "incompatible function arguments": a ValueError naming the option.
+    raises(r"^dt: expected a number, got str 'x'$", model.rollout, [0, 0], dt="x")
+    raises(r"^steps: expected an integer, got float 1\.5$", scene.rollout, [0, 0], steps=1.5)
+    raises(r"^threads: expected an integer, got float 1\.5$", model.evaluate, [[0, 0]], threads=1.5)
+    raises(r"^threads: expected an integer, got bool True$", scene.evaluate, [[0, 0]], threads=True)
+    raises(r"^seed: must be >= 0 \(got -1\)$", roam.learn_csv, DEMOS_CSV, seed=-1)
+    raises(r"^subsample: expected an integer, got str '2'$", roam.learn_csv, DEMOS_CSV, subsample="2")
+    raises(r"^scalar: expected a string, got int 3$", model.export_header, 3, "a")
+    raises(r"^method: expected a string, got int 1$", scene.evaluate, [[0, 0]], method=1)
+    raises(r"^demos\[1\]: expected an integer, got str '2'$", roam.learn_mat, "Angle.mat", demos=[1, "2"])
+    raises(r"^subsample: must be >= 1 \(got 0\)$", roam.lasa.load, "Angle.mat", subsample=0)
+    raises(r"^start_index: expected an integer", roam.metrics.dtwd, model, np.zeros((30, 2)), start_index=None)
+    assert model.rollout([0, 0], dt=np.float32(0.01), steps=np.int64(3))[0].shape == (4, 2)

@@ -76,6 +76,28 @@ def _document_text(document: Any, source: str) -> str:
     return json.dumps(_plain(document, source, ""))
 
 
+def _integer(value: Any, what: str, minimum: Optional[int] = None) -> int:
+    """An int option (numpy integers too; not bool), else ValueError naming it."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise ValueError(f"{what}: expected an integer, got {type(value).__name__} {value!r}")
+    if minimum is not None and value < minimum:
+        raise ValueError(f"{what}: must be >= {minimum} (got {value})")
+    return int(value)
+
+
+def _real(value: Any, what: str) -> float:
+    """A real-number option, else ValueError naming it (its range is checked by the library)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{what}: expected a number, got {type(value).__name__} {value!r}")
+    return float(value)
+
+
+def _text(value: Any, what: str) -> str:
+    if not isinstance(value, str):
+        raise ValueError(f"{what}: expected a string, got {type(value).__name__} {value!r}")
+    return value
+
+
 def _fspath(path: PathLike, what: str) -> str:
     try:
         return os.fspath(path)
@@ -246,19 +268,20 @@ class Scene:
         batch (0: one thread per core). A non-finite point gives a zero velocity and
         FAULT_NON_FINITE_INPUT, as the core does; other inputs are checked (ValueError).
         """
-        return self._data.evaluate(points, method or "", threads)
+        return self._data.evaluate(points, _text(method or "", "method"), _integer(threads, "threads"))
 
     def rollout(self, start: Sequence[float], dt: float = 0.01, steps: int = 3000,
                 method: Optional[str] = None) -> Tuple[np.ndarray, np.ndarray]:
         """Explicit Euler from start: positions and velocities, (steps + 1, D) each, as
         `roam rollout --scene` writes them (every step taken)."""
-        return self._data.rollout(start, dt, steps, method or "")
+        return self._data.rollout(start, _real(dt, "dt"), _integer(steps, "steps"),
+                                  _text(method or "", "method"))
 
     def export_header(self, scalar: str = "float", name: str = "scene",
                       out: Optional[PathLike] = None) -> str:
         """The scene as a constexpr table header (`roam export --scene`); written to out if
         given. scalar: "float", "double" or "q16.16"."""
-        text = self._data.export_header(scalar, name)
+        text = self._data.export_header(_text(scalar, "scalar"), _text(name, "name"))
         if out is not None:
             _write_text_atomically(out, text)
         return text
@@ -332,30 +355,30 @@ class Model:
         """Velocities (N, D) and status bits (N,) of the learned field at points (N, D),
         avoiding the obstacles of `scene` (by rotation) when given; threads as Scene.evaluate.
         """
-        return self._data.evaluate(points, _scene_data(scene), threads)
+        return self._data.evaluate(points, _scene_data(scene), _integer(threads, "threads"))
 
     def rollout(self, start: Sequence[float], dt: float = 0.01, steps: int = 3000,
                 scene: Optional[Scene] = None) -> Tuple[np.ndarray, np.ndarray]:
         """Explicit Euler from start: positions and velocities, (steps + 1, D) each, as
         `roam rollout --model` writes them."""
-        return self._data.rollout(start, dt, steps, _scene_data(scene))
+        return self._data.rollout(start, _real(dt, "dt"), _integer(steps, "steps"), _scene_data(scene))
 
     def export_header(self, scalar: str = "float", name: str = "model",
                       out: Optional[PathLike] = None) -> str:
         """The model as a constexpr table header (`roam export --model`); written to out if
         given. scalar: "float", "double" or "q16.16"."""
-        text = self._data.export_header(scalar, name)
+        text = self._data.export_header(_text(scalar, "scalar"), _text(name, "name"))
         if out is not None:
             _write_text_atomically(out, text)
         return text
 
     def table_bytes(self, scalar: str = "float") -> int:
         """Bytes of the exported tables (the model's cost in flash)."""
-        return self._data.table_bytes(scalar)
+        return self._data.table_bytes(_text(scalar, "scalar"))
 
     def region_outline(self, k: int) -> np.ndarray:
         """Cluster k's region as a closed polygon (M, 2), physical coordinates (2D models)."""
-        return self._data.region_outline(k)
+        return self._data.region_outline(_integer(k, "k"))
 
     def __repr__(self) -> str:
         return (f"roam.Model({self.dimension}D, {self.cluster_count} clusters, "
@@ -375,20 +398,24 @@ def learn(demos: Sequence[Any], velocities: Optional[Sequence[Any]] = None, *,
     file. The demonstrations go through the reader of `roam learn --csv`, so the model equals
     the one `roam learn --csv` makes from the same numbers.
     """
-    return Model(_roam.learn_arrays(demos, velocities, t, dt, subsample, clusters, seed, source))
+    return Model(_roam.learn_arrays(demos, velocities, t, _real(dt, "dt"), _integer(subsample, "subsample"),
+                                    clusters, _integer(seed, "seed", 0), _text(source, "source")))
 
 
 def learn_mat(path: PathLike, demos: Optional[Sequence[int]] = None, *, subsample: int = 2,
               clusters: Union[str, int] = "auto", seed: int = 1) -> Model:
     """`roam learn --lasa path [--demos ...]`: a model from a LASA .mat file; demos are
     1-based (default all 7). The defaults are the command's."""
-    return Model(_roam.learn_mat(_fspath(path, "path"), list(demos or []), subsample, clusters, seed))
+    indices = [_integer(d, f"demos[{i}]") for i, d in enumerate(demos or [])]
+    return Model(_roam.learn_mat(_fspath(path, "path"), indices, _integer(subsample, "subsample"),
+                                 clusters, _integer(seed, "seed", 0)))
 
 
 def learn_csv(path: PathLike, *, subsample: int = 2, clusters: Union[str, int] = "auto",
               seed: int = 1) -> Model:
     """`roam learn --csv path`: a model from CSV demonstrations (demo,t,x,y[,z][,vx,vy[,vz]])."""
-    return Model(_roam.learn_csv(_fspath(path, "path"), subsample, clusters, seed))
+    return Model(_roam.learn_csv(_fspath(path, "path"), _integer(subsample, "subsample"), clusters,
+                                 _integer(seed, "seed", 0)))
 
 
 from . import lasa, metrics, plot  # noqa: E402  (they use the names above)

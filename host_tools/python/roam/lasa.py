@@ -34,6 +34,8 @@ def load(path: Union[str, "os.PathLike[str]"], demos: Optional[Sequence[int]] = 
     subsample keeps every n-th sample, starting at the first. A damaged file or a bad index is
     a ValueError naming the file and the MATLAB element, e.g.
     "Angle.mat: demos{3}.pos: expected a 2×N double matrix, got 3×1000"."""
-    if subsample < 1:
-        raise ValueError(f"subsample: must be >= 1 (got {subsample})")
-    return [Demonstration(*d) for d in _roam.load_lasa(os.fspath(path), list(demos or []), subsample)]
+    from . import _fspath, _integer
+
+    indices = [_integer(d, f"demos[{i}]") for i, d in enumerate(demos or [])]
+    subsample = _integer(subsample, "subsample", 1)
+    return [Demonstration(*d) for d in _roam.load_lasa(_fspath(path, "path"), indices, subsample)]

@@ -55,6 +55,9 @@ def dtwd(field: Any, demo: Union[np.ndarray, Sequence[np.ndarray]], start_index:
     """DTW cost of the rollout from demo[start_index] against the whole demo (positions (T, D));
     NaN when the rollout turned non-finite. Given a list of demos, one value per demo, their
     rollouts run in lock step as ds-opt's evaluation (and `roam lasa-bench`) runs a split."""
+    from . import _integer, _real
+
+    start_index, dt, steps = _integer(start_index, "start_index"), _real(dt, "dt"), _integer(steps, "steps")
     if isinstance(demo, (list, tuple)):
         return _roam.metric_dtwd_split(_field(field), _scene(scene), list(demo), start_index, dt, steps)
     return _roam.metric_dtwd(_field(field), _scene(scene), demo, start_index, dt, steps)
