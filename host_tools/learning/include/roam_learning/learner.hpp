@@ -21,9 +21,9 @@ struct LearnOptions {
   double max_deviation = 0.4 * 3.14159265358979323846;  // φ_max
   double auto_clip_tolerance = 0.05;  // automatic K: fraction of samples beyond φ_max allowed
   double gamma_power = 25.0;   // exponent of the cells' Γ (sharper: learned deviation kept longer)
-  int max_training_points = 80;       // per cluster and regressor (keeps the SVR small)
+  int max_training_points = 50;       // per cluster and regressor (keeps the SVR small)
   double svr_epsilon_rad = 0.12;      // deviation tube, rad
-  double svr_epsilon_speed = 0.12;    // speed tube, relative to the median speed
+  double svr_epsilon_speed = 0.30;    // speed tube, relative to the median speed
   double svr_c = 3.0;
   double svr_length_scale = 1.0;      // RBF length scale, relative to the cluster's spread
   double min_speed_fraction = 0.15;   // speed floor away from the attractor, × median speed
