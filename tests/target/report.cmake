@@ -1,14 +1,14 @@
 # ctest -P script: merges the images' figures (written by roam-target-check) into
 # build/target/report.json, adds the M3 Q16.16 / M4F float cost ratios, and checks the issue's
-# targets: M4F float learned + two obstacles ≤ 20,000 instructions and one ellipse ≤ 2,000,
-# stack per evaluation ≤ 2 KiB — a miss fails the test. Two targets are not met yet (README,
+# targets: M4F float learned + two obstacles ≤ 20,000 instructions, one ellipse ≤ 2,000, the
+# learned model alone ≤ 2,500, stack per evaluation ≤ 2 KiB — a miss fails the test. Two targets are not met yet (README,
 # "On the target"), are reported in "targets_missed", and the test holds them to what is
 # measured now so that they can only get better:
-#  - the M3 at ≤ 3× the M4F: held to ≤ 7.25× for the planar workloads (7.2× since Q16.16 forms
-#    unit vectors of short vectors exactly, math::unit, and the arm's code joined the image) and
-#    to ≤ 7.6× for the arm (7.3×);
+#  - the M3 at ≤ 3× the M4F: held to ≤ 7.5× for the planar workloads (7.2×) and to ≤ 9× for the
+#    arm (8.6×) — the ratios rose when the M4F's kernel exponential became a polynomial
+#    (math::kernel_exp) while the M3's Q16.16 exp stayed as it was;
 #  - the M4F arm cycle (learned model + two obstacles + FK + DLS + link checks, one arm_step) at
-#    ≤ 8,000 instructions: held to ≤ 13,800 (13,380 measured; the field alone is 7,820).
+#    ≤ 8,000 instructions: held to ≤ 11,200 (10,704 measured; the field alone is 4,394).
 #   -DOUT_DIR -DIMAGES=m4f_float,m3_q16
 string(REPLACE "," ";" IMAGES "${IMAGES}")
 set(report "{\"images\": {}}")
@@ -34,12 +34,16 @@ endif()
 if(m4f_ellipse GREATER 2000)
   list(APPEND failures "M4F float one ellipse: ${m4f_ellipse} instructions > 2000")
 endif()
+string(JSON m4f_learned GET "${report}" images m4f_float evaluation learned instructions_mean)
+if(m4f_learned GREATER 2500)
+  list(APPEND failures "M4F float learned model alone: ${m4f_learned} instructions > 2500")
+endif()
 string(JSON m4f_arm GET "${report}" images m4f_float evaluation arm_step instructions_mean)
 if(m4f_arm GREATER 8000)
   list(APPEND missed "M4F float arm cycle (learned + two obstacles + FK + DLS): ${m4f_arm} instructions (target <= 8000)")
 endif()
-if(m4f_arm GREATER 13800)
-  list(APPEND failures "M4F float arm cycle: ${m4f_arm} instructions (regression bound 13800)")
+if(m4f_arm GREATER 11200)
+  list(APPEND failures "M4F float arm cycle: ${m4f_arm} instructions (regression bound 11200)")
 endif()
 set(ratios "{}")
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
@@ -55,11 +59,11 @@ foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   if(ratio_x100 GREATER 300)
     list(APPEND missed "M3 Q16.16 ${w}: ${whole}.${frac}x the M4F float instructions (target <= 3x)")
   endif()
-  set(bound 725)
-  set(bound_text 7.25)
+  set(bound 750)
+  set(bound_text 7.5)
   if(w STREQUAL "arm_step")
-    set(bound 760)
-    set(bound_text 7.6)
+    set(bound 900)
+    set(bound_text 9)
   endif()
   if(ratio_x100 GREATER bound)
     list(APPEND failures "M3 Q16.16 ${w}: ${whole}.${frac}x the M4F float instructions (regression bound ${bound_text}x)")

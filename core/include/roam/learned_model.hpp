@@ -89,7 +89,7 @@ inline S svr_value(const LearnedModel<S, D>& m, int k, int o, const Vector<S, D>
   S sum = m.svr_bias[idx];
   for (std::uint32_t i = m.sv_begin[idx]; i < m.sv_begin[idx + 1]; ++i) {
     const S d2 = (root_gamma * (xn - row<S, D>(m.support_vectors, int(i)))).squaredNorm();
-    sum += m.sv_coefficients[i] * math::exp(-d2);
+    sum += m.sv_coefficients[i] * math::kernel_exp(-d2);
   }
   return sum;
 }

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <type_traits>
 
@@ -92,6 +93,33 @@ inline S pow_capped(S x, S y) {
     return capped_pow(x, y);  // the scalar's own, found by argument-dependent lookup
   }
 }
+/// e^x for x ≤ 0, the RBF kernel's exponential (a learned model's evaluation is mostly these).
+/// float: 2^n · p(r) with x = n ln2 + r, |r| ≤ ln2/2, p a degree-6 Taylor polynomial: relative
+/// error < 3e-7 (2.4e-7 measured; tests/unit/test_learned_model.cpp sweeps it against double)
+/// at a fraction of libm's expf cost on an MCU whose FPU is single precision. 0 at and below
+/// −87 (e^x leaves float's normal range), NaN stays NaN, x > 0 counts as 0. double and fixed
+/// point: their own exp.
+template <typename S>
+inline S kernel_exp(S x) {
+  if constexpr (std::is_same_v<S, float>) {
+    if (x != x) return x;
+    if (!(x > -87.0f)) return 0.0f;
+    if (x > 0.0f) x = 0.0f;
+    const int n = static_cast<int>(x * 1.44269504f - 0.5f);  // round(x / ln2), x ≤ 0
+    // Cody–Waite: ln2 in two parts so that x − n ln2 keeps float precision.
+    const float r = (x - float(n) * 0.693145752f) - float(n) * 1.42860677e-6f;
+    const float p =
+        1.0f + r * (1.0f + r * (0.5f + r * (1.0f / 6 + r * (1.0f / 24 + r * (1.0f / 120 + r * (1.0f / 720))))));
+    const std::uint32_t bits = std::uint32_t(n + 127) << 23;  // 2^n, n ∈ [−126, 0]
+    float scale;
+    static_assert(sizeof scale == sizeof bits, "float is IEEE binary32");
+    std::memcpy(&scale, &bits, sizeof scale);
+    return p * scale;
+  } else {
+    return exp(x);
+  }
+}
+
 template <typename S>
 inline bool isfinite(S x) {
   using std::isfinite;
