@@ -1,6 +1,7 @@
 # Learned models from Python: learning (arrays, CSV, LASA), model files, evaluation with and
 # without obstacles, rollouts, export — compared byte for byte and bit for bit with the roam
 # command run on the same input (at test time, so a change to the learner changes both).
+import json
 import numpy as np
 import pytest
 
@@ -84,11 +85,20 @@ def test_load_save_round_trip_and_properties(arch, tmp_path):
     model, path = arch
     model.save(tmp_path / "again.json")
     assert (tmp_path / "again.json").read_bytes() == path.read_bytes()
-    assert model.dimension == 2 and model.cluster_count == 4 and model.support_vector_count == 66
+    # The expected figures come from the model file itself: the counts and the table layout
+    # the exporter writes (codegen/src/export.cpp): a scalar per value, int32 parents, uint32 offsets.
+    doc = json.loads(path.read_text())
+    clusters = doc["clusters"]
+    regressors = [r for c in clusters for r in c["regressors"]]
+    svs = sum(len(r["coefficients"]) for r in regressors)
+    k, d = len(clusters), doc["dimension"]
+    scalars = 3 * d + 2 * k * d + svs * (d + 1) + 2 * len(regressors)
+    assert model.dimension == 2 and model.cluster_count == k == 4 and model.support_vector_count == svs
     assert model.parents.count(-1) == 1 and len(model.parents) == 4
     assert model.training["source"] == str(DEMOS_CSV) and model.training["clusters"] == "auto"
-    assert model.table_bytes("float") == 996 and model.table_bytes("double") > 996
-    assert repr(model) == "roam.Model(2D, 4 clusters, 66 support vectors)"
+    assert model.table_bytes("float") == 4 * scalars + 4 * k + 4 * (len(regressors) + 1)
+    assert model.table_bytes("double") == 8 * scalars + 4 * k + 4 * (len(regressors) + 1)
+    assert repr(model) == f"roam.Model(2D, 4 clusters, {svs} support vectors)"
 
 
 def test_evaluate_matches_roam_field(arch, tmp_path):
