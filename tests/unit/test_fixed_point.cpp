@@ -326,6 +326,99 @@ void print(const char* name, const MathErrors& e) {
 
 }  // namespace
 
+// Division and square root avoid 64-bit division and the bit-by-bit root (a reciprocal or
+// reciprocal square root from a seed table and Newton steps, then an exact correction): their
+// results must be those of the exact integer operations, bit for bit — every divisor near each
+// power of two and a dense pseudo-random sweep, every squared integer and its neighbours.
+namespace {
+std::uint64_t exact_isqrt_rounded(std::uint64_t n) {
+  if (n == 0) return 0;
+  std::uint64_t r = std::uint64_t(std::sqrt(double(n)));
+  while (r > 0xFFFFFFFFu || r * r > n) --r;
+  while (r < 0xFFFFFFFFu && (r + 1) * (r + 1) <= n) ++r;
+  return n - r * r > r ? r + 1 : r;
+}
+}  // namespace
+
+TEST_CASE("fixed point: division and square root equal the exact integer results") {
+  using roam::fixed_detail::divide_u64_u32;
+  using roam::fixed_detail::isqrt_rounded;
+  std::uint64_t state = 0x9E3779B97F4A7C15u;
+  auto next = [&state] {  // splitmix64: deterministic
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15u);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9u;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBu;
+    return z ^ (z >> 31);
+  };
+  auto want_div = [](std::uint64_t n, std::uint64_t d) {
+    const std::uint64_t q = n / d;
+    return q >= (std::uint64_t(1) << 32) ? std::uint64_t(1) << 32 : q;
+  };
+  long mismatches = 0;
+  // Divisors at and around every power of two (the seed intervals' edges), every numerator
+  // class: 0, below, equal, multiples, the largest Q16.16 numerator, quotients near 2^32.
+  for (int e = 0; e <= 31; ++e) {
+    for (std::int64_t off = -40; off <= 40; ++off) {
+      const std::int64_t db = (std::int64_t(1) << e) + off;
+      if (db < 1 || db > (std::int64_t(1) << 31)) continue;
+      const std::uint64_t d = std::uint64_t(db);
+      for (std::uint64_t n : {std::uint64_t(0), d - 1, d, d * 12345 + d / 2, (std::uint64_t(1) << 47) + d / 2,
+                              (std::uint64_t(1) << 57), (d << 31) - 1, (d << 31), (d << 32) - 1, (d << 32)}) {
+        if (n > (std::uint64_t(1) << 58)) continue;
+        if (divide_u64_u32(n, std::uint32_t(d)) != want_div(n, d)) ++mismatches;
+      }
+    }
+  }
+  // Every divisor below 2^16 at a random numerator, and 2·10^6 random pairs (Q16.16 operands).
+  for (std::uint64_t d = 1; d < 65536; ++d) {
+    const std::uint64_t n = next() >> 7;
+    if (divide_u64_u32(n, std::uint32_t(d)) != want_div(n, d)) ++mismatches;
+  }
+  for (int i = 0; i < 2000000; ++i) {
+    const std::uint64_t a = next();
+    const std::uint64_t d = ((a & 0xFFFFFFFFu) >> (a >> 59)) % (std::uint64_t(1) << 31) + 1;
+    const std::uint64_t n = ((next() >> 33) >> ((a >> 32) % 31)) << 16;
+    if (divide_u64_u32(n + d / 2, std::uint32_t(d)) != want_div(n + d / 2, d)) ++mismatches;
+  }
+  CHECK(mismatches == 0);
+  // The Q16.16 operator on top: every 2^−16 … 2^15 magnitude pair of powers and neighbours.
+  for (int i = 0; i <= 31; ++i) {
+    for (int j = 0; j <= 31; ++j) {
+      for (int sa : {-1, 0, 1}) {
+        const std::int64_t a = (std::int64_t(1) << i) - 1 + sa, b = (std::int64_t(1) << j) + sa;
+        if (a < 0 || a > 2147483647 || b < 1 || b > 2147483647) continue;
+        const std::uint64_t n = (std::uint64_t(a) << 16) + std::uint64_t(b) / 2;
+        const std::uint64_t q = n / std::uint64_t(b);
+        auto clamp = [](std::int64_t v) {
+          return std::int32_t(v > 2147483647 ? 2147483647 : v < -2147483648LL ? -2147483648LL : v);
+        };
+        CHECK((Q::from_raw(std::int32_t(a)) / Q::from_raw(std::int32_t(b))).raw() == clamp(std::int64_t(q)));
+        CHECK((Q::from_raw(std::int32_t(-a)) / Q::from_raw(std::int32_t(b))).raw() == clamp(-std::int64_t(q)));
+      }
+    }
+  }
+  // Square roots: every n below 2^22, squares and their neighbours at every magnitude, random
+  // 64-bit values at every bit length, and the top of the range.
+  mismatches = 0;
+  for (std::uint64_t n = 0; n < (std::uint64_t(1) << 22); ++n) {
+    if (isqrt_rounded(n) != exact_isqrt_rounded(n)) ++mismatches;
+  }
+  for (int i = 0; i < 3000000; ++i) {
+    const std::uint64_t a = next();
+    std::uint64_t n = a >> (next() % 64);
+    if (i % 3 == 0) {
+      const std::uint64_t r = n >> 32;
+      n = r * r + (a & 3) - 1 - ((a >> 2) & 1) * r;  // r², its neighbours, and r² − r (the rounding edge)
+    }
+    if (isqrt_rounded(n) != exact_isqrt_rounded(n)) ++mismatches;
+  }
+  for (std::uint64_t n = ~std::uint64_t(0); n > ~std::uint64_t(0) - 100000; --n) {
+    if (isqrt_rounded(n) != exact_isqrt_rounded(n)) ++mismatches;
+  }
+  CHECK(mismatches == 0);
+  CHECK(isqrt_rounded(~std::uint64_t(0)) == (std::uint64_t(1) << 32));
+}
+
 TEST_CASE("fixed point: math functions against double") {
   roam::reset_fixed_point_overflows();
   const MathErrors e = measure_math<Q>();

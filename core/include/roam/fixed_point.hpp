@@ -87,6 +87,15 @@
 #define ROAM_FIXED_ALWAYS_INLINE inline
 #endif
 
+// The math helpers stay out of line: one copy per image instead of an inlined copy in every
+// template instance that calls them (a call costs a few instructions against their tens to
+// hundreds; on a Cortex-M3 image it saves kilobytes of text).
+#if defined(__GNUC__) || defined(__clang__)
+#define ROAM_FIXED_OUT_OF_LINE __attribute__((noinline))
+#else
+#define ROAM_FIXED_OUT_OF_LINE
+#endif
+
 namespace roam {
 
 // ---- the overflow counter -------------------------------------------------------------------
@@ -171,22 +180,132 @@ constexpr std::int32_t kAtanQ29[30] = {
     8192,      4096,      2048,      1024,     512,      256,      128,     64,
     32,        16,        8,         4,        2,        1};
 
-/// √n rounded to nearest: floor(√n) digit by digit (base 4, no division), then up when
-/// √n ≥ r + 1/2, i.e. n − r² > r (n and r integers). At most 2^32.
-constexpr std::uint64_t isqrt_rounded(std::uint64_t n) {
-  if (n == 0) return 0;
-  std::uint64_t r = 0;
-  std::uint64_t bit = std::uint64_t(1) << ((bit_length(n) - 1) & ~1);
-  while (bit != 0) {
-    if (n >= r + bit) {
-      n -= r + bit;
-      r = (r >> 1) + bit;
-    } else {
-      r >>= 1;
-    }
-    bit >>= 2;
+/// Leading zeros of a non-zero 32-bit value (ARMv6-M has no CLZ: there it is a library call).
+constexpr int clz32(std::uint32_t v) {
+#if defined(__GNUC__) || defined(__clang__)
+  return __builtin_clz(v);
+#else
+  int n = 0;
+  while ((v & 0x80000000u) == 0) {
+    v <<= 1;
+    ++n;
   }
-  return n > r ? r + 1 : r;
+  return n;
+#endif
+}
+
+/// a · b for 32-bit operands: one UMULL on ARMv7-M; on ARMv6-M (no 64-bit product) four
+/// 16 × 16 MULS instead of the generic 64 × 64 library multiply.
+constexpr std::uint64_t mul_u32(std::uint32_t a, std::uint32_t b) {
+#if defined(__ARM_ARCH_6M__)
+  const std::uint32_t al = a & 0xFFFFu, ah = a >> 16, bl = b & 0xFFFFu, bh = b >> 16;
+  const std::uint32_t ll = al * bl, lh = al * bh, hl = ah * bl, hh = ah * bh;
+  const std::uint32_t mid = (ll >> 16) + (lh & 0xFFFFu) + (hl & 0xFFFFu);
+  const std::uint32_t lo = (mid << 16) | (ll & 0xFFFFu);
+  const std::uint32_t hi = hh + (lh >> 16) + (hl >> 16) + (mid >> 16);
+  return (std::uint64_t(hi) << 32) | lo;
+#else
+  return std::uint64_t(a) * b;
+#endif
+}
+
+/// Seeds for the reciprocal: for dn in [2^31, 2^32) with bits 30…24 equal to i, 1/D for the
+/// interval's midpoint D = (257 + 2i)/512, as 2^15/D = 2^24/(257 + 2i), rounded (relative error
+/// ≤ 2^−8 over the interval).
+struct RecipSeeds {
+  std::uint16_t v[128] = {};
+  constexpr RecipSeeds() {
+    for (int i = 0; i < 128; ++i) v[i] = std::uint16_t(((1u << 25) / std::uint32_t(257 + 2 * i) + 1) / 2);
+  }
+};
+inline constexpr RecipSeeds kRecipSeeds{};
+
+/// 1/D · 2^31 for D = dn / 2^32 in [0.5, 1) (dn ≥ 2^31), in (2^31, 2^32], relative error
+/// ≤ 2^−30: the seed, then two Newton steps y ← y + y(1 − Dy) (2^−8 → 2^−16 → 2^−30).
+constexpr std::uint64_t reciprocal_q31(std::uint32_t dn) {
+  std::uint64_t y = std::uint64_t(kRecipSeeds.v[(dn >> 24) & 0x7Fu]) << 16;
+  for (int step = 0; step < 2; ++step) {
+    // D·y ≈ 2^31; y ≤ 2^32 and D < 1, so the product's top word fits (y = 2^32 only at the
+    // end, for dn = 2^31).
+    const std::uint64_t dy = (std::uint64_t(dn) * y) >> 32;
+    const std::int64_t e = std::int64_t(std::uint64_t(1) << 31) - std::int64_t(dy);  // |e| < 2^24
+    const std::int64_t t = std::int64_t(y) * e;
+    y = std::uint64_t(std::int64_t(y) + (t >= 0 ? t >> 31 : -((-t) >> 31)));
+  }
+  return y;
+}
+
+/// floor(num / d) for d ≥ 1 when the quotient is below 2^32, else 2^32 (the caller saturates):
+/// a quotient from the reciprocal, then corrected exactly by the remainder — the result of a
+/// 64-by-32-bit division, without one (software on every Cortex-M). num < 2^60.
+ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t divide_u64_u32(std::uint64_t num, std::uint32_t d) {
+  if ((num >> 32) >= d) return std::uint64_t(1) << 32;
+  const int s = clz32(d);
+  const std::uint64_t y = reciprocal_q31(d << s);
+  // q ≈ num · 2^s / dn = num · y · 2^(s − 63): num split into 32-bit words so that each
+  // product fits 64 bits (num < 2^60, y ≤ 2^32).
+  const std::uint64_t t = (num >> 32) * y * 2 + (mul_u32(std::uint32_t(num), std::uint32_t(y)) >> 31) +
+                          ((y >> 32) != 0 ? (num & 0xFFFFFFFFu) * 2 : 0);
+  std::uint64_t q = t >> (32 - s);
+  // q < 2^32 + a little: |q − num/d| ≤ 2^−30 · q + 2, a few steps at most.
+  std::int64_t r = std::int64_t(num) - std::int64_t(q * d);
+  while (r < 0) {
+    --q;
+    r += d;
+  }
+  while (r >= std::int64_t(d)) {
+    ++q;
+    r -= d;
+  }
+  return q;
+}
+
+/// Seeds for the reciprocal square root: for m in [2^30, 2^32) with m >> 25 = 32 + i,
+/// 1/√M at the interval's midpoint M = (65 + 2i)/256, as 2^15/√M = 2^19/√(65 + 2i), rounded
+/// (relative error ≤ 2^−7).
+struct RsqrtSeeds {
+  std::uint16_t v[96] = {};
+  constexpr RsqrtSeeds() {
+    for (int i = 0; i < 96; ++i) {
+      // floor(√(2^38 / (65 + 2i))) bit by bit (compile time only).
+      const std::uint64_t n = (std::uint64_t(1) << 38) / std::uint64_t(65 + 2 * i);
+      std::uint64_t r = 0;
+      for (std::uint64_t bit = std::uint64_t(1) << 20; bit != 0; bit >>= 1) {
+        if ((r + bit) * (r + bit) <= n) r += bit;
+      }
+      v[i] = std::uint16_t(r);
+    }
+  }
+};
+inline constexpr RsqrtSeeds kRsqrtSeeds{};
+
+/// √n rounded to nearest (n < 2^64; at most 2^32). n normalized to m = n · 4^j in [2^62, 2^64);
+/// 1/√ of its top word by the seed and two Newton steps y ← y(3 − My²)/2 (2^−7 → 2^−13 → 2^−25);
+/// √n ≈ M·y, then one step r ← r + (n − r²)/(2r) (error below 2^−17 units), then exact: floor(√n)
+/// by r² ≤ n < (r + 1)², and up when √n ≥ r + 1/2, i.e. n − r² > r. No division.
+ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t isqrt_rounded(std::uint64_t n) {
+  if (n == 0) return 0;
+  const int half_k = (64 - bit_length(n)) / 2;
+  const std::uint32_t mh = std::uint32_t((n << (2 * half_k)) >> 32);  // M · 2^32, M in [1/4, 1)
+  std::uint64_t y = std::uint64_t(kRsqrtSeeds.v[(mh >> 25) - 32]) << 15;  // 1/√M · 2^30
+  for (int step = 0; step < 2; ++step) {
+    const std::uint64_t y2 = (y * y) >> 30;                 // Y² · 2^30 ≤ 2^32 (y ≤ 2^31)
+    const std::uint64_t my2 = (std::uint64_t(mh) * y2) >> 32;  // M·Y² · 2^30 ≈ 2^30
+    const std::uint64_t h = (std::uint64_t(3) << 30) - my2;     // (3 − MY²) · 2^30 > 0
+    y = (y * h) >> 31;
+  }
+  // √M · 2^32 = M · Y · 2^32 = mh · y / 2^30; √n = that / 2^half_k.
+  std::uint64_t r = (std::uint64_t(mh) * y) >> (30 + half_k);
+  if (r > 0xFFFFFFFFu) r = 0xFFFFFFFFu;
+  // r += (n − r²)/(2√n), 1/(2√n) = y · 2^(half_k − 63); d pre-shifted so the product fits.
+  const std::int64_t d = std::int64_t(n - r * r);  // |d| ≈ 2r · |error| ≪ 2^63
+  const std::uint64_t dm = magnitude(d) >> 12;
+  const std::uint64_t step = ((dm < (std::uint64_t(1) << 32) ? dm : (std::uint64_t(1) << 32)) * y) >> (51 - half_k);
+  r = d >= 0 ? r + step : (step < r ? r - step : 0);
+  if (r > 0xFFFFFFFFu) r = 0xFFFFFFFFu;
+  while (r * r > n) --r;
+  while (r < 0xFFFFFFFFu && (r + 1) * (r + 1) <= n) ++r;
+  return n - r * r > r ? r + 1 : r;
 }
 
 /// a · b / 2^30 rounded, for Q2.30 values (|a|, |b| < 2).
@@ -299,10 +418,10 @@ class Fixed {
       fixed_detail::note_overflow();
       return from_raw(a.raw_ > 0 ? raw_max : (a.raw_ < 0 ? raw_min : Storage(0)));
     }
-    // |a| · 2^F ≤ 2^57: a 64-by-32-bit division (a software divide on Cortex-M).
+    // (|a| · 2^F + |b|/2) / |b|, |a| · 2^F ≤ 2^57, exactly, without a 64-bit division.
     const std::uint64_t n = fixed_detail::magnitude(a.raw_) << FracBits;
-    const std::uint64_t d = fixed_detail::magnitude(b.raw_);
-    const std::int64_t q = std::int64_t((n + d / 2) / d);
+    const std::uint32_t d = std::uint32_t(fixed_detail::magnitude(b.raw_));
+    const std::int64_t q = std::int64_t(fixed_detail::divide_u64_u32(n + d / 2, d));
     return saturate((a.raw_ < 0) != (b.raw_ < 0) ? -q : q);
   }
 
@@ -400,7 +519,7 @@ class Fixed {
   }
 
   /// e^x for x = a / 2^30 (|a| up to any int64 that a Q.F value or a product in pow gives).
-  static constexpr Storage exp_q30(std::int64_t a) {
+  ROAM_FIXED_OUT_OF_LINE static constexpr Storage exp_q30(std::int64_t a) {
     using fixed_detail::round_shift;
     if (a > (std::int64_t(22) << 30)) return saturate(std::int64_t(raw_max) + 1).raw_;
     if (a < -(std::int64_t(23) << 30)) return 0;  // e^x < 2^−(F+1): rounds to 0
@@ -422,7 +541,7 @@ class Fixed {
   }
 
   /// ln(a / 2^F) · 2^58 for a > 0 (|result| < 26 ln 2 · 2^58 < 2^62.2).
-  static constexpr std::int64_t log_q58(Storage a) {
+  ROAM_FIXED_OUT_OF_LINE static constexpr std::int64_t log_q58(Storage a) {
     using fixed_detail::round_shift;
     // a / 2^F = m · 2^(n − F), m = a / 2^n in [1, 2) held in Q.30 (unsigned: up to 2^31 − 1).
     const int n = fixed_detail::bit_length(std::uint64_t(a)) - 1;
@@ -441,7 +560,7 @@ class Fixed {
     return std::int64_t(n - FracBits) * fixed_detail::kLn2Q58 + fixed_detail::scale_up(log_m, 28);
   }
 
-  static constexpr Storage pow_raw(Storage a, Storage b) {
+  ROAM_FIXED_OUT_OF_LINE static constexpr Storage pow_raw(Storage a, Storage b) {
     if (a <= 0) {
       if (a == 0 && b > 0) return 0;
       if (a == 0 && b == 0) return raw_one;
@@ -463,7 +582,7 @@ class Fixed {
   // a · 2^(Q−F) < 2^62 and |k| π/2 · 2^Q < 2^62, with π/2 accurate to 2^−(Q+1).
   static constexpr int kTrigQ = (61 - FracBits) < (31 + FracBits) ? 61 - FracBits : 31 + FracBits;
 
-  static constexpr Storage sin_cos_raw(Storage a, bool cosine) {
+  ROAM_FIXED_OUT_OF_LINE static constexpr Storage sin_cos_raw(Storage a, bool cosine) {
     using fixed_detail::mul_q30;
     using fixed_detail::round_shift;
     constexpr std::int64_t half_pi = round_shift(fixed_detail::kHalfPiQ62, 62 - kTrigQ);
@@ -491,7 +610,7 @@ class Fixed {
     return Storage(round_shift(v, 30 - FracBits));
   }
 
-  static constexpr Storage atan2_raw(Storage ya, Storage xa) {
+  ROAM_FIXED_OUT_OF_LINE static constexpr Storage atan2_raw(Storage ya, Storage xa) {
     if (ya == 0 && xa == 0) return 0;
     std::int64_t x = xa;
     std::int64_t y = ya;
