@@ -18,9 +18,19 @@ set(ROAM_FIRMWARE_OBSTACLES "${CMAKE_CURRENT_SOURCE_DIR}/../scenes/angle_obstacl
 set(ROAM_FIRMWARE_ELLIPSE "${CMAKE_CURRENT_SOURCE_DIR}/../scenes/ellipse_2d.json" CACHE FILEPATH
     "One-ellipse scene for the single-obstacle ROAM figure")
 set(ROAM_FIRMWARE_SCALAR "float" CACHE STRING "float (FPU) or q16.16 (no FPU)")
-set(ROAM_FIRMWARE_BOARD "mps2-an386" CACHE STRING "The QEMU board the image is for (printed in its banner)")
+set(ROAM_FIRMWARE_BOARD "mps2-an386" CACHE STRING
+    "The QEMU board the image is for: mps2-an386 (M4F), mps2-an385 (M3) or microbit (M0)")
 if(NOT ROAM_FIRMWARE_MODEL)
   message(FATAL_ERROR "ROAM_FIRMWARE_MODEL: give the model file to compile in (roam learn … --out model.json)")
+endif()
+
+# The board's memory map and core clock (SysTick counts it: instructions per tick).
+if(ROAM_FIRMWARE_BOARD STREQUAL "microbit")
+  set(linker_script ${CMAKE_CURRENT_SOURCE_DIR}/board/microbit.ld)
+  set(clock_mhz 16)
+else()
+  set(linker_script ${CMAKE_CURRENT_SOURCE_DIR}/board/mps2.ld)
+  set(clock_mhz 25)
 endif()
 
 find_package(roam 0.1 REQUIRED)
@@ -31,7 +41,7 @@ target_include_directories(roam-firmware PRIVATE board)
 target_compile_features(roam-firmware PRIVATE cxx_std_17)
 set_target_properties(roam-firmware PROPERTIES CXX_EXTENSIONS OFF)
 target_compile_definitions(roam-firmware PRIVATE EIGEN_NO_MALLOC EIGEN_NO_IO EIGEN_DONT_VECTORIZE
-                           ROAM_FIRMWARE_BOARD="${ROAM_FIRMWARE_BOARD}")
+                           ROAM_FIRMWARE_BOARD="${ROAM_FIRMWARE_BOARD}" ROAM_FIRMWARE_CLOCK_MHZ=${clock_mhz})
 target_compile_options(roam-firmware PRIVATE -Wall -Wextra -Wpedantic -Wdouble-promotion -fstack-usage)
 roam_add_model(roam-firmware MODEL ${ROAM_FIRMWARE_MODEL} SCALAR ${ROAM_FIRMWARE_SCALAR} NAME firmware_model)
 roam_add_scene(roam-firmware SCENE ${ROAM_FIRMWARE_OBSTACLES} SCALAR ${ROAM_FIRMWARE_SCALAR} NAME firmware_obstacles)
@@ -44,7 +54,7 @@ set(no_heap malloc free calloc realloc _malloc_r _free_r _calloc_r _realloc_r _s
 foreach(symbol IN LISTS no_heap)
   target_link_options(roam-firmware PRIVATE -Wl,--wrap=${symbol})
 endforeach()
-target_link_options(roam-firmware PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/board/mps2.ld
+target_link_options(roam-firmware PRIVATE -T${linker_script}
                     -Wl,-Map=$<TARGET_FILE_DIR:roam-firmware>/roam-firmware.map -Wl,--print-memory-usage)
-set_target_properties(roam-firmware PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/board/mps2.ld)
+set_target_properties(roam-firmware PROPERTIES LINK_DEPENDS ${linker_script})
 target_link_libraries(roam-firmware PRIVATE roam::core m)

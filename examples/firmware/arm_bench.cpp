@@ -58,11 +58,12 @@ class Figures {
     return r;
   }
   void print(const char* name) const {
-    constexpr std::uint32_t kPerTick = board::InstructionCounter::kInstructionsPerTick;
+    using board::InstructionCounter;
     board::Line line;
     line.text("bench ").text(name).text(" evaluations=").integer(count_);
-    line.text(" instructions_mean=").integer(count_ > 0 ? std::int64_t(total_ticks_ * kPerTick / std::uint64_t(count_)) : 0);
-    line.text(" instructions_max=").integer(std::int64_t(max_ticks_) * kPerTick);
+    line.text(" instructions_mean=").integer(
+        count_ > 0 ? std::int64_t(InstructionCounter::instructions(total_ticks_) / std::uint64_t(count_)) : 0);
+    line.text(" instructions_max=").integer(std::int64_t(InstructionCounter::instructions(max_ticks_)));
     line.text(" stack_bytes_max=").integer(max_stack_).text("\n").write();
   }
 

@@ -12,6 +12,7 @@
 //   rollout reached=0|1 steps=I min_gamma=… final_distance=…
 //   sample <case> x <x0> <x1> v <v0> <v1> status <s>  each grid point of each workload
 //   bench <case> evaluations=N instructions_mean=… instructions_max=… stack_bytes_max=…
+//   bench primitive name=<fn> calls=N instructions_mean=…   Q16.16's math, one line per function
 //   (the arm's lines: arm_bench.cpp)
 //   done status=<exit status> fixed_point_overflows=<count>
 #include <cstdint>
@@ -144,10 +145,10 @@ void bench(const char* name, const V& lo, const V& hi, Evaluate evaluate) {
       print_vectors(line, x, r.velocity, r.status);
     }
   }
-  constexpr std::uint32_t kPerTick = board::InstructionCounter::kInstructionsPerTick;
+  using board::InstructionCounter;
   line.text("bench ").text(name).text(" evaluations=").integer(kGrid * kGrid);
-  line.text(" instructions_mean=").integer(std::int64_t(total_ticks * kPerTick / (kGrid * kGrid)));
-  line.text(" instructions_max=").integer(std::int64_t(max_ticks) * kPerTick);
+  line.text(" instructions_mean=").integer(std::int64_t(InstructionCounter::instructions(total_ticks) / (kGrid * kGrid)));
+  line.text(" instructions_max=").integer(std::int64_t(InstructionCounter::instructions(max_ticks)));
   line.text(" stack_bytes_max=").integer(max_stack).text("\n").write();
 }
 
@@ -157,6 +158,53 @@ roam::Result<S, 2> learned_alone(const V& x) {
   r.velocity = l.velocity;
   r.status = l.status;
   return r;
+}
+
+// ---- the scalar's math primitives, one at a time ------------------------------------------
+// Instructions per call of each building block of the evaluation, over kCalls spread inputs,
+// less the cost of the same loop around an identity function. Inputs live in RAM, filled at
+// run time, so that nothing folds to a constant.
+constexpr int kCalls = 64;
+S g_pa[kCalls], g_pb[kCalls];  // g_pa in [0.05, 50): sqrt, log; g_pb in [−1, 1): exp, sin, pow
+volatile std::uint32_t g_primitive_sink = 0;
+
+template <typename F>
+std::uint64_t primitive_ticks(F f) {
+  const std::uint32_t begin = board::InstructionCounter::now();
+  for (int i = 0; i < kCalls; ++i) g_primitive_sink = bits(f(g_pa[i], g_pb[i]));
+  const std::uint32_t end = board::InstructionCounter::now();
+  return board::InstructionCounter::ticks(begin, end);
+}
+
+template <typename F>
+void bench_primitive(const char* name, std::uint64_t loop_ticks, F f) {
+  const std::uint64_t ticks = primitive_ticks(f);
+  const std::uint64_t net = ticks > loop_ticks ? ticks - loop_ticks : 0;
+  board::Line line;
+  line.text("bench primitive name=").text(name).text(" calls=").integer(kCalls);
+  line.text(" instructions_mean=").integer(std::int64_t(board::InstructionCounter::instructions(net) / kCalls));
+  line.text("\n").write();
+}
+
+void bench_primitives() {
+  for (int i = 0; i < kCalls; ++i) {
+    g_pa[i] = S(0.05) + S(i) * S(0.78);
+    g_pb[i] = S(i) * S(1.0 / 32) - S(1);
+  }
+  const std::uint64_t loop = primitive_ticks([](S a, S) { return a; });
+  bench_primitive("mul", loop, [](S a, S b) { return a * b; });
+  bench_primitive("div", loop, [](S a, S b) { return b / a; });
+  bench_primitive("sqrt", loop, [](S a, S) { return roam::math::sqrt(a); });
+  bench_primitive("exp", loop, [](S, S b) { return roam::math::exp(b); });
+  bench_primitive("log", loop, [](S a, S) { return roam::math::log(a); });
+  bench_primitive("pow", loop, [](S a, S b) { return roam::math::pow(a, b); });
+  bench_primitive("sin", loop, [](S, S b) { return roam::math::sin(b); });
+  bench_primitive("atan2", loop, [](S a, S b) { return roam::math::atan2(b, a); });
+  bench_primitive("norm2", loop, [](S a, S b) { return roam::math::norm(V(a, b)); });
+  bench_primitive("unit2", loop, [](S a, S b) {
+    const V v(b, a * S(0.01));
+    return roam::math::unit(v, roam::math::norm(v))[0];
+  });
 }
 
 }  // namespace
@@ -188,6 +236,7 @@ int firmware_main() {
   bench("learned_obstacles", lo, hi, control_step);
 
   const bool arm_reached = arm_bench::run(g_obstacles);
+  if constexpr (kFixed) bench_primitives();  // float's are libm's (and would link more of it)
 
   const int status = reached && arm_reached ? 0 : 1;
   line.text("done status=").integer(status).text(" fixed_point_overflows=").integer(roam::fixed_point_overflows());

@@ -1,6 +1,6 @@
-# On the target (label target): the Cortex-M firmware of examples/firmware, cross-built for two
-# boards — mps2-an386 (Cortex-M4F, float tables) and mps2-an385 (Cortex-M3 without FPU, Q16.16
-# tables) — with the LASA Angle model learned at build time and the obstacles of
+# On the target (label target): the Cortex-M firmware of examples/firmware, cross-built for three
+# boards — mps2-an386 (Cortex-M4F, float tables), mps2-an385 (Cortex-M3 without FPU, Q16.16
+# tables) and microbit (nRF51, Cortex-M0, Q16.16 tables, 16 KiB of RAM) — with the LASA Angle model learned at build time and the obstacles of
 # examples/scenes/angle_obstacle.json (and a planar 3-link arm following them), run in
 # qemu-system-arm and compared with the host's evaluation of the same tables. Figures:
 # build/target/report.json.
@@ -17,7 +17,8 @@ if(NOT ROAM_ARM_CXX OR NOT ROAM_ARM_NM OR NOT ROAM_ARM_SIZE OR NOT ROAM_QEMU_ARM
 endif()
 
 set(shape Angle)
-set(images "m4f_float\;cortex-m4f\;float\;mps2-an386" "m3_q16\;cortex-m3\;q16.16\;mps2-an385")
+set(images "m4f_float\;cortex-m4f\;float\;mps2-an386" "m3_q16\;cortex-m3\;q16.16\;mps2-an385"
+           "m0_q16\;cortex-m0\;q16.16\;microbit")
 roam_lasa_missing(missing SHAPES ${shape})
 if(missing)
   # No dataset, no model to compile in: the tier's tests fail saying why, nothing is built.
@@ -69,5 +70,5 @@ foreach(spec IN LISTS images)
                        FIXTURES_SETUP target_figures_${image} TIMEOUT 400)
 endforeach()
 add_test(NAME target_report
-         COMMAND ${CMAKE_COMMAND} -DOUT_DIR=${out_dir} -DIMAGES=m4f_float,m3_q16 -P ${CMAKE_CURRENT_SOURCE_DIR}/report.cmake)
-set_tests_properties(target_report PROPERTIES LABELS target FIXTURES_REQUIRED "target_figures_m4f_float;target_figures_m3_q16")
+         COMMAND ${CMAKE_COMMAND} -DOUT_DIR=${out_dir} -DIMAGES=m4f_float,m3_q16,m0_q16 -P ${CMAKE_CURRENT_SOURCE_DIR}/report.cmake)
+set_tests_properties(target_report PROPERTIES LABELS target FIXTURES_REQUIRED "target_figures_m4f_float;target_figures_m3_q16;target_figures_m0_q16")

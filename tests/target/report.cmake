@@ -1,15 +1,10 @@
 # ctest -P script: merges the images' figures (written by roam-target-check) into
-# build/target/report.json, adds the M3 Q16.16 / M4F float cost ratios, and checks the issue's
-# targets: M4F float learned + two obstacles ≤ 20,000 instructions, one ellipse ≤ 2,000, the
-# learned model alone ≤ 2,500, stack per evaluation ≤ 2 KiB — a miss fails the test. Two targets are not met yet (README,
-# "On the target"), are reported in "targets_missed", and the test holds them to what is
-# measured now so that they can only get better:
-#  - the M3 at ≤ 3× the M4F: held to ≤ 7.5× for the planar workloads (7.2×) and to ≤ 9× for the
-#    arm (8.6×) — the ratios rose when the M4F's kernel exponential became a polynomial
-#    (math::kernel_exp) while the M3's Q16.16 exp stayed as it was;
-#  - the M4F arm cycle (learned model + two obstacles + FK + DLS + link checks, one arm_step) at
-#    ≤ 8,000 instructions: held to ≤ 11,200 (10,704 measured; the field alone is 4,394).
-#   -DOUT_DIR -DIMAGES=m4f_float,m3_q16
+# build/target/report.json, adds the Q16.16 / M4F float cost ratios (M3 and M0), and checks the
+# targets (README, "On the target"). A met target is asserted as it stands; a missed one is
+# listed in "targets_missed" and held to what is measured now (a small margin above) so that it
+# can only get better — the bounds are in the `limit` calls below.
+#   -DOUT_DIR -DIMAGES=m4f_float,m3_q16,m0_q16
+cmake_policy(VERSION 3.25)
 string(REPLACE "," ";" IMAGES "${IMAGES}")
 set(report "{\"images\": {}}")
 foreach(image IN LISTS IMAGES)
@@ -18,71 +13,98 @@ foreach(image IN LISTS IMAGES)
 endforeach()
 set(failures "")
 set(missed "")
+set(met "")
+# limit(WHAT VALUE TARGET HOLD): VALUE ≤ TARGET is the target; above it, a miss, and a failure
+# beyond HOLD (= TARGET once the target is met). Values are integers (ratios in hundredths).
+function(limit what value target hold)
+  if(value GREATER target)
+    set(missed ${missed} "${what}: ${value} (target <= ${target})" PARENT_SCOPE)
+    if(value GREATER hold)
+      set(failures ${failures} "${what}: ${value} (held to <= ${hold} until the target is met)" PARENT_SCOPE)
+    endif()
+  else()
+    set(met ${met} "${what}: ${value} <= ${target}" PARENT_SCOPE)
+  endif()
+endfunction()
+
 foreach(image IN LISTS IMAGES)
   foreach(w ellipse_roam learned learned_two_obstacles arm_step)
     string(JSON stack GET "${report}" images ${image} evaluation ${w} stack_bytes_max)
-    if(stack GREATER 2048)
-      list(APPEND failures "${image} ${w}: stack ${stack} B > 2 KiB")
-    endif()
+    limit("${image} ${w} stack bytes" ${stack} 2048 2048)
   endforeach()
 endforeach()
+# The M4F float figures: no regression (7,184 and 1,054 measured before the Cortex-M0 image;
+# the first targets were 20,000 and 2,000), and the arm cycle's 8,000, missed (13,387).
 string(JSON m4f_obstacles GET "${report}" images m4f_float evaluation learned_two_obstacles instructions_mean)
 string(JSON m4f_ellipse GET "${report}" images m4f_float evaluation ellipse_roam instructions_mean)
-if(m4f_obstacles GREATER 20000)
-  list(APPEND failures "M4F float learned + two obstacles: ${m4f_obstacles} instructions > 20000")
-endif()
-if(m4f_ellipse GREATER 2000)
-  list(APPEND failures "M4F float one ellipse: ${m4f_ellipse} instructions > 2000")
-endif()
-string(JSON m4f_learned GET "${report}" images m4f_float evaluation learned instructions_mean)
-if(m4f_learned GREATER 2500)
-  list(APPEND failures "M4F float learned model alone: ${m4f_learned} instructions > 2500")
-endif()
 string(JSON m4f_arm GET "${report}" images m4f_float evaluation arm_step instructions_mean)
-if(m4f_arm GREATER 8000)
-  list(APPEND missed "M4F float arm cycle (learned + two obstacles + FK + DLS): ${m4f_arm} instructions (target <= 8000)")
-endif()
-if(m4f_arm GREATER 11200)
-  list(APPEND failures "M4F float arm cycle: ${m4f_arm} instructions (regression bound 11200)")
-endif()
-set(ratios "{}")
-foreach(w ellipse_roam learned learned_two_obstacles arm_step)
-  string(JSON a GET "${report}" images m3_q16 evaluation ${w} instructions_mean)
-  string(JSON b GET "${report}" images m4f_float evaluation ${w} instructions_mean)
-  math(EXPR ratio_x100 "(${a} * 100) / ${b}")
-  math(EXPR whole "${ratio_x100} / 100")
-  math(EXPR frac "${ratio_x100} % 100")
-  if(frac LESS 10)
-    set(frac "0${frac}")
+limit("M4F float learned + two obstacles instructions" ${m4f_obstacles} 7400 7400)
+limit("M4F float one ellipse instructions" ${m4f_ellipse} 1100 1100)
+string(JSON m4f_learned GET "${report}" images m4f_float evaluation learned instructions_mean)
+limit("M4F float learned model alone instructions" ${m4f_learned} 2500 2500)
+limit("M4F float arm cycle instructions" ${m4f_arm} 8000 11200)
+
+# Q16.16 against the M4F float, per workload: M3 ≤ 3×, M0 ≤ 5× (hundredths).
+set(hold_m3_ellipse_roam 670)  # 6.59x measured
+set(hold_m3_learned 415)  # 4.07x
+set(hold_m3_learned_two_obstacles 465)  # 4.54x
+set(hold_m3_arm_step 650)  # 6.37x
+set(hold_m0_ellipse_roam 2280)  # 22.36x
+set(hold_m0_learned 1610)  # 15.77x
+set(hold_m0_learned_two_obstacles 1650)  # 16.19x
+set(hold_m0_arm_step 2320)  # 22.69x
+foreach(spec "m3_q16;m3;300" "m0_q16;m0;500")
+  list(GET spec 0 image)
+  list(GET spec 1 tag)
+  list(GET spec 2 target)
+  if(NOT image IN_LIST IMAGES)
+    continue()
   endif()
-  string(JSON ratios SET "${ratios}" ${w} "${whole}.${frac}")
-  if(ratio_x100 GREATER 300)
-    list(APPEND missed "M3 Q16.16 ${w}: ${whole}.${frac}x the M4F float instructions (target <= 3x)")
-  endif()
-  set(bound 750)
-  set(bound_text 7.5)
-  if(w STREQUAL "arm_step")
-    set(bound 900)
-    set(bound_text 9)
-  endif()
-  if(ratio_x100 GREATER bound)
-    list(APPEND failures "M3 Q16.16 ${w}: ${whole}.${frac}x the M4F float instructions (regression bound ${bound_text}x)")
-  endif()
+  set(ratios "{}")
+  foreach(w ellipse_roam learned learned_two_obstacles arm_step)
+    string(JSON a GET "${report}" images ${image} evaluation ${w} instructions_mean)
+    string(JSON b GET "${report}" images m4f_float evaluation ${w} instructions_mean)
+    math(EXPR ratio_x100 "(${a} * 100) / ${b}")
+    math(EXPR whole "${ratio_x100} / 100")
+    math(EXPR frac "${ratio_x100} % 100")
+    if(frac LESS 10)
+      set(frac "0${frac}")
+    endif()
+    string(JSON ratios SET "${ratios}" ${w} "${whole}.${frac}")
+    limit("${image} ${w} / M4F float instructions (x100)" ${ratio_x100} ${target} ${hold_${tag}_${w}})
+  endforeach()
+  string(JSON report SET "${report}" ${image}_over_m4f_float "${ratios}")
 endforeach()
-string(JSON report SET "${report}" m3_q16_over_m4f_float "${ratios}")
+
+# Image text: M3 and M0 ≤ 32 KiB, M4F ≤ 28 KiB (the whole image: core, model, two scenes, the
+# arm and the measuring harness).
+set(text_target_m4f_float 28672)
+set(text_target_m3_q16 32768)
+set(text_target_m0_q16 32768)
+set(text_hold_m4f_float 55000)  # 54,176 B measured
+set(text_hold_m3_q16 71000)  # 69,768 B
+set(text_hold_m0_q16 74000)  # 72,668 B
+foreach(image IN LISTS IMAGES)
+  string(JSON text GET "${report}" images ${image} size text)
+  limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})
+endforeach()
+
 set(missed_json "[]")
-foreach(m IN LISTS missed failures)
+foreach(m IN LISTS missed)
   string(JSON len LENGTH "${missed_json}")
   string(JSON missed_json SET "${missed_json}" ${len} "\"${m}\"")
 endforeach()
 string(JSON report SET "${report}" targets_missed "${missed_json}")
+foreach(m IN LISTS met)
+  message(STATUS "target met: ${m}")
+endforeach()
 foreach(m IN LISTS missed)
   message(STATUS "target not met: ${m}")
 endforeach()
-list(LENGTH failures n)
+list(LENGTH failures failure_count)
 file(WRITE "${OUT_DIR}/report.json" "${report}\n")
 message(STATUS "wrote ${OUT_DIR}/report.json")
-if(n)
+if(failure_count GREATER 0)
   string(REPLACE ";" "\n  " text "${failures}")
-  message(FATAL_ERROR "targets missed:\n  ${text}")
+  message(FATAL_ERROR "bounds exceeded:\n  ${text}")
 endif()

@@ -56,6 +56,7 @@ struct Log {
   std::vector<Sample> samples;
   std::vector<ArmSample> arm_samples;
   std::map<std::string, Bench> benches;
+  std::map<std::string, long long> primitives;  // instructions per call of each math function
   std::vector<std::string> faults;
 };
 
@@ -136,6 +137,10 @@ Log read_log(const std::string& path, int* bad_lines) {
       std::string name;
       in >> name;
       auto kv = key_values(in);
+      if (name == "primitive") {
+        log.primitives[kv["name"]] = std::atoll(kv["instructions_mean"].c_str());
+        continue;
+      }
       Bench b;
       b.evaluations = std::atoll(kv["evaluations"].c_str());
       b.mean = std::atoll(kv["instructions_mean"].c_str());
@@ -357,6 +362,9 @@ int main(int argc, char** argv) {
   for (const char* w : {"ellipse", "learned", "learned_obstacles", "arm", "arm_fk", "arm_field", "arm_dls", "arm_links"}) {
     if (!log.benches.count(w) || log.benches.at(w).evaluations != 100) failures.push_back(std::string("no bench line for ") + w);
   }
+  for (const char* p : {"mul", "div", "sqrt", "exp", "log", "pow", "sin", "atan2", "norm2", "unit2"}) {
+    if (scalar != "float" && !log.primitives.count(p)) failures.push_back(std::string("no bench primitive line for ") + p);
+  }
   if (log.done.empty() || log.done.at("status") != "0") failures.push_back("no `done status=0` line");
   if (c.compared - c.arm_compared < 300) failures.push_back("only " + std::to_string(c.compared - c.arm_compared) + " samples compared");
   if (c.arm_timed != 100 || c.arm_compared < 150) {
@@ -373,6 +381,10 @@ int main(int argc, char** argv) {
       << "}";
     return o.str();
   };
+  std::ostringstream primitives_json;
+  for (const auto& p : log.primitives) {
+    primitives_json << (&p == &*log.primitives.begin() ? "" : ", ") << "\"" << p.first << "\": " << p.second;
+  }
   json << "{\n  \"image\": \"" << image << "\",\n  \"scalar\": \"" << scalar << "\",\n"
        << "  \"board\": \"" << (log.banner.count("board") ? log.banner.at("board") : "") << "\",\n"
        << "  \"size\": {\"text\": " << text << ", \"data\": " << data << ", \"bss\": " << bss << "},\n"
@@ -392,6 +404,7 @@ int main(int argc, char** argv) {
        << "                    \"field\": " << bench_json("arm_field") << ",\n"
        << "                    \"dls\": " << bench_json("arm_dls") << ",\n"
        << "                    \"link_check\": " << bench_json("arm_links") << "}},\n"
+       << "  \"primitives\": {" << primitives_json.str() << "},\n"
        << "  \"compared_with_host\": {\"samples\": " << c.compared << ", \"arm_cycles\": " << c.arm_compared
        << ", \"mismatches\": " << c.mismatches
        << ", \"worst_relative_float\": " << c.worst_relative << "},\n"

@@ -417,6 +417,24 @@ TEST_CASE("fixed point: division and square root equal the exact integer results
   }
   CHECK(mismatches == 0);
   CHECK(isqrt_rounded(~std::uint64_t(0)) == (std::uint64_t(1) << 32));
+  // The 32 × 32 → 64 products that a Cortex-M0 forms from 16-bit halves.
+  mismatches = 0;
+  const std::int32_t edges[] = {0, 1, -1, 65535, 65536, -65536, 2147483647, -2147483647 - 1};
+  for (std::int32_t a : edges) {
+    for (std::int32_t b : edges) {
+      if (roam::fixed_detail::mul_s32_by_unsigned(a, b) != std::int64_t(a) * b) ++mismatches;
+    }
+  }
+  for (int i = 0; i < 1000000; ++i) {
+    const std::uint64_t r = next();
+    const std::uint32_t a = std::uint32_t(r), b = std::uint32_t(r >> 32);
+    if (roam::fixed_detail::mul_u32_by_halves(a, b) != std::uint64_t(a) * b) ++mismatches;
+    if (roam::fixed_detail::mul_s32_by_unsigned(std::int32_t(a), std::int32_t(b)) !=
+        std::int64_t(std::int32_t(a)) * std::int32_t(b)) {
+      ++mismatches;
+    }
+  }
+  CHECK(mismatches == 0);
 }
 
 TEST_CASE("fixed point: math functions against double") {

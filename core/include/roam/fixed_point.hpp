@@ -194,18 +194,40 @@ constexpr int clz32(std::uint32_t v) {
 #endif
 }
 
-/// a · b for 32-bit operands: one UMULL on ARMv7-M; on ARMv6-M (no 64-bit product) four
-/// 16 × 16 MULS instead of the generic 64 × 64 library multiply.
-constexpr std::uint64_t mul_u32(std::uint32_t a, std::uint32_t b) {
-#if defined(__ARM_ARCH_6M__)
+/// a · b for 32-bit operands from four 16 × 16-bit products (what ARMv6-M, without a 64-bit
+/// product, runs instead of the generic 64 × 64 library multiply).
+constexpr std::uint64_t mul_u32_by_halves(std::uint32_t a, std::uint32_t b) {
   const std::uint32_t al = a & 0xFFFFu, ah = a >> 16, bl = b & 0xFFFFu, bh = b >> 16;
   const std::uint32_t ll = al * bl, lh = al * bh, hl = ah * bl, hh = ah * bh;
-  const std::uint32_t mid = (ll >> 16) + (lh & 0xFFFFu) + (hl & 0xFFFFu);
+  const std::uint32_t mid = (ll >> 16) + (lh & 0xFFFFu) + (hl & 0xFFFFu);  // < 3 · 2^16
   const std::uint32_t lo = (mid << 16) | (ll & 0xFFFFu);
   const std::uint32_t hi = hh + (lh >> 16) + (hl >> 16) + (mid >> 16);
   return (std::uint64_t(hi) << 32) | lo;
+}
+
+/// a · b for signed 32-bit operands from the unsigned product, its high word corrected for the
+/// operands' signs (two's complement).
+constexpr std::int64_t mul_s32_by_unsigned(std::int32_t a, std::int32_t b) {
+  const std::uint64_t p = mul_u32_by_halves(std::uint32_t(a), std::uint32_t(b));
+  const std::uint32_t hi = std::uint32_t(p >> 32) - (a < 0 ? std::uint32_t(b) : 0u) - (b < 0 ? std::uint32_t(a) : 0u);
+  const std::uint64_t u = (std::uint64_t(hi) << 32) | std::uint32_t(p);
+  // Back to signed without an implementation-defined conversion.
+  return u >> 63 ? -std::int64_t(~u) - 1 : std::int64_t(u);
+}
+
+/// a · b, 32 × 32 → 64 bits: one UMULL / SMULL on ARMv7-M, the above on ARMv6-M.
+constexpr std::uint64_t mul_u32(std::uint32_t a, std::uint32_t b) {
+#if defined(__ARM_ARCH_6M__)
+  return mul_u32_by_halves(a, b);
 #else
   return std::uint64_t(a) * b;
+#endif
+}
+constexpr std::int64_t mul_s32(std::int32_t a, std::int32_t b) {
+#if defined(__ARM_ARCH_6M__)
+  return mul_s32_by_unsigned(a, b);
+#else
+  return std::int64_t(a) * b;
 #endif
 }
 
@@ -220,17 +242,18 @@ struct RecipSeeds {
 };
 inline constexpr RecipSeeds kRecipSeeds{};
 
-/// 1/D · 2^31 for D = dn / 2^32 in [0.5, 1) (dn ≥ 2^31), in (2^31, 2^32], relative error
-/// ≤ 2^−30: the seed, then two Newton steps y ← y + y(1 − Dy) (2^−8 → 2^−16 → 2^−30).
-constexpr std::uint64_t reciprocal_q31(std::uint32_t dn) {
-  std::uint64_t y = std::uint64_t(kRecipSeeds.v[(dn >> 24) & 0x7Fu]) << 16;
+/// 1/D · 2^31 for D = dn / 2^32 in [0.5, 1) (dn ≥ 2^31), in (2^31, 2^32), relative error
+/// ≤ 2^−30: the seed, then two Newton steps y ← y + y(1 − Dy) (2^−8 → 2^−16 → 2^−30). Every
+/// product is 32 × 32 bits (y is kept below 2^32: 1/D = 2 only for dn = 2^31).
+constexpr std::uint32_t reciprocal_q31(std::uint32_t dn) {
+  std::uint32_t y = std::uint32_t(kRecipSeeds.v[(dn >> 24) & 0x7Fu]) << 16;
   for (int step = 0; step < 2; ++step) {
-    // D·y ≈ 2^31; y ≤ 2^32 and D < 1, so the product's top word fits (y = 2^32 only at the
-    // end, for dn = 2^31).
-    const std::uint64_t dy = (std::uint64_t(dn) * y) >> 32;
-    const std::int64_t e = std::int64_t(std::uint64_t(1) << 31) - std::int64_t(dy);  // |e| < 2^24
-    const std::int64_t t = std::int64_t(y) * e;
-    y = std::uint64_t(std::int64_t(y) + (t >= 0 ? t >> 31 : -((-t) >> 31)));
+    const std::uint32_t dy = std::uint32_t(mul_u32(dn, y) >> 32);  // D·y ≈ 2^31
+    const bool below = dy < 0x80000000u;                            // y < 1/D: step up
+    const std::uint32_t e = below ? 0x80000000u - dy : dy - 0x80000000u;  // < 2^24
+    const std::uint64_t t = mul_u32(y, e) >> 31;
+    const std::uint64_t next = below ? std::uint64_t(y) + t : std::uint64_t(y) - t;
+    y = next > 0xFFFFFFFFu ? 0xFFFFFFFFu : std::uint32_t(next);
   }
   return y;
 }
@@ -238,17 +261,16 @@ constexpr std::uint64_t reciprocal_q31(std::uint32_t dn) {
 /// floor(num / d) for d ≥ 1 when the quotient is below 2^32, else 2^32 (the caller saturates):
 /// a quotient from the reciprocal, then corrected exactly by the remainder — the result of a
 /// 64-by-32-bit division, without one (software on every Cortex-M). num < 2^60.
-ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t divide_u64_u32(std::uint64_t num, std::uint32_t d) {
+constexpr std::uint64_t divide_u64_u32(std::uint64_t num, std::uint32_t d) {
   if ((num >> 32) >= d) return std::uint64_t(1) << 32;
   const int s = clz32(d);
-  const std::uint64_t y = reciprocal_q31(d << s);
-  // q ≈ num · 2^s / dn = num · y · 2^(s − 63): num split into 32-bit words so that each
-  // product fits 64 bits (num < 2^60, y ≤ 2^32).
-  const std::uint64_t t = (num >> 32) * y * 2 + (mul_u32(std::uint32_t(num), std::uint32_t(y)) >> 31) +
-                          ((y >> 32) != 0 ? (num & 0xFFFFFFFFu) * 2 : 0);
-  std::uint64_t q = t >> (32 - s);
-  // q < 2^32 + a little: |q − num/d| ≤ 2^−30 · q + 2, a few steps at most.
-  std::int64_t r = std::int64_t(num) - std::int64_t(q * d);
+  const std::uint32_t y = reciprocal_q31(d << s);
+  // q ≈ num · 2^s / dn = num · y · 2^(s − 63), num in 32-bit words (num >> 32 < d < 2^32).
+  const std::uint64_t t = (mul_u32(std::uint32_t(num >> 32), y) << 1) + (mul_u32(std::uint32_t(num), y) >> 31);
+  const std::uint64_t qe = t >> (32 - s);
+  // The true quotient is below 2^32 and |qe − num/d| ≤ 2^−30 · qe + 2: a few steps at most.
+  std::uint32_t q = qe > 0xFFFFFFFFu ? 0xFFFFFFFFu : std::uint32_t(qe);
+  std::int64_t r = std::int64_t(num) - std::int64_t(mul_u32(q, d));
   while (r < 0) {
     --q;
     r += d;
@@ -287,30 +309,30 @@ ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t isqrt_rounded(std::uint64_t n) {
   if (n == 0) return 0;
   const int half_k = (64 - bit_length(n)) / 2;
   const std::uint32_t mh = std::uint32_t((n << (2 * half_k)) >> 32);  // M · 2^32, M in [1/4, 1)
-  std::uint64_t y = std::uint64_t(kRsqrtSeeds.v[(mh >> 25) - 32]) << 15;  // 1/√M · 2^30
+  std::uint32_t y = std::uint32_t(kRsqrtSeeds.v[(mh >> 25) - 32]) << 15;  // 1/√M · 2^30 ≤ 2^31
   for (int step = 0; step < 2; ++step) {
-    const std::uint64_t y2 = (y * y) >> 30;                 // Y² · 2^30 ≤ 2^32 (y ≤ 2^31)
-    const std::uint64_t my2 = (std::uint64_t(mh) * y2) >> 32;  // M·Y² · 2^30 ≈ 2^30
-    const std::uint64_t h = (std::uint64_t(3) << 30) - my2;     // (3 − MY²) · 2^30 > 0
-    y = (y * h) >> 31;
+    const std::uint64_t y2 = mul_u32(y, y) >> 30;  // Y² · 2^30 ≤ 2^32
+    const std::uint32_t my2 = std::uint32_t(mul_u32(mh, y2 > 0xFFFFFFFFu ? 0xFFFFFFFFu : std::uint32_t(y2)) >> 32);
+    const std::uint32_t h = (3u << 30) - my2;  // (3 − MY²) · 2^30, about 2^31
+    y = std::uint32_t(mul_u32(y, h) >> 31);
   }
   // √M · 2^32 = M · Y · 2^32 = mh · y / 2^30; √n = that / 2^half_k.
-  std::uint64_t r = (std::uint64_t(mh) * y) >> (30 + half_k);
+  std::uint64_t r = mul_u32(mh, y) >> (30 + half_k);
   if (r > 0xFFFFFFFFu) r = 0xFFFFFFFFu;
   // r += (n − r²)/(2√n), 1/(2√n) = y · 2^(half_k − 63); d pre-shifted so the product fits.
-  const std::int64_t d = std::int64_t(n - r * r);  // |d| ≈ 2r · |error| ≪ 2^63
+  const std::int64_t d = std::int64_t(n - mul_u32(std::uint32_t(r), std::uint32_t(r)));  // |d| ≪ 2^63
   const std::uint64_t dm = magnitude(d) >> 12;
-  const std::uint64_t step = ((dm < (std::uint64_t(1) << 32) ? dm : (std::uint64_t(1) << 32)) * y) >> (51 - half_k);
+  const std::uint64_t step = mul_u32(dm < 0xFFFFFFFFu ? std::uint32_t(dm) : 0xFFFFFFFFu, y) >> (51 - half_k);
   r = d >= 0 ? r + step : (step < r ? r - step : 0);
-  if (r > 0xFFFFFFFFu) r = 0xFFFFFFFFu;
-  while (r * r > n) --r;
-  while (r < 0xFFFFFFFFu && (r + 1) * (r + 1) <= n) ++r;
-  return n - r * r > r ? r + 1 : r;
+  std::uint32_t f = r > 0xFFFFFFFFu ? 0xFFFFFFFFu : std::uint32_t(r);
+  while (mul_u32(f, f) > n) --f;
+  while (f < 0xFFFFFFFFu && mul_u32(f + 1, f + 1) <= n) ++f;
+  return n - mul_u32(f, f) > f ? std::uint64_t(f) + 1 : f;
 }
 
 /// a · b / 2^30 rounded, for Q2.30 values (|a|, |b| < 2).
 constexpr std::int32_t mul_q30(std::int32_t a, std::int32_t b) {
-  return std::int32_t(round_shift(std::int64_t(a) * b, 30));
+  return std::int32_t(round_shift(mul_s32(a, b), 30));
 }
 
 }  // namespace fixed_detail
@@ -411,7 +433,7 @@ class Fixed {
     return saturate(std::int64_t(a.raw_) - b.raw_);
   }
   friend constexpr Fixed operator*(Fixed a, Fixed b) {
-    return saturate(fixed_detail::round_shift(std::int64_t(a.raw_) * b.raw_, FracBits));
+    return saturate(fixed_detail::round_shift(fixed_detail::mul_s32(a.raw_, b.raw_), FracBits));
   }
   friend constexpr Fixed operator/(Fixed a, Fixed b) {
     if (b.raw_ == 0) {
@@ -549,7 +571,7 @@ class Fixed {
     const int i = int((m >> 25) & 31u);
     // u = m · recip_i ≈ 1: ln m = ln u − ln recip_i, ln u = log1p(t), |t| ≤ 0.0154.
     const std::int32_t t = std::int32_t(
-        round_shift(std::int64_t(m) * fixed_detail::kLogRecip[i], 30) - fixed_detail::kOneQ30);
+        round_shift(fixed_detail::mul_s32(std::int32_t(m), fixed_detail::kLogRecip[i]), 30) - fixed_detail::kOneQ30);
     // log1p(t) = t − t²/2 + t³/3 − t⁴/4 + t⁵/5 (truncation < 2e−12).
     std::int32_t p = 214748365;                      // 1/5
     p = -268435456 + fixed_detail::mul_q30(p, t);    // −1/4
@@ -586,7 +608,7 @@ class Fixed {
     using fixed_detail::mul_q30;
     using fixed_detail::round_shift;
     constexpr std::int64_t half_pi = round_shift(fixed_detail::kHalfPiQ62, 62 - kTrigQ);
-    const std::int64_t k = round_shift(std::int64_t(a) * fixed_detail::kTwoOverPiQ30, 30 + FracBits);
+    const std::int64_t k = round_shift(fixed_detail::mul_s32(a, std::int32_t(fixed_detail::kTwoOverPiQ30)), 30 + FracBits);
     const std::int32_t r = std::int32_t(round_shift(
         fixed_detail::scale_up(a, kTrigQ - FracBits) - k * half_pi, kTrigQ - 30));
     const std::int32_t r2 = mul_q30(r, r);
@@ -681,7 +703,7 @@ struct NormImpl<Fixed<Storage, FracBits>> {
     std::uint64_t sum = 0;
     for (Eigen::Index i = 0; i < v.size(); ++i) {
       const std::uint64_t m = fixed_detail::magnitude(v.coeff(i).raw());
-      const std::uint64_t sq = m * m;  // ≤ 2^62
+      const std::uint64_t sq = fixed_detail::mul_u32(std::uint32_t(m), std::uint32_t(m));  // ≤ 2^62
       sum = sum > ~std::uint64_t(0) - sq ? ~std::uint64_t(0) : sum + sq;
     }
     return Fixed<Storage, FracBits>::saturate(std::int64_t(fixed_detail::isqrt_rounded(sum)));

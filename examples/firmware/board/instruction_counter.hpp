@@ -1,18 +1,24 @@
 // Instructions spent in a piece of code, from the SysTick timer (DWT->CYCCNT is not modelled by
 // QEMU). Run QEMU with `-icount shift=0`: every instruction then takes 1 ns of virtual time, and
-// the mps2 boards clock SysTick at 25 MHz, so one tick is 40 instructions — deterministic, but
-// instructions, not cycles (QEMU charges a VSQRT like an ADD). On real hardware the same code
-// counts core clock ticks: set kInstructionsPerTick to 1 and read the result as cycles.
+// SysTick runs at the board's core clock (ROAM_FIRMWARE_CLOCK_MHZ: the mps2 boards 25 MHz, 40
+// instructions a tick; the micro:bit's nRF51 16 MHz, 62.5) — deterministic, but instructions,
+// not cycles (QEMU charges a VSQRT like an ADD). On real hardware the same code counts core
+// clock ticks: make instructions() return its argument and read the result as cycles.
 #ifndef ROAM_FIRMWARE_INSTRUCTION_COUNTER_HPP
 #define ROAM_FIRMWARE_INSTRUCTION_COUNTER_HPP
 
 #include <cstdint>
 
+#ifndef ROAM_FIRMWARE_CLOCK_MHZ
+#define ROAM_FIRMWARE_CLOCK_MHZ 25
+#endif
+
 namespace board {
 
 class InstructionCounter {
  public:
-  static constexpr std::uint32_t kInstructionsPerTick = 40;
+  /// Instructions in `ticks` SysTick ticks: 1 ns of virtual time per instruction.
+  static constexpr std::uint64_t instructions(std::uint64_t ticks) { return ticks * 1000u / kClockMhz; }
 
   /// Starts SysTick free-running over its whole 24-bit range, polled (no interrupt).
   static void start() {
@@ -25,6 +31,7 @@ class InstructionCounter {
   static std::uint32_t ticks(std::uint32_t begin, std::uint32_t end) { return (begin - end) & 0x00FFFFFFu; }
 
  private:
+  static constexpr std::uint64_t kClockMhz = ROAM_FIRMWARE_CLOCK_MHZ;
   static volatile std::uint32_t& syst_csr() { return *reinterpret_cast<volatile std::uint32_t*>(0xE000E010u); }
   static volatile std::uint32_t& syst_rvr() { return *reinterpret_cast<volatile std::uint32_t*>(0xE000E014u); }
   static volatile std::uint32_t& syst_cvr() { return *reinterpret_cast<volatile std::uint32_t*>(0xE000E018u); }
