@@ -340,7 +340,7 @@ std::uint64_t exact_isqrt_rounded(std::uint64_t n) {
 }
 }  // namespace
 
-TEST_CASE("fixed point: division and square root equal the exact integer results") {
+TEST_CASE("fixed point: division and square root equal the exact integer results; exp at every input") {
   using roam::fixed_detail::divide_u64_u32;
   using roam::fixed_detail::isqrt_rounded;
   std::uint64_t state = 0x9E3779B97F4A7C15u;
@@ -417,6 +417,17 @@ TEST_CASE("fixed point: division and square root equal the exact integer results
   }
   CHECK(mismatches == 0);
   CHECK(isqrt_rounded(~std::uint64_t(0)) == (std::uint64_t(1) << 32));
+  // exp at every Q16.16 input from −23 to ln(2^15): within 0.5 LSB + 1e−4 LSB of e^x, and
+  // 5e−9 relative above 1 (where the internal error shows in the last bit).
+  double exp_lsb = 0, exp_rel = 0;
+  for (std::int32_t r = -23 * 65536; r <= 681390; ++r) {
+    const double x = r / 65536.0, want = std::exp(x), err = std::abs(double(exp(Q::from_raw(r))) - want);
+    if (want <= 1) exp_lsb = std::max(exp_lsb, err / kLsb);
+    else exp_rel = std::max(exp_rel, (err - 0.5 * kLsb) / want);
+  }
+  std::printf("fixed q16.16 exp, every input: %.6f LSB, above 1: %.1e relative\n", exp_lsb, exp_rel);
+  CHECK(exp_lsb <= 0.5001);
+  CHECK(exp_rel <= 5e-9);
   // The 32 × 32 → 64 products that a Cortex-M0 forms from 16-bit halves.
   mismatches = 0;
   const std::int32_t edges[] = {0, 1, -1, 65535, 65536, -65536, 2147483647, -2147483647 - 1};

@@ -470,7 +470,7 @@ class Fixed {
   friend constexpr Fixed sqrt(Fixed a) { return from_raw(sqrt_raw(a.raw_)); }
   /// e^a; saturates (counted) above ln(max), 0 far below zero.
   friend constexpr Fixed exp(Fixed a) {
-    return from_raw(exp_q30(fixed_detail::scale_up(a.raw_, 30 - FracBits)));
+    return from_raw(exp_raw(a.raw_));
   }
   /// ln a; log of a ≤ 0 is the lowest value, counted.
   friend constexpr Fixed log(Fixed a) {
@@ -556,6 +556,38 @@ class Fixed {
     std::int32_t p = c[8];
     for (int i = 7; i >= 0; --i) p = c[i] + fixed_detail::mul_q30(p, r);
     // p · 2^k in Q.F.
+    const int s = 30 - FracBits - int(k);
+    if (s > 0) return s > 62 ? Storage(0) : Storage(round_shift(p, s));
+    if (-s >= 32) return saturate(std::int64_t(raw_max) + 1).raw_;
+    return saturate(fixed_detail::scale_up(p, -s)).raw_;
+  }
+
+  /// e^(a / 2^F), for exp itself: the reduction of exp_q30 from a 32-bit argument (every product
+  /// 32 × 32 bits, or 32 × 64 for k ln 2), then a table of e^(j/16), j = −6 … 6, and a degree-4
+  /// Taylor polynomial on |t| ≤ 1/32 (truncation < 3e−10): 5 multiplies where exp_q30 has 10.
+  /// Internal error below 5e−9 relative; the result is then rounded once.
+  ROAM_FIXED_OUT_OF_LINE static constexpr Storage exp_raw(Storage a) {
+    using fixed_detail::mul_q30;
+    using fixed_detail::round_shift;
+    if (a > (std::int64_t(22) << FracBits)) return saturate(std::int64_t(raw_max) + 1).raw_;
+    if (a < -(std::int64_t(23) << FracBits)) return 0;  // e^x < 2^−(F+1): rounds to 0
+    // x in Q.46 (|x| ≤ 23: < 2^51); k = round(x / ln 2) from x in Q.26 (any k near it will do).
+    const std::int64_t x = fixed_detail::scale_up(a, 46 - FracBits);
+    const std::int32_t k = std::int32_t(round_shift(fixed_detail::mul_s32(std::int32_t(x >> 20), std::int32_t(fixed_detail::kInvLn2Q30)), 56));
+    constexpr std::int64_t ln2_q46 = 48775896626292;  // ln 2 · 2^46, correctly rounded
+    const std::int32_t r = std::int32_t(round_shift(x - std::int64_t(k) * ln2_q46, 16));  // Q.30, |r| < 0.35
+    const std::int32_t j = std::int32_t(round_shift(r, 26));  // r · 16 rounded, −6 … 6
+    const std::int32_t t = r - j * (std::int32_t(1) << 26);   // |t| ≤ 1/32
+    // e^(j/16) · 2^30, correctly rounded.
+    constexpr std::int32_t table[13] = {737971244,  785566300,  836230973,  890163238,  947573834,
+                                        1008687096, 1073741824, 1142992222, 1216708887, 1295179868,
+                                        1378711793, 1467631064, 1562285135};
+    std::int32_t p = 44739243;                     // 1/24
+    p = 178956971 + mul_q30(p, t);                 // 1/6
+    p = 536870912 + mul_q30(p, t);                 // 1/2
+    p = fixed_detail::kOneQ30 + mul_q30(p, t);
+    p = fixed_detail::kOneQ30 + mul_q30(p, t);     // e^t
+    p = mul_q30(p, table[j + 6]);                  // e^r
     const int s = 30 - FracBits - int(k);
     if (s > 0) return s > 62 ? Storage(0) : Storage(round_shift(p, s));
     if (-s >= 32) return saturate(std::int64_t(raw_max) + 1).raw_;
