@@ -12,7 +12,7 @@ set(tables "")
 if(ROAM_BUILD_TOOLS AND NOT lasa_missing)
   set(tables bench_tables.cpp)
 endif()
-add_executable(roam-bench bench_avoidance.cpp bench_kinematics.cpp ${tables})
+add_executable(roam-bench bench_avoidance.cpp bench_fixed.cpp bench_kinematics.cpp ${tables})
 target_link_libraries(roam-bench PRIVATE roam::core roam_example_scenes benchmark::benchmark roam_warnings)
 if(ROAM_BUILD_TOOLS AND NOT lasa_missing)
   # The learned-model benchmarks run exported tables of models learned at build time.
