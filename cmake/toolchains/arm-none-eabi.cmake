@@ -22,6 +22,9 @@ set(CMAKE_EXE_LINKER_FLAGS_INIT "${ROAM_ARM_CPU_FLAGS} --specs=nano.specs -nosta
 # -O2: Eigen's fixed-size kernels ran in 2.3× fewer instructions than at -Os for +168 bytes.
 set(CMAKE_C_FLAGS_RELEASE_INIT "-O2")
 set(CMAKE_CXX_FLAGS_RELEASE_INIT "-O2")
+# MinSizeRel: the size-optimized variant the target tests report beside -O2 (same flags else).
+set(CMAKE_C_FLAGS_MINSIZEREL_INIT "-Os")
+set(CMAKE_CXX_FLAGS_MINSIZEREL_INIT "-Os")
 
 # Libraries and headers come from the host (Eigen, roam's own package); programs run on the host.
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)

@@ -17,8 +17,9 @@ if(NOT ROAM_ARM_CXX OR NOT ROAM_ARM_NM OR NOT ROAM_ARM_SIZE OR NOT ROAM_QEMU_ARM
 endif()
 
 set(shape Angle)
-set(images "m4f_float\;cortex-m4f\;float\;mps2-an386" "m3_q16\;cortex-m3\;q16.16\;mps2-an385"
-           "m0_q16\;cortex-m0\;q16.16\;microbit")
+# image  toolchain  scalar  board  build type (Release: -O2; MinSizeRel: -Os, reported beside it)
+set(images "m4f_float\;cortex-m4f\;float\;mps2-an386\;Release" "m3_q16\;cortex-m3\;q16.16\;mps2-an385\;Release"
+           "m0_q16\;cortex-m0\;q16.16\;microbit\;Release" "m3_q16_os\;cortex-m3\;q16.16\;mps2-an385\;MinSizeRel")
 roam_lasa_missing(missing SHAPES ${shape})
 if(missing)
   # No dataset, no model to compile in: the tier's tests fail saying why, nothing is built.
@@ -49,17 +50,17 @@ endforeach()
 
 set(out_dir ${PROJECT_BINARY_DIR}/target)
 set(prefix ${out_dir}/roam-prefix)
-# images (above): image  toolchain  scalar  board
 foreach(spec IN LISTS images)
   list(GET spec 0 image)
   list(GET spec 1 toolchain)
   list(GET spec 2 scalar)
   list(GET spec 3 board)
+  list(GET spec 4 build_type)
   add_test(NAME target_build_${image}
            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                    -DPREFIX=${prefix}-${image} -DIMAGE_DIR=${out_dir}/${image}
                    -DTOOLCHAIN=${PROJECT_SOURCE_DIR}/cmake/toolchains/${toolchain}.cmake
-                   -DSCALAR=${scalar} -DBOARD=${board} -DMODEL=${model} -DNM=${ROAM_ARM_NM}
+                   -DSCALAR=${scalar} -DBOARD=${board} -DMODEL=${model} -DNM=${ROAM_ARM_NM} -DBUILD_TYPE=${build_type}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/build_image.cmake)
   set_tests_properties(target_build_${image} PROPERTIES LABELS target FIXTURES_SETUP target_image_${image} TIMEOUT 900)
   add_test(NAME target_run_${image}
@@ -70,5 +71,5 @@ foreach(spec IN LISTS images)
                        FIXTURES_SETUP target_figures_${image} TIMEOUT 400)
 endforeach()
 add_test(NAME target_report
-         COMMAND ${CMAKE_COMMAND} -DOUT_DIR=${out_dir} -DIMAGES=m4f_float,m3_q16,m0_q16 -P ${CMAKE_CURRENT_SOURCE_DIR}/report.cmake)
-set_tests_properties(target_report PROPERTIES LABELS target FIXTURES_REQUIRED "target_figures_m4f_float;target_figures_m3_q16;target_figures_m0_q16")
+         COMMAND ${CMAKE_COMMAND} -DOUT_DIR=${out_dir} -DIMAGES=m4f_float,m3_q16,m0_q16,m3_q16_os -P ${CMAKE_CURRENT_SOURCE_DIR}/report.cmake)
+set_tests_properties(target_report PROPERTIES LABELS target FIXTURES_REQUIRED "target_figures_m4f_float;target_figures_m3_q16;target_figures_m0_q16;target_figures_m3_q16_os")

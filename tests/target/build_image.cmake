@@ -3,17 +3,21 @@
 # symbols that nothing of a heap was linked in and that the arithmetic is what the CPU has:
 # no soft double on the M4F (float runs on the FPU), no soft float at all on the M3 (Q16.16).
 #   -DBUILD_DIR -DSOURCE_DIR -DPREFIX -DIMAGE_DIR -DTOOLCHAIN -DSCALAR -DBOARD -DMODEL -DNM
+#   [-DBUILD_TYPE=Release|MinSizeRel] (-O2, the default, or -Os)
 foreach(var BUILD_DIR SOURCE_DIR PREFIX IMAGE_DIR TOOLCHAIN SCALAR BOARD MODEL NM)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "${var} not set")
   endif()
 endforeach()
+if(NOT BUILD_TYPE)
+  set(BUILD_TYPE Release)
+endif()
 execute_process(COMMAND ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${PREFIX}" RESULT_VARIABLE rc OUTPUT_QUIET)
 if(rc)
   message(FATAL_ERROR "installing roam into ${PREFIX} failed: ${rc}")
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/firmware" -B "${IMAGE_DIR}"
-                        --toolchain "${TOOLCHAIN}" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${PREFIX}
+                        --toolchain "${TOOLCHAIN}" -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_PREFIX_PATH=${PREFIX}
                         -DROAM_FIRMWARE_MODEL=${MODEL} -DROAM_FIRMWARE_SCALAR=${SCALAR} -DROAM_FIRMWARE_BOARD=${BOARD}
                 RESULT_VARIABLE rc OUTPUT_QUIET)
 if(rc)

@@ -3,7 +3,9 @@
 # targets (README, "On the target"). A met target is asserted as it stands; a missed one is
 # listed in "targets_missed" and held to what is measured now (a small margin above) so that it
 # can only get better — the bounds are in the `limit` calls below.
-#   -DOUT_DIR -DIMAGES=m4f_float,m3_q16,m0_q16
+# The -Os variant of the M3 image (m3_q16_os) is reported beside it: its text and instruction
+# counts, with the same stack bound; its ratio to the M4F is reported, not asserted.
+#   -DOUT_DIR -DIMAGES=m4f_float,m3_q16,m0_q16,m3_q16_os
 cmake_policy(VERSION 3.25)
 string(REPLACE "," ";" IMAGES "${IMAGES}")
 set(report "{\"images\": {}}")
@@ -45,15 +47,18 @@ limit("M4F float learned model alone instructions" ${m4f_learned} 2500 2500)
 limit("M4F float arm cycle instructions" ${m4f_arm} 8000 11200)
 
 # Q16.16 against the M4F float, per workload: M3 ≤ 3×, M0 ≤ 5× (hundredths).
-set(hold_m3_ellipse_roam 670)  # 6.59x measured
-set(hold_m3_learned 415)  # 4.07x
-set(hold_m3_learned_two_obstacles 465)  # 4.54x
-set(hold_m3_arm_step 650)  # 6.37x
-set(hold_m0_ellipse_roam 2280)  # 22.36x
-set(hold_m0_learned 1610)  # 15.77x
-set(hold_m0_learned_two_obstacles 1650)  # 16.19x
-set(hold_m0_arm_step 2320)  # 22.69x
-foreach(spec "m3_q16;m3;300" "m0_q16;m0;500")
+set(hold_m3_ellipse_roam 665)  # 6.55x measured
+set(hold_m3_learned 395)  # 3.87x
+set(hold_m3_learned_two_obstacles 450)  # 4.40x
+set(hold_m3_arm_step 640)  # 6.29x
+set(hold_m0_ellipse_roam 2260)  # 22.16x
+set(hold_m0_learned 1510)  # 14.76x
+set(hold_m0_learned_two_obstacles 1580)  # 15.47x
+set(hold_m0_arm_step 2270)  # 22.26x
+foreach(w ellipse_roam learned learned_two_obstacles arm_step)
+  set(hold_m3_os_${w} 100000)  # reported only
+endforeach()
+foreach(spec "m3_q16;m3;300" "m0_q16;m0;500" "m3_q16_os;m3_os;300")
   list(GET spec 0 image)
   list(GET spec 1 tag)
   list(GET spec 2 target)
@@ -78,12 +83,14 @@ endforeach()
 
 # Image text: M3 and M0 ≤ 32 KiB, M4F ≤ 28 KiB (the whole image: core, model, two scenes, the
 # arm and the measuring harness).
+set(text_target_m3_q16_os 32768)
 set(text_target_m4f_float 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
 set(text_hold_m4f_float 55000)  # 54,176 B measured
-set(text_hold_m3_q16 71000)  # 69,768 B
-set(text_hold_m0_q16 74000)  # 72,668 B
+set(text_hold_m3_q16 70500)  # 69,080 B
+set(text_hold_m0_q16 73800)  # 72,308 B
+set(text_hold_m3_q16_os 35200)  # 34,472 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
   limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})

@@ -43,10 +43,14 @@
 // evaluation with GCC's -mgeneral-regs-only, which rejects any floating-point instruction.
 // Accuracy in Q16.16 (measured by tests/unit/test_fixed_point.cpp): every function within
 // 0.5 LSB, i.e. correctly rounded from an internal result good to ~1e−9 (Q2.30 or finer: CORDIC
-// with 30 iterations for atan2, Taylor polynomials of degree 8–11 for exp/sin/cos, a 32-entry
-// table and degree 5 for log), plus 1e−9 (exp) and 5e−9 (pow, |b| ≤ 4) relative for results
-// above 1. pow(a, b) is e^(b ln a): the ~1e−9 error of ln a is multiplied by b, so in general
-// pow is within 1e−8 + 2e−9·|b| relative (3.4e−5 at |b| = 32767; the fuzz target checks this).
+// with 30 iterations for atan2, Taylor polynomials of degree 10–11 for sin/cos, a 13-entry table
+// and degree 4 for exp — 0.50006 LSB at every input, 2.2e−9 relative above 1 — a 32-entry table
+// and degree 5 for log), plus, for results above 1, 2.2e−9 (exp) and 5e−9 (pow, |b| ≤ 4) relative.
+// ÷ and sqrt are exact (the correctly rounded quotient and root, bit for bit those of 64-bit
+// integer division and a digit-by-digit root: tested at every divisor near a power of two,
+// every divisor below 2^16, every radicand below 2^22 and millions of random operands).
+// pow(a, b) is e^(b ln a): the ~1e−9 error of ln a is multiplied by b, so in general pow is
+// within 1e−8 + 2e−9·|b| relative (3.4e−5 at |b| = 32767; the fuzz target checks this).
 //
 // Norms. Eigen's v.norm() squares every coefficient in the scalar type: squares below one LSB
 // vanish (‖(0.003, 0.001)‖ comes out 0, a unit vector built from it is garbage) and squares
@@ -54,13 +58,16 @@
 // vector can be short or long, is specialized below to sum the exact squares of the raw values
 // in 64 bits and take a correctly rounded integer square root.
 //
-// Cost on Cortex-M. M3/M4 multiply 32×32→64 in one instruction (SMULL), so × is cheap.
-// ÷ divides a 64-bit numerator by a 32-bit divisor, which the M3's 32-bit UDIV cannot do: it
-// is a call to the compiler's software divide (__aeabi_ldivmod, on the order of 100 cycles).
-// The evaluator divides only a few times per obstacle (normalizations, 1/Γ); tables should hold
-// reciprocals (multiply by 1/scale instead of dividing by scale) wherever the value is known in
-// advance. sqrt is bit-by-bit on 64 bits (no division); exp/log/sin/cos are multiply-only;
-// atan2 is shift-and-add.
+// Cost on Cortex-M. No function divides: ÷ takes a reciprocal from a 128-entry seed table and
+// two Newton steps, sqrt a reciprocal square root from a 96-entry table, two Newton steps and
+// one correction step, and both then correct the result exactly by its remainder (a few
+// compares, rarely a step). M3/M4 multiply 32×32→64 in one instruction (SMULL/UMULL); ARMv6-M
+// (Cortex-M0) has no such product, and every one here is formed from four 16×16 MULS instead of
+// the generic 64×64 library multiply. Instructions per call on the firmware images (QEMU,
+// `bench primitive`), Cortex-M3 / M0: × 15 / 77, ÷ 111 / 402, sqrt 128 / 551, exp 122 / 573,
+// log 106 / 487, sin 148 / 645, atan2 410 / 526 (CORDIC), pow 286 / 1320. The math helpers are
+// out of line (one copy per image). Tables should still hold reciprocals (multiply by 1/scale
+// instead of dividing by scale) wherever the value is known in advance.
 //
 // Rounding of internal right shifts uses only non-negative operands; the CORDIC loop relies on
 // arithmetic right shift of negative integers (implementation-defined before C++20, arithmetic
