@@ -47,14 +47,14 @@ limit("M4F float learned model alone instructions" ${m4f_learned} 2500 2500)
 limit("M4F float arm cycle instructions" ${m4f_arm} 8000 11200)
 
 # Q16.16 against the M4F float, per workload: M3 ≤ 3×, M0 ≤ 5× (hundredths).
-set(hold_m3_ellipse_roam 665)  # 6.55x measured
-set(hold_m3_learned 395)  # 3.87x
-set(hold_m3_learned_two_obstacles 450)  # 4.40x
-set(hold_m3_arm_step 640)  # 6.29x
-set(hold_m0_ellipse_roam 2260)  # 22.16x
-set(hold_m0_learned 1510)  # 14.76x
-set(hold_m0_learned_two_obstacles 1580)  # 15.47x
-set(hold_m0_arm_step 2270)  # 22.26x
+set(hold_m3_ellipse_roam 590)  # 5.77x measured
+set(hold_m3_learned 378)  # 3.70x
+set(hold_m3_learned_two_obstacles 423)  # 4.14x
+set(hold_m3_arm_step 586)  # 5.74x
+set(hold_m0_ellipse_roam 2200)  # 21.53x
+set(hold_m0_learned 1495)  # 14.62x
+set(hold_m0_learned_two_obstacles 1555)  # 15.24x
+set(hold_m0_arm_step 2230)  # 21.84x
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   set(hold_m3_os_${w} 100000)  # reported only
 endforeach()
@@ -88,9 +88,9 @@ set(text_target_m4f_float 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
 set(text_hold_m4f_float 55000)  # 54,176 B measured
-set(text_hold_m3_q16 70500)  # 69,080 B
-set(text_hold_m0_q16 73800)  # 72,308 B
-set(text_hold_m3_q16_os 35200)  # 34,472 B
+set(text_hold_m3_q16 69300)  # 67,892 B
+set(text_hold_m0_q16 73600)  # 72,132 B
+set(text_hold_m3_q16_os 34800)  # 34,060 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
   limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})

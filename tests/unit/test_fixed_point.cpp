@@ -341,8 +341,13 @@ std::uint64_t exact_isqrt_rounded(std::uint64_t n) {
 }  // namespace
 
 TEST_CASE("fixed point: division and square root equal the exact integer results; exp at every input") {
-  using roam::fixed_detail::divide_u64_u32;
   using roam::fixed_detail::isqrt_rounded;
+  // Both ways of dividing: by the reciprocal (Cortex-M0, the host) and by 16-bit digits with a
+  // 32-bit divide (Cortex-M3/M4); a mismatch of either counts.
+  auto divide_u64_u32 = [](std::uint64_t n, std::uint32_t d) {
+    const std::uint64_t a = roam::fixed_detail::divide_u64_u32_reciprocal(n, d);
+    return a == roam::fixed_detail::divide_u64_u32_digits(n, d) ? a : ~std::uint64_t(0);
+  };
   std::uint64_t state = 0x9E3779B97F4A7C15u;
   auto next = [&state] {  // splitmix64: deterministic
     std::uint64_t z = (state += 0x9E3779B97F4A7C15u);

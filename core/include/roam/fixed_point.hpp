@@ -58,14 +58,15 @@
 // vector can be short or long, is specialized below to sum the exact squares of the raw values
 // in 64 bits and take a correctly rounded integer square root.
 //
-// Cost on Cortex-M. No function divides: ÷ takes a reciprocal from a 128-entry seed table and
-// two Newton steps, sqrt a reciprocal square root from a 96-entry table, two Newton steps and
-// one correction step, and both then correct the result exactly by its remainder (a few
-// compares, rarely a step). M3/M4 multiply 32×32→64 in one instruction (SMULL/UMULL); ARMv6-M
+// Cost on Cortex-M. No function makes a 64-bit division: ÷ takes a reciprocal from a 128-entry
+// seed table and two Newton steps (Cortex-M0, host) or two 16-bit quotient digits from the
+// 32-bit UDIV (M3/M4), sqrt a reciprocal square root from a 96-entry table, two Newton steps
+// and one correction step, and all then correct the result exactly (a few compares, rarely a
+// step). M3/M4 multiply 32×32→64 in one instruction (SMULL/UMULL); ARMv6-M
 // (Cortex-M0) has no such product, and every one here is formed from four 16×16 MULS instead of
 // the generic 64×64 library multiply. Instructions per call on the firmware images (QEMU,
-// `bench primitive`), Cortex-M3 / M0: × 15 / 77, ÷ 111 / 402, sqrt 128 / 551, exp 122 / 573,
-// log 106 / 487, sin 148 / 645, atan2 410 / 526 (CORDIC), pow 286 / 1320. The math helpers are
+// `bench primitive`), Cortex-M3 / M0: × 15 / 76, ÷ 68 / 384, sqrt 128 / 551, exp 123 / 563,
+// log 106 / 478, sin 148 / 628, atan2 410 / 526 (CORDIC), pow 286 / 1309. The math helpers are
 // out of line (one copy per image). Tables should still hold reciprocals (multiply by 1/scale
 // instead of dividing by scale) wherever the value is known in advance.
 //
@@ -267,8 +268,9 @@ constexpr std::uint32_t reciprocal_q31(std::uint32_t dn) {
 
 /// floor(num / d) for d ≥ 1 when the quotient is below 2^32, else 2^32 (the caller saturates):
 /// a quotient from the reciprocal, then corrected exactly by the remainder — the result of a
-/// 64-by-32-bit division, without one (software on every Cortex-M). num < 2^60.
-constexpr std::uint64_t divide_u64_u32(std::uint64_t num, std::uint32_t d) {
+/// 64-by-32-bit division, without one (software on every Cortex-M). num < 2^60. For cores
+/// without a divide instruction (Cortex-M0) and the host.
+ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t divide_u64_u32_reciprocal(std::uint64_t num, std::uint32_t d) {
   if ((num >> 32) >= d) return std::uint64_t(1) << 32;
   const int s = clz32(d);
   const std::uint32_t y = reciprocal_q31(d << s);
@@ -287,6 +289,43 @@ constexpr std::uint64_t divide_u64_u32(std::uint64_t num, std::uint32_t d) {
     r -= d;
   }
   return q;
+}
+
+/// The same quotient from two 32-by-16-bit digit divisions (Knuth's algorithm D with base 2^16:
+/// the divisor normalized, each digit estimated by a 32-bit divide and corrected at most
+/// twice), for cores with a 32-bit divide instruction (Cortex-M3/M4: UDIV).
+ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t divide_u64_u32_digits(std::uint64_t num, std::uint32_t d) {
+  if ((num >> 32) >= d) return std::uint64_t(1) << 32;
+  constexpr std::uint32_t b = 65536;
+  const int s = clz32(d);
+  const std::uint32_t v = d << s, vn1 = v >> 16, vn0 = v & 0xFFFFu;
+  const std::uint32_t u1 = std::uint32_t(num >> 32), u0 = std::uint32_t(num);
+  const std::uint32_t un32 = s == 0 ? u1 : (u1 << s) | (u0 >> (32 - s));  // < v
+  const std::uint32_t un10 = u0 << s, un1 = un10 >> 16, un0 = un10 & 0xFFFFu;
+  std::uint32_t q1 = un32 / vn1, rhat = un32 - q1 * vn1;
+  while (q1 >= b || q1 * vn0 > b * rhat + un1) {
+    --q1;
+    rhat += vn1;
+    if (rhat >= b) break;
+  }
+  const std::uint32_t un21 = un32 * b + un1 - q1 * v;  // modulo 2^32: the true value is < v
+  std::uint32_t q0 = un21 / vn1;
+  rhat = un21 - q0 * vn1;
+  while (q0 >= b || q0 * vn0 > b * rhat + un0) {
+    --q0;
+    rhat += vn1;
+    if (rhat >= b) break;
+  }
+  return std::uint64_t(q1) * b + q0;
+}
+
+/// floor(num / d) (d ≥ 1, num < 2^60) when below 2^32, else 2^32: exact either way.
+inline constexpr std::uint64_t divide_u64_u32(std::uint64_t num, std::uint32_t d) {
+#if defined(__ARM_FEATURE_IDIV) && defined(__arm__)
+  return divide_u64_u32_digits(num, d);
+#else
+  return divide_u64_u32_reciprocal(num, d);
+#endif
 }
 
 /// Seeds for the reciprocal square root: for m in [2^30, 2^32) with m >> 25 = 32 + i,
