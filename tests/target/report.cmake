@@ -47,14 +47,14 @@ limit("M4F float learned model alone instructions" ${m4f_learned} 2500 2500)
 limit("M4F float arm cycle instructions" ${m4f_arm} 8000 11200)
 
 # Q16.16 against the M4F float, per workload: M3 ≤ 3×, M0 ≤ 5× (hundredths).
-set(hold_m3_ellipse_roam 590)  # 5.77x measured
-set(hold_m3_learned 378)  # 3.70x
-set(hold_m3_learned_two_obstacles 423)  # 4.14x
-set(hold_m3_arm_step 586)  # 5.74x
-set(hold_m0_ellipse_roam 2200)  # 21.53x
-set(hold_m0_learned 1495)  # 14.62x
-set(hold_m0_learned_two_obstacles 1555)  # 15.24x
-set(hold_m0_arm_step 2230)  # 21.84x
+set(hold_m3_ellipse_roam 585)  # 5.74x measured
+set(hold_m3_learned 358)  # 3.51x
+set(hold_m3_learned_two_obstacles 408)  # 4.00x
+set(hold_m3_arm_step 576)  # 5.65x
+set(hold_m0_ellipse_roam 2175)  # 21.33x
+set(hold_m0_learned 1400)  # 13.70x
+set(hold_m0_learned_two_obstacles 1490)  # 14.58x
+set(hold_m0_arm_step 2190)  # 21.44x
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   set(hold_m3_os_${w} 100000)  # reported only
 endforeach()
@@ -88,9 +88,9 @@ set(text_target_m4f_float 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
 set(text_hold_m4f_float 55000)  # 54,176 B measured
-set(text_hold_m3_q16 69300)  # 67,892 B
-set(text_hold_m0_q16 73600)  # 72,132 B
-set(text_hold_m3_q16_os 34800)  # 34,060 B
+set(text_hold_m3_q16 69200)  # 67,820 B
+set(text_hold_m0_q16 73500)  # 72,012 B
+set(text_hold_m3_q16_os 34800)  # 34,032 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
   limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})

@@ -65,8 +65,8 @@
 // step). M3/M4 multiply 32×32→64 in one instruction (SMULL/UMULL); ARMv6-M
 // (Cortex-M0) has no such product, and every one here is formed from four 16×16 MULS instead of
 // the generic 64×64 library multiply. Instructions per call on the firmware images (QEMU,
-// `bench primitive`), Cortex-M3 / M0: × 15 / 76, ÷ 68 / 384, sqrt 128 / 551, exp 123 / 563,
-// log 106 / 478, sin 148 / 628, atan2 410 / 526 (CORDIC), pow 286 / 1309. The math helpers are
+// `bench primitive`), Cortex-M3 / M0: × 14 / 75, ÷ 68 / 383, sqrt 127 / 549, exp 99 / 443,
+// log 105 / 476, sin 146 / 627, atan2 409 / 526 (CORDIC), pow 285 / 1308. The math helpers are
 // out of line (one copy per image). Tables should still hold reciprocals (multiply by 1/scale
 // instead of dividing by scale) wherever the value is known in advance.
 //
@@ -180,6 +180,11 @@ constexpr std::int32_t kLogNegLn[32] = {
     252937143, 279127266, 304693756, 329665621, 354069895, 377931807, 401274939, 424121372,
     446491802, 468405661, 489881214, 510935649, 531585167, 551845049, 571729724, 591252841,
     610427312, 629265371, 647778619, 665978070, 683874180, 701476899, 718795691, 735839570};
+
+// exp: e^(j/16) · 2^30, j = −6 … 6, correctly rounded.
+inline constexpr std::int32_t kExpSixteenthsQ30[13] = {
+    737971244,  785566300,  836230973,  890163238,  947573834,  1008687096, 1073741824,
+    1142992222, 1216708887, 1295179868, 1378711793, 1467631064, 1562285135};
 
 // CORDIC: atan(2^−i) · 2^29, i = 0 … 29.
 constexpr std::int32_t kAtanQ29[30] = {
@@ -624,18 +629,15 @@ class Fixed {
     const std::int32_t r = std::int32_t(round_shift(x - std::int64_t(k) * ln2_q46, 16));  // Q.30, |r| < 0.35
     const std::int32_t j = std::int32_t(round_shift(r, 26));  // r · 16 rounded, −6 … 6
     const std::int32_t t = r - j * (std::int32_t(1) << 26);   // |t| ≤ 1/32
-    // e^(j/16) · 2^30, correctly rounded.
-    constexpr std::int32_t table[13] = {737971244,  785566300,  836230973,  890163238,  947573834,
-                                        1008687096, 1073741824, 1142992222, 1216708887, 1295179868,
-                                        1378711793, 1467631064, 1562285135};
     std::int32_t p = 44739243;                     // 1/24
     p = 178956971 + mul_q30(p, t);                 // 1/6
     p = 536870912 + mul_q30(p, t);                 // 1/2
     p = fixed_detail::kOneQ30 + mul_q30(p, t);
     p = fixed_detail::kOneQ30 + mul_q30(p, t);     // e^t
-    p = mul_q30(p, table[j + 6]);                  // e^r
+    p = mul_q30(p, fixed_detail::kExpSixteenthsQ30[j + 6]);  // e^r, in (0.7, 1.42) · 2^30
     const int s = 30 - FracBits - int(k);
-    if (s > 0) return s > 62 ? Storage(0) : Storage(round_shift(p, s));
+    // p > 0 and below 2^31: rounding right shifts in 32 bits (p / 2^32 < 1/2 rounds to 0).
+    if (s > 0) return s >= 32 ? Storage(0) : Storage((std::uint32_t(p) + (std::uint32_t(1) << (s - 1))) >> s);
     if (-s >= 32) return saturate(std::int64_t(raw_max) + 1).raw_;
     return saturate(fixed_detail::scale_up(p, -s)).raw_;
   }
