@@ -35,26 +35,27 @@ foreach(image IN LISTS IMAGES)
     limit("${image} ${w} stack bytes" ${stack} 2048 2048)
   endforeach()
 endforeach()
-# The M4F float figures: no regression (7,184 and 1,054 measured before the Cortex-M0 image;
-# the first targets were 20,000 and 2,000), and the arm cycle's 8,000, missed (13,387).
+# The M4F float figures: no regression (4,392 and 1,052 measured; the first targets were 20,000
+# and 2,000), the learned model alone ≤ 2,500 (met: 1,968), and the arm cycle's 8,000, missed
+# (10,705).
 string(JSON m4f_obstacles GET "${report}" images m4f_float evaluation learned_two_obstacles instructions_mean)
 string(JSON m4f_ellipse GET "${report}" images m4f_float evaluation ellipse_roam instructions_mean)
 string(JSON m4f_arm GET "${report}" images m4f_float evaluation arm_step instructions_mean)
-limit("M4F float learned + two obstacles instructions" ${m4f_obstacles} 7400 7400)
+limit("M4F float learned + two obstacles instructions" ${m4f_obstacles} 4500 4500)
 limit("M4F float one ellipse instructions" ${m4f_ellipse} 1100 1100)
 string(JSON m4f_learned GET "${report}" images m4f_float evaluation learned instructions_mean)
 limit("M4F float learned model alone instructions" ${m4f_learned} 2500 2500)
 limit("M4F float arm cycle instructions" ${m4f_arm} 8000 11200)
 
 # Q16.16 against the M4F float, per workload: M3 ≤ 3×, M0 ≤ 5× (hundredths).
-set(hold_m3_ellipse_roam 585)  # 5.74x measured
-set(hold_m3_learned 358)  # 3.51x
-set(hold_m3_learned_two_obstacles 408)  # 4.00x
-set(hold_m3_arm_step 576)  # 5.65x
-set(hold_m0_ellipse_roam 2175)  # 21.33x
-set(hold_m0_learned 1400)  # 13.70x
-set(hold_m0_learned_two_obstacles 1490)  # 14.58x
-set(hold_m0_arm_step 2190)  # 21.44x
+set(hold_m3_ellipse_roam 587)  # 5.75x measured
+set(hold_m3_learned 586)  # 5.74x
+set(hold_m3_learned_two_obstacles 542)  # 5.31x
+set(hold_m3_arm_step 673)  # 6.60x
+set(hold_m0_ellipse_roam 2180)  # 21.38x
+set(hold_m0_learned 2225)  # 21.82x
+set(hold_m0_learned_two_obstacles 1917)  # 18.79x
+set(hold_m0_arm_step 2536)  # 24.86x
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   set(hold_m3_os_${w} 100000)  # reported only
 endforeach()
@@ -87,10 +88,10 @@ set(text_target_m3_q16_os 32768)
 set(text_target_m4f_float 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
-set(text_hold_m4f_float 55000)  # 54,176 B measured
-set(text_hold_m3_q16 69200)  # 67,820 B
-set(text_hold_m0_q16 73500)  # 72,012 B
-set(text_hold_m3_q16_os 34800)  # 34,032 B
+set(text_hold_m4f_float 53700)  # 52,592 B measured
+set(text_hold_m3_q16 67300)  # 65,936 B
+set(text_hold_m0_q16 71600)  # 70,124 B
+set(text_hold_m3_q16_os 32768)  # 32,144 B: the target, met at -Os
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
   limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})
