@@ -43,10 +43,14 @@
 // evaluation with GCC's -mgeneral-regs-only, which rejects any floating-point instruction.
 // Accuracy in Q16.16 (measured by tests/unit/test_fixed_point.cpp): every function within
 // 0.5 LSB, i.e. correctly rounded from an internal result good to ~1e−9 (Q2.30 or finer: CORDIC
-// with 30 iterations for atan2, Taylor polynomials of degree 8–11 for exp/sin/cos, a 32-entry
-// table and degree 5 for log), plus 1e−9 (exp) and 5e−9 (pow, |b| ≤ 4) relative for results
-// above 1. pow(a, b) is e^(b ln a): the ~1e−9 error of ln a is multiplied by b, so in general
-// pow is within 1e−8 + 2e−9·|b| relative (3.4e−5 at |b| = 32767; the fuzz target checks this).
+// with 30 iterations for atan2, Taylor polynomials of degree 10–11 for sin/cos, a 13-entry table
+// and degree 4 for exp — 0.50006 LSB at every input, 2.2e−9 relative above 1 — a 32-entry table
+// and degree 5 for log), plus, for results above 1, 2.2e−9 (exp) and 5e−9 (pow, |b| ≤ 4) relative.
+// ÷ and sqrt are exact (the correctly rounded quotient and root, bit for bit those of 64-bit
+// integer division and a digit-by-digit root: tested at every divisor near a power of two,
+// every divisor below 2^16, every radicand below 2^22 and millions of random operands).
+// pow(a, b) is e^(b ln a): the ~1e−9 error of ln a is multiplied by b, so in general pow is
+// within 1e−8 + 2e−9·|b| relative (3.4e−5 at |b| = 32767; the fuzz target checks this).
 //
 // Norms. Eigen's v.norm() squares every coefficient in the scalar type: squares below one LSB
 // vanish (‖(0.003, 0.001)‖ comes out 0, a unit vector built from it is garbage) and squares
@@ -54,13 +58,17 @@
 // vector can be short or long, is specialized below to sum the exact squares of the raw values
 // in 64 bits and take a correctly rounded integer square root.
 //
-// Cost on Cortex-M. M3/M4 multiply 32×32→64 in one instruction (SMULL), so × is cheap.
-// ÷ divides a 64-bit numerator by a 32-bit divisor, which the M3's 32-bit UDIV cannot do: it
-// is a call to the compiler's software divide (__aeabi_ldivmod, on the order of 100 cycles).
-// The evaluator divides only a few times per obstacle (normalizations, 1/Γ); tables should hold
-// reciprocals (multiply by 1/scale instead of dividing by scale) wherever the value is known in
-// advance. sqrt is bit-by-bit on 64 bits (no division); exp/log/sin/cos are multiply-only;
-// atan2 is shift-and-add.
+// Cost on Cortex-M. No function makes a 64-bit division: ÷ takes a reciprocal from a 128-entry
+// seed table and two Newton steps (Cortex-M0, host) or two 16-bit quotient digits from the
+// 32-bit UDIV (M3/M4), sqrt a reciprocal square root from a 96-entry table, two Newton steps
+// and one correction step, and all then correct the result exactly (a few compares, rarely a
+// step). M3/M4 multiply 32×32→64 in one instruction (SMULL/UMULL); ARMv6-M
+// (Cortex-M0) has no such product, and every one here is formed from four 16×16 MULS instead of
+// the generic 64×64 library multiply. Instructions per call on the firmware images (QEMU,
+// `bench primitive`), Cortex-M3 / M0: × 14 / 75, ÷ 68 / 383, sqrt 127 / 549, exp 99 / 443,
+// log 105 / 476, sin 146 / 627, atan2 409 / 526 (CORDIC), pow 285 / 1308. The math helpers are
+// out of line (one copy per image). Tables should still hold reciprocals (multiply by 1/scale
+// instead of dividing by scale) wherever the value is known in advance.
 //
 // Rounding of internal right shifts uses only non-negative operands; the CORDIC loop relies on
 // arithmetic right shift of negative integers (implementation-defined before C++20, arithmetic
@@ -85,6 +93,15 @@
 #define ROAM_FIXED_ALWAYS_INLINE __attribute__((always_inline)) inline
 #else
 #define ROAM_FIXED_ALWAYS_INLINE inline
+#endif
+
+// The math helpers stay out of line: one copy per image instead of an inlined copy in every
+// template instance that calls them (a call costs a few instructions against their tens to
+// hundreds; on a Cortex-M3 image it saves kilobytes of text).
+#if defined(__GNUC__) || defined(__clang__)
+#define ROAM_FIXED_OUT_OF_LINE __attribute__((noinline))
+#else
+#define ROAM_FIXED_OUT_OF_LINE
 #endif
 
 namespace roam {
@@ -164,6 +181,11 @@ constexpr std::int32_t kLogNegLn[32] = {
     446491802, 468405661, 489881214, 510935649, 531585167, 551845049, 571729724, 591252841,
     610427312, 629265371, 647778619, 665978070, 683874180, 701476899, 718795691, 735839570};
 
+// exp: e^(j/16) · 2^30, j = −6 … 6, correctly rounded.
+inline constexpr std::int32_t kExpSixteenthsQ30[13] = {
+    737971244,  785566300,  836230973,  890163238,  947573834,  1008687096, 1073741824,
+    1142992222, 1216708887, 1295179868, 1378711793, 1467631064, 1562285135};
+
 // CORDIC: atan(2^−i) · 2^29, i = 0 … 29.
 constexpr std::int32_t kAtanQ29[30] = {
     421657428, 248918915, 131521918, 66762579, 33510843, 16771758, 8387925, 4194219,
@@ -171,27 +193,197 @@ constexpr std::int32_t kAtanQ29[30] = {
     8192,      4096,      2048,      1024,     512,      256,      128,     64,
     32,        16,        8,         4,        2,        1};
 
-/// √n rounded to nearest: floor(√n) digit by digit (base 4, no division), then up when
-/// √n ≥ r + 1/2, i.e. n − r² > r (n and r integers). At most 2^32.
-constexpr std::uint64_t isqrt_rounded(std::uint64_t n) {
-  if (n == 0) return 0;
-  std::uint64_t r = 0;
-  std::uint64_t bit = std::uint64_t(1) << ((bit_length(n) - 1) & ~1);
-  while (bit != 0) {
-    if (n >= r + bit) {
-      n -= r + bit;
-      r = (r >> 1) + bit;
-    } else {
-      r >>= 1;
-    }
-    bit >>= 2;
+/// Leading zeros of a non-zero 32-bit value (ARMv6-M has no CLZ: there it is a library call).
+constexpr int clz32(std::uint32_t v) {
+#if defined(__GNUC__) || defined(__clang__)
+  return __builtin_clz(v);
+#else
+  int n = 0;
+  while ((v & 0x80000000u) == 0) {
+    v <<= 1;
+    ++n;
   }
-  return n > r ? r + 1 : r;
+  return n;
+#endif
+}
+
+/// a · b for 32-bit operands from four 16 × 16-bit products (what ARMv6-M, without a 64-bit
+/// product, runs instead of the generic 64 × 64 library multiply).
+constexpr std::uint64_t mul_u32_by_halves(std::uint32_t a, std::uint32_t b) {
+  const std::uint32_t al = a & 0xFFFFu, ah = a >> 16, bl = b & 0xFFFFu, bh = b >> 16;
+  const std::uint32_t ll = al * bl, lh = al * bh, hl = ah * bl, hh = ah * bh;
+  const std::uint32_t mid = (ll >> 16) + (lh & 0xFFFFu) + (hl & 0xFFFFu);  // < 3 · 2^16
+  const std::uint32_t lo = (mid << 16) | (ll & 0xFFFFu);
+  const std::uint32_t hi = hh + (lh >> 16) + (hl >> 16) + (mid >> 16);
+  return (std::uint64_t(hi) << 32) | lo;
+}
+
+/// a · b for signed 32-bit operands from the unsigned product, its high word corrected for the
+/// operands' signs (two's complement).
+constexpr std::int64_t mul_s32_by_unsigned(std::int32_t a, std::int32_t b) {
+  const std::uint64_t p = mul_u32_by_halves(std::uint32_t(a), std::uint32_t(b));
+  const std::uint32_t hi = std::uint32_t(p >> 32) - (a < 0 ? std::uint32_t(b) : 0u) - (b < 0 ? std::uint32_t(a) : 0u);
+  const std::uint64_t u = (std::uint64_t(hi) << 32) | std::uint32_t(p);
+  // Back to signed without an implementation-defined conversion.
+  return u >> 63 ? -std::int64_t(~u) - 1 : std::int64_t(u);
+}
+
+/// a · b, 32 × 32 → 64 bits: one UMULL / SMULL on ARMv7-M, the above on ARMv6-M.
+constexpr std::uint64_t mul_u32(std::uint32_t a, std::uint32_t b) {
+#if defined(__ARM_ARCH_6M__)
+  return mul_u32_by_halves(a, b);
+#else
+  return std::uint64_t(a) * b;
+#endif
+}
+constexpr std::int64_t mul_s32(std::int32_t a, std::int32_t b) {
+#if defined(__ARM_ARCH_6M__)
+  return mul_s32_by_unsigned(a, b);
+#else
+  return std::int64_t(a) * b;
+#endif
+}
+
+/// Seeds for the reciprocal: for dn in [2^31, 2^32) with bits 30…24 equal to i, 1/D for the
+/// interval's midpoint D = (257 + 2i)/512, as 2^15/D = 2^24/(257 + 2i), rounded (relative error
+/// ≤ 2^−8 over the interval).
+struct RecipSeeds {
+  std::uint16_t v[128] = {};
+  constexpr RecipSeeds() {
+    for (int i = 0; i < 128; ++i) v[i] = std::uint16_t(((1u << 25) / std::uint32_t(257 + 2 * i) + 1) / 2);
+  }
+};
+inline constexpr RecipSeeds kRecipSeeds{};
+
+/// 1/D · 2^31 for D = dn / 2^32 in [0.5, 1) (dn ≥ 2^31), in (2^31, 2^32), relative error
+/// ≤ 2^−30: the seed, then two Newton steps y ← y + y(1 − Dy) (2^−8 → 2^−16 → 2^−30). Every
+/// product is 32 × 32 bits (y is kept below 2^32: 1/D = 2 only for dn = 2^31).
+constexpr std::uint32_t reciprocal_q31(std::uint32_t dn) {
+  std::uint32_t y = std::uint32_t(kRecipSeeds.v[(dn >> 24) & 0x7Fu]) << 16;
+  for (int step = 0; step < 2; ++step) {
+    const std::uint32_t dy = std::uint32_t(mul_u32(dn, y) >> 32);  // D·y ≈ 2^31
+    const bool below = dy < 0x80000000u;                            // y < 1/D: step up
+    const std::uint32_t e = below ? 0x80000000u - dy : dy - 0x80000000u;  // < 2^24
+    const std::uint64_t t = mul_u32(y, e) >> 31;
+    const std::uint64_t next = below ? std::uint64_t(y) + t : std::uint64_t(y) - t;
+    y = next > 0xFFFFFFFFu ? 0xFFFFFFFFu : std::uint32_t(next);
+  }
+  return y;
+}
+
+/// floor(num / d) for d ≥ 1 when the quotient is below 2^32, else 2^32 (the caller saturates):
+/// a quotient from the reciprocal, then corrected exactly by the remainder — the result of a
+/// 64-by-32-bit division, without one (software on every Cortex-M). num < 2^60. For cores
+/// without a divide instruction (Cortex-M0) and the host.
+ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t divide_u64_u32_reciprocal(std::uint64_t num, std::uint32_t d) {
+  if ((num >> 32) >= d) return std::uint64_t(1) << 32;
+  const int s = clz32(d);
+  const std::uint32_t y = reciprocal_q31(d << s);
+  // q ≈ num · 2^s / dn = num · y · 2^(s − 63), num in 32-bit words (num >> 32 < d < 2^32).
+  const std::uint64_t t = (mul_u32(std::uint32_t(num >> 32), y) << 1) + (mul_u32(std::uint32_t(num), y) >> 31);
+  const std::uint64_t qe = t >> (32 - s);
+  // The true quotient is below 2^32 and |qe − num/d| ≤ 2^−30 · qe + 2: a few steps at most.
+  std::uint32_t q = qe > 0xFFFFFFFFu ? 0xFFFFFFFFu : std::uint32_t(qe);
+  std::int64_t r = std::int64_t(num) - std::int64_t(mul_u32(q, d));
+  while (r < 0) {
+    --q;
+    r += d;
+  }
+  while (r >= std::int64_t(d)) {
+    ++q;
+    r -= d;
+  }
+  return q;
+}
+
+/// The same quotient from two 32-by-16-bit digit divisions (Knuth's algorithm D with base 2^16:
+/// the divisor normalized, each digit estimated by a 32-bit divide and corrected at most
+/// twice), for cores with a 32-bit divide instruction (Cortex-M3/M4: UDIV).
+ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t divide_u64_u32_digits(std::uint64_t num, std::uint32_t d) {
+  if ((num >> 32) >= d) return std::uint64_t(1) << 32;
+  constexpr std::uint32_t b = 65536;
+  const int s = clz32(d);
+  const std::uint32_t v = d << s, vn1 = v >> 16, vn0 = v & 0xFFFFu;
+  const std::uint32_t u1 = std::uint32_t(num >> 32), u0 = std::uint32_t(num);
+  const std::uint32_t un32 = s == 0 ? u1 : (u1 << s) | (u0 >> (32 - s));  // < v
+  const std::uint32_t un10 = u0 << s, un1 = un10 >> 16, un0 = un10 & 0xFFFFu;
+  std::uint32_t q1 = un32 / vn1, rhat = un32 - q1 * vn1;
+  while (q1 >= b || q1 * vn0 > b * rhat + un1) {
+    --q1;
+    rhat += vn1;
+    if (rhat >= b) break;
+  }
+  const std::uint32_t un21 = un32 * b + un1 - q1 * v;  // modulo 2^32: the true value is < v
+  std::uint32_t q0 = un21 / vn1;
+  rhat = un21 - q0 * vn1;
+  while (q0 >= b || q0 * vn0 > b * rhat + un0) {
+    --q0;
+    rhat += vn1;
+    if (rhat >= b) break;
+  }
+  return std::uint64_t(q1) * b + q0;
+}
+
+/// floor(num / d) (d ≥ 1, num < 2^60) when below 2^32, else 2^32: exact either way.
+inline constexpr std::uint64_t divide_u64_u32(std::uint64_t num, std::uint32_t d) {
+#if defined(__ARM_FEATURE_IDIV) && defined(__arm__)
+  return divide_u64_u32_digits(num, d);
+#else
+  return divide_u64_u32_reciprocal(num, d);
+#endif
+}
+
+/// Seeds for the reciprocal square root: for m in [2^30, 2^32) with m >> 25 = 32 + i,
+/// 1/√M at the interval's midpoint M = (65 + 2i)/256, as 2^15/√M = 2^19/√(65 + 2i), rounded
+/// (relative error ≤ 2^−7).
+struct RsqrtSeeds {
+  std::uint16_t v[96] = {};
+  constexpr RsqrtSeeds() {
+    for (int i = 0; i < 96; ++i) {
+      // floor(√(2^38 / (65 + 2i))) bit by bit (compile time only).
+      const std::uint64_t n = (std::uint64_t(1) << 38) / std::uint64_t(65 + 2 * i);
+      std::uint64_t r = 0;
+      for (std::uint64_t bit = std::uint64_t(1) << 20; bit != 0; bit >>= 1) {
+        if ((r + bit) * (r + bit) <= n) r += bit;
+      }
+      v[i] = std::uint16_t(r);
+    }
+  }
+};
+inline constexpr RsqrtSeeds kRsqrtSeeds{};
+
+/// √n rounded to nearest (n < 2^64; at most 2^32). n normalized to m = n · 4^j in [2^62, 2^64);
+/// 1/√ of its top word by the seed and two Newton steps y ← y(3 − My²)/2 (2^−7 → 2^−13 → 2^−25);
+/// √n ≈ M·y, then one step r ← r + (n − r²)/(2r) (error below 2^−17 units), then exact: floor(√n)
+/// by r² ≤ n < (r + 1)², and up when √n ≥ r + 1/2, i.e. n − r² > r. No division.
+ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t isqrt_rounded(std::uint64_t n) {
+  if (n == 0) return 0;
+  const int half_k = (64 - bit_length(n)) / 2;
+  const std::uint32_t mh = std::uint32_t((n << (2 * half_k)) >> 32);  // M · 2^32, M in [1/4, 1)
+  std::uint32_t y = std::uint32_t(kRsqrtSeeds.v[(mh >> 25) - 32]) << 15;  // 1/√M · 2^30 ≤ 2^31
+  for (int step = 0; step < 2; ++step) {
+    const std::uint64_t y2 = mul_u32(y, y) >> 30;  // Y² · 2^30 ≤ 2^32
+    const std::uint32_t my2 = std::uint32_t(mul_u32(mh, y2 > 0xFFFFFFFFu ? 0xFFFFFFFFu : std::uint32_t(y2)) >> 32);
+    const std::uint32_t h = (3u << 30) - my2;  // (3 − MY²) · 2^30, about 2^31
+    y = std::uint32_t(mul_u32(y, h) >> 31);
+  }
+  // √M · 2^32 = M · Y · 2^32 = mh · y / 2^30; √n = that / 2^half_k.
+  std::uint64_t r = mul_u32(mh, y) >> (30 + half_k);
+  if (r > 0xFFFFFFFFu) r = 0xFFFFFFFFu;
+  // r += (n − r²)/(2√n), 1/(2√n) = y · 2^(half_k − 63); d pre-shifted so the product fits.
+  const std::int64_t d = std::int64_t(n - mul_u32(std::uint32_t(r), std::uint32_t(r)));  // |d| ≪ 2^63
+  const std::uint64_t dm = magnitude(d) >> 12;
+  const std::uint64_t step = mul_u32(dm < 0xFFFFFFFFu ? std::uint32_t(dm) : 0xFFFFFFFFu, y) >> (51 - half_k);
+  r = d >= 0 ? r + step : (step < r ? r - step : 0);
+  std::uint32_t f = r > 0xFFFFFFFFu ? 0xFFFFFFFFu : std::uint32_t(r);
+  while (mul_u32(f, f) > n) --f;
+  while (f < 0xFFFFFFFFu && mul_u32(f + 1, f + 1) <= n) ++f;
+  return n - mul_u32(f, f) > f ? std::uint64_t(f) + 1 : f;
 }
 
 /// a · b / 2^30 rounded, for Q2.30 values (|a|, |b| < 2).
 constexpr std::int32_t mul_q30(std::int32_t a, std::int32_t b) {
-  return std::int32_t(round_shift(std::int64_t(a) * b, 30));
+  return std::int32_t(round_shift(mul_s32(a, b), 30));
 }
 
 }  // namespace fixed_detail
@@ -292,17 +484,17 @@ class Fixed {
     return saturate(std::int64_t(a.raw_) - b.raw_);
   }
   friend constexpr Fixed operator*(Fixed a, Fixed b) {
-    return saturate(fixed_detail::round_shift(std::int64_t(a.raw_) * b.raw_, FracBits));
+    return saturate(fixed_detail::round_shift(fixed_detail::mul_s32(a.raw_, b.raw_), FracBits));
   }
   friend constexpr Fixed operator/(Fixed a, Fixed b) {
     if (b.raw_ == 0) {
       fixed_detail::note_overflow();
       return from_raw(a.raw_ > 0 ? raw_max : (a.raw_ < 0 ? raw_min : Storage(0)));
     }
-    // |a| · 2^F ≤ 2^57: a 64-by-32-bit division (a software divide on Cortex-M).
+    // (|a| · 2^F + |b|/2) / |b|, |a| · 2^F ≤ 2^57, exactly, without a 64-bit division.
     const std::uint64_t n = fixed_detail::magnitude(a.raw_) << FracBits;
-    const std::uint64_t d = fixed_detail::magnitude(b.raw_);
-    const std::int64_t q = std::int64_t((n + d / 2) / d);
+    const std::uint32_t d = std::uint32_t(fixed_detail::magnitude(b.raw_));
+    const std::int64_t q = std::int64_t(fixed_detail::divide_u64_u32(n + d / 2, d));
     return saturate((a.raw_ < 0) != (b.raw_ < 0) ? -q : q);
   }
 
@@ -329,7 +521,7 @@ class Fixed {
   friend constexpr Fixed sqrt(Fixed a) { return from_raw(sqrt_raw(a.raw_)); }
   /// e^a; saturates (counted) above ln(max), 0 far below zero.
   friend constexpr Fixed exp(Fixed a) {
-    return from_raw(exp_q30(fixed_detail::scale_up(a.raw_, 30 - FracBits)));
+    return from_raw(exp_raw(a.raw_));
   }
   /// ln a; log of a ≤ 0 is the lowest value, counted.
   friend constexpr Fixed log(Fixed a) {
@@ -400,7 +592,7 @@ class Fixed {
   }
 
   /// e^x for x = a / 2^30 (|a| up to any int64 that a Q.F value or a product in pow gives).
-  static constexpr Storage exp_q30(std::int64_t a) {
+  ROAM_FIXED_OUT_OF_LINE static constexpr Storage exp_q30(std::int64_t a) {
     using fixed_detail::round_shift;
     if (a > (std::int64_t(22) << 30)) return saturate(std::int64_t(raw_max) + 1).raw_;
     if (a < -(std::int64_t(23) << 30)) return 0;  // e^x < 2^−(F+1): rounds to 0
@@ -421,8 +613,37 @@ class Fixed {
     return saturate(fixed_detail::scale_up(p, -s)).raw_;
   }
 
+  /// e^(a / 2^F), for exp itself: the reduction of exp_q30 from a 32-bit argument (every product
+  /// 32 × 32 bits, or 32 × 64 for k ln 2), then a table of e^(j/16), j = −6 … 6, and a degree-4
+  /// Taylor polynomial on |t| ≤ 1/32 (truncation < 3e−10): 5 multiplies where exp_q30 has 10.
+  /// Internal error below 5e−9 relative; the result is then rounded once.
+  ROAM_FIXED_OUT_OF_LINE static constexpr Storage exp_raw(Storage a) {
+    using fixed_detail::mul_q30;
+    using fixed_detail::round_shift;
+    if (a > (std::int64_t(22) << FracBits)) return saturate(std::int64_t(raw_max) + 1).raw_;
+    if (a < -(std::int64_t(23) << FracBits)) return 0;  // e^x < 2^−(F+1): rounds to 0
+    // x in Q.46 (|x| ≤ 23: < 2^51); k = round(x / ln 2) from x in Q.26 (any k near it will do).
+    const std::int64_t x = fixed_detail::scale_up(a, 46 - FracBits);
+    const std::int32_t k = std::int32_t(round_shift(fixed_detail::mul_s32(std::int32_t(x >> 20), std::int32_t(fixed_detail::kInvLn2Q30)), 56));
+    constexpr std::int64_t ln2_q46 = 48775896626292;  // ln 2 · 2^46, correctly rounded
+    const std::int32_t r = std::int32_t(round_shift(x - std::int64_t(k) * ln2_q46, 16));  // Q.30, |r| < 0.35
+    const std::int32_t j = std::int32_t(round_shift(r, 26));  // r · 16 rounded, −6 … 6
+    const std::int32_t t = r - j * (std::int32_t(1) << 26);   // |t| ≤ 1/32
+    std::int32_t p = 44739243;                     // 1/24
+    p = 178956971 + mul_q30(p, t);                 // 1/6
+    p = 536870912 + mul_q30(p, t);                 // 1/2
+    p = fixed_detail::kOneQ30 + mul_q30(p, t);
+    p = fixed_detail::kOneQ30 + mul_q30(p, t);     // e^t
+    p = mul_q30(p, fixed_detail::kExpSixteenthsQ30[j + 6]);  // e^r, in (0.7, 1.42) · 2^30
+    const int s = 30 - FracBits - int(k);
+    // p > 0 and below 2^31: rounding right shifts in 32 bits (p / 2^32 < 1/2 rounds to 0).
+    if (s > 0) return s >= 32 ? Storage(0) : Storage((std::uint32_t(p) + (std::uint32_t(1) << (s - 1))) >> s);
+    if (-s >= 32) return saturate(std::int64_t(raw_max) + 1).raw_;
+    return saturate(fixed_detail::scale_up(p, -s)).raw_;
+  }
+
   /// ln(a / 2^F) · 2^58 for a > 0 (|result| < 26 ln 2 · 2^58 < 2^62.2).
-  static constexpr std::int64_t log_q58(Storage a) {
+  ROAM_FIXED_OUT_OF_LINE static constexpr std::int64_t log_q58(Storage a) {
     using fixed_detail::round_shift;
     // a / 2^F = m · 2^(n − F), m = a / 2^n in [1, 2) held in Q.30 (unsigned: up to 2^31 − 1).
     const int n = fixed_detail::bit_length(std::uint64_t(a)) - 1;
@@ -430,7 +651,7 @@ class Fixed {
     const int i = int((m >> 25) & 31u);
     // u = m · recip_i ≈ 1: ln m = ln u − ln recip_i, ln u = log1p(t), |t| ≤ 0.0154.
     const std::int32_t t = std::int32_t(
-        round_shift(std::int64_t(m) * fixed_detail::kLogRecip[i], 30) - fixed_detail::kOneQ30);
+        round_shift(fixed_detail::mul_s32(std::int32_t(m), fixed_detail::kLogRecip[i]), 30) - fixed_detail::kOneQ30);
     // log1p(t) = t − t²/2 + t³/3 − t⁴/4 + t⁵/5 (truncation < 2e−12).
     std::int32_t p = 214748365;                      // 1/5
     p = -268435456 + fixed_detail::mul_q30(p, t);    // −1/4
@@ -441,7 +662,7 @@ class Fixed {
     return std::int64_t(n - FracBits) * fixed_detail::kLn2Q58 + fixed_detail::scale_up(log_m, 28);
   }
 
-  static constexpr Storage pow_raw(Storage a, Storage b) {
+  ROAM_FIXED_OUT_OF_LINE static constexpr Storage pow_raw(Storage a, Storage b) {
     if (a <= 0) {
       if (a == 0 && b > 0) return 0;
       if (a == 0 && b == 0) return raw_one;
@@ -463,11 +684,11 @@ class Fixed {
   // a · 2^(Q−F) < 2^62 and |k| π/2 · 2^Q < 2^62, with π/2 accurate to 2^−(Q+1).
   static constexpr int kTrigQ = (61 - FracBits) < (31 + FracBits) ? 61 - FracBits : 31 + FracBits;
 
-  static constexpr Storage sin_cos_raw(Storage a, bool cosine) {
+  ROAM_FIXED_OUT_OF_LINE static constexpr Storage sin_cos_raw(Storage a, bool cosine) {
     using fixed_detail::mul_q30;
     using fixed_detail::round_shift;
     constexpr std::int64_t half_pi = round_shift(fixed_detail::kHalfPiQ62, 62 - kTrigQ);
-    const std::int64_t k = round_shift(std::int64_t(a) * fixed_detail::kTwoOverPiQ30, 30 + FracBits);
+    const std::int64_t k = round_shift(fixed_detail::mul_s32(a, std::int32_t(fixed_detail::kTwoOverPiQ30)), 30 + FracBits);
     const std::int32_t r = std::int32_t(round_shift(
         fixed_detail::scale_up(a, kTrigQ - FracBits) - k * half_pi, kTrigQ - 30));
     const std::int32_t r2 = mul_q30(r, r);
@@ -491,7 +712,7 @@ class Fixed {
     return Storage(round_shift(v, 30 - FracBits));
   }
 
-  static constexpr Storage atan2_raw(Storage ya, Storage xa) {
+  ROAM_FIXED_OUT_OF_LINE static constexpr Storage atan2_raw(Storage ya, Storage xa) {
     if (ya == 0 && xa == 0) return 0;
     std::int64_t x = xa;
     std::int64_t y = ya;
@@ -562,7 +783,7 @@ struct NormImpl<Fixed<Storage, FracBits>> {
     std::uint64_t sum = 0;
     for (Eigen::Index i = 0; i < v.size(); ++i) {
       const std::uint64_t m = fixed_detail::magnitude(v.coeff(i).raw());
-      const std::uint64_t sq = m * m;  // ≤ 2^62
+      const std::uint64_t sq = fixed_detail::mul_u32(std::uint32_t(m), std::uint32_t(m));  // ≤ 2^62
       sum = sum > ~std::uint64_t(0) - sq ? ~std::uint64_t(0) : sum + sq;
     }
     return Fixed<Storage, FracBits>::saturate(std::int64_t(fixed_detail::isqrt_rounded(sum)));
