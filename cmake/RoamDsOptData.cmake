@@ -16,12 +16,7 @@ set(ROAM_DSOPT_KUKA_SETS 3D_sink 3D_Cshape_top 3D-cube-pick 3D_viapoint_1)
 # roam_dsopt_missing(<out_var> SETS <name>...): the .mat files not found in ROAM_DSOPT_DIR.
 function(roam_dsopt_missing out_var)
   cmake_parse_arguments(ARG "" "" "SETS" ${ARGN})
-  set(missing "")
-  foreach(set IN LISTS ARG_SETS)
-    if(NOT EXISTS "${ROAM_DSOPT_DIR}/${set}.mat")
-      list(APPEND missing "${ROAM_DSOPT_DIR}/${set}.mat")
-    endif()
-  endforeach()
+  roam_missing_mat_files(missing "${ROAM_DSOPT_DIR}" ${ARG_SETS})  # RoamLasaModels.cmake
   set(${out_var} "${missing}" PARENT_SCOPE)
 endfunction()
 

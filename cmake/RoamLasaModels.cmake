@@ -19,16 +19,23 @@ else()
   set(ROAM_LASA_DIR "${_roam_lasa_default}" CACHE PATH "The LASA handwriting dataset (30 .mat files)")
 endif()
 
+# roam_missing_mat_files(<out_var> <dir> <name>...): <dir>/<name>.mat of every name that is not
+# there (empty when all are); both datasets' checks (also RoamDsOptData.cmake) use it.
+function(roam_missing_mat_files out_var dir)
+  set(missing "")
+  foreach(name IN LISTS ARGN)
+    if(NOT EXISTS "${dir}/${name}.mat")
+      list(APPEND missing "${dir}/${name}.mat")
+    endif()
+  endforeach()
+  set(${out_var} "${missing}" PARENT_SCOPE)
+endfunction()
+
 # roam_lasa_missing(<out_var> SHAPES <Shape>...): the .mat files of the shapes not found in
 # ROAM_LASA_DIR (empty when all are there).
 function(roam_lasa_missing out_var)
   cmake_parse_arguments(ARG "" "" "SHAPES" ${ARGN})
-  set(missing "")
-  foreach(shape IN LISTS ARG_SHAPES)
-    if(NOT EXISTS "${ROAM_LASA_DIR}/${shape}.mat")
-      list(APPEND missing "${ROAM_LASA_DIR}/${shape}.mat")
-    endif()
-  endforeach()
+  roam_missing_mat_files(missing "${ROAM_LASA_DIR}" ${ARG_SHAPES})
   set(${out_var} "${missing}" PARENT_SCOPE)
 endfunction()
 
