@@ -54,7 +54,6 @@ void run_learn(const LearnCommandOptions& o) {
   roam_host::ModelData model = roam_host::learn_model(set, lo);
   model.training.demos = demos;
   model.training.subsample = o.subsample;
-  model.training.end_shift = set.end_shift;
   roam_host::write_model_file(model, o.out);
   std::cerr << "roam learn: " << set.demos.size() << " demonstrations, " << model.training.samples
             << " samples -> " << model.cluster_count << " clusters, " << model.support_vector_count()

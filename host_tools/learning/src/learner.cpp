@@ -505,6 +505,7 @@ ModelData learn_impl(const DemonstrationSet& set, const LearnOptions& o) {
 
   m.training.source = set.source;
   m.training.data_hash = set.hash();
+  m.training.end_shift = set.end_shift;  // the loader's shifts onto one end point, if any
   m.training.samples = int(p.samples.size());
   m.training.clipped_fraction = fit.clipped;
   m.training.seed = o.seed;
