@@ -4,7 +4,8 @@
 #   python_install         the module installed into fresh venvs (cmake --install, pip) and imported
 set(roam_python_env
     PYTHONPATH=${ROAM_PYTHON_BUILD_DIR} PYTHONDONTWRITEBYTECODE=1 MPLBACKEND=Agg CMAKE=${CMAKE_COMMAND}
-    ROAM_CLI=$<TARGET_FILE:roam> ROAM_SOURCE_DIR=${PROJECT_SOURCE_DIR} ROAM_LASA_DIR=${ROAM_LASA_DIR})
+    ROAM_CLI=$<TARGET_FILE:roam> ROAM_SOURCE_DIR=${PROJECT_SOURCE_DIR} ROAM_LASA_DIR=${ROAM_LASA_DIR}
+    ROAM_DSOPT_DIR=${ROAM_DSOPT_DIR})
 
 add_test(NAME python_pytest
          COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider

@@ -52,6 +52,15 @@ def lasa_file(shape):
     return path
 
 
+def dsopt_file(name):
+    directory = Path(os.environ.get("ROAM_DSOPT_DIR", SOURCE_DIR.parent / "shared" / "datasets" / "ds-opt"))
+    path = directory / f"{name}.mat"
+    if not path.exists():
+        pytest.fail(f"{path} missing: this test needs the ds-opt robot demonstrations (set "
+                    "ROAM_DSOPT_DIR, then reconfigure)")
+    return path
+
+
 def bits(a):
     """The IEEE-754 bit patterns, for bit-for-bit comparisons (NaN == NaN, -0 != +0)."""
     return np.ascontiguousarray(a, dtype=np.float64).view(np.uint64)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import roam
-from conftest import DEMOS_CSV, SCENES, bits, lasa_file, read_csv, run_cli
+from conftest import DEMOS_CSV, SCENES, bits, dsopt_file, lasa_file, read_csv, run_cli
 
 
 def csv_demos(path=DEMOS_CSV):
@@ -81,6 +81,20 @@ def test_learn_mat_is_roam_learn(tmp_path):
     assert model.training["demos"] == [1, 2, 3, 4] and model.cluster_count >= 3
 
 
+def test_learn_mat_ds_opt_is_roam_learn_and_reports_the_shifts(tmp_path):
+    cshape = dsopt_file("3D_Cshape_top")
+    run_cli("learn", "--mat", cshape, "--demos", "1,3,5", "--subsample", "2", "--seed", "1",
+            "--out", tmp_path / "cli.json")
+    model = roam.learn_mat(cshape, demos=[1, 3, 5])
+    model.save(tmp_path / "py.json")
+    assert (tmp_path / "py.json").read_bytes() == (tmp_path / "cli.json").read_bytes()
+    assert model.dimension == 3
+    shifts = model.training["end_shift"]
+    assert shifts == json.loads((tmp_path / "cli.json").read_text())["training"]["end_shift"]
+    assert len(shifts) == 3 and all(len(s) == 3 for s in shifts)
+    assert np.allclose(np.sum(shifts, axis=0), 0.0, atol=1e-12)  # onto the mean of the ends
+
+
 def test_load_save_round_trip_and_properties(arch, tmp_path):
     model, path = arch
     model.save(tmp_path / "again.json")
@@ -96,6 +110,7 @@ def test_load_save_round_trip_and_properties(arch, tmp_path):
     assert model.dimension == 2 and model.cluster_count == k == 4 and model.support_vector_count == svs
     assert model.parents.count(-1) == 1 and len(model.parents) == 4
     assert model.training["source"] == str(DEMOS_CSV) and model.training["clusters"] == "auto"
+    assert model.training["end_shift"] == []  # the demonstrations end at one point
     assert model.table_bytes("float") == 4 * scalars + 4 * k + 4 * (len(regressors) + 1)
     assert model.table_bytes("double") == 8 * scalars + 4 * k + 4 * (len(regressors) + 1)
     assert repr(model) == f"roam.Model(2D, 4 clusters, {svs} support vectors)"

@@ -404,8 +404,10 @@ def learn(demos: Sequence[Any], velocities: Optional[Sequence[Any]] = None, *,
 
 def learn_mat(path: PathLike, demos: Optional[Sequence[int]] = None, *, subsample: int = 2,
               clusters: Union[str, int] = "auto", seed: int = 1) -> Model:
-    """`roam learn --lasa path [--demos ...]`: a model from a LASA .mat file; demos are
-    1-based (default all 7). The defaults are the command's."""
+    """`roam learn --mat path [--demos ...]`: a model from a .mat file in the LASA layout or in
+    ds-opt's (demonstrations ending apart are shifted onto their mean end point, as the command
+    does; `training["end_shift"]` says by how much); demos are 1-based (default all). The
+    defaults are the command's."""
     indices = [_integer(d, f"demos[{i}]") for i, d in enumerate(demos or [])]
     return Model(_roam.learn_mat(_fspath(path, "path"), indices, _integer(subsample, "subsample"),
                                  clusters, _integer(seed, "seed", 0)))

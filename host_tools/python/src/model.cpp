@@ -169,7 +169,7 @@ void require_2d(const ModelObject& model, const char* what) {
   }
 }
 
-py::dict training_dict(const roam_host::TrainingInfo& t) {
+py::dict training_dict(const roam_host::TrainingInfo& t, int dimension) {
   py::dict d;
   d["source"] = t.source;
   d["data_hash"] = t.data_hash;
@@ -180,6 +180,14 @@ py::dict training_dict(const roam_host::TrainingInfo& t) {
   d["samples"] = t.samples;
   d["clipped_fraction"] = t.clipped_fraction;
   d["training_time_s"] = t.training_time_s;
+  // Each demonstration's shift onto the mean end point (learn_mat of a ds-opt file); [] when
+  // they ended at one point.
+  py::list shifts;
+  for (std::size_t i = 0; dimension > 0 && i + std::size_t(dimension) <= t.end_shift.size(); i += std::size_t(dimension)) {
+    shifts.append(std::vector<double>(t.end_shift.begin() + std::ptrdiff_t(i),
+                                      t.end_shift.begin() + std::ptrdiff_t(i) + dimension));
+  }
+  d["end_shift"] = shifts;
   return d;
 }
 
@@ -221,7 +229,7 @@ void bind_model(py::module_& m) {
                              [](const ModelObject& o) { return o.data.support_vector_count(); })
       .def_property_readonly("attractor", [](const ModelObject& o) { return o.data.physical_attractor(); })
       .def_property_readonly("parents", [](const ModelObject& o) { return o.data.parent; })
-      .def_property_readonly("training", [](const ModelObject& o) { return training_dict(o.data.training); })
+      .def_property_readonly("training", [](const ModelObject& o) { return training_dict(o.data.training, o.data.dimension); })
       .def(
           "evaluate",
           [](const ModelObject& o, const py::handle& points, const SceneObject* scene, int threads) {
@@ -322,7 +330,7 @@ void bind_model(py::module_& m) {
       [](const std::string& path, const std::vector<int>& demos, int subsample,
          const py::handle& clusters, std::uint64_t seed) {
         check_subsample(subsample);
-        return learn(roam_host::load_lasa(path, demos, subsample), clusters, seed, demos, subsample);
+        return learn(roam_host::load_mat(path, demos, subsample), clusters, seed, demos, subsample);
       },
       py::arg("path"), py::arg("demos"), py::arg("subsample"), py::arg("clusters"), py::arg("seed"));
   m.def(
