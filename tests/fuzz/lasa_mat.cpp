@@ -1,16 +1,22 @@
-// fuzz target lasa_mat — roam_host::load_lasa (LASA .mat files through libmatio and zlib) on any
-// bytes, written to a temporary file (on disk: HDF5 opens v7.3 files by resolved path). Asserts:
+// fuzz target lasa_mat — roam_host::load_lasa (LASA .mat files through libmatio and zlib) and
+// roam_host::load_mat (either layout, LASA or ds-opt's cell array `data`, detected by content,
+// ends aligned) on any bytes, written to a temporary file (on disk: HDF5 opens v7.3 files by
+// resolved path). Asserts:
 //  * it returns demonstrations or throws roam_host::InputError naming the file; nothing else
 //    (no other exception type, no crash, UB or leak — libmatio and zlib run inside it, so damaged
 //    files must be caught before they reach code that trusts them);
 //  * loaded demonstrations are well-formed: dimension 2, at least one demo, each with ≥ 2
 //    samples, positions and velocities of 2 per sample, every number finite, t strictly
 //    increasing, and an end position of 2 numbers;
-//  * subsampling by 2 (first demo only) keeps samples 0, 2, 4, … of the full load.
+//  * subsampling by 2 (first demo only) keeps samples 0, 2, 4, … of the full load;
+//  * load_mat: the same InputError-or-result contract in 2D or 3D, every demonstration ending
+//    at one point afterwards, the shifts (if any) one finite D-vector per demonstration, and a
+//    file load_lasa reads gives load_mat the same demonstrations' sample counts.
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "fuzz_support.hpp"
 #include "roam_demonstrations/demonstrations.hpp"
@@ -37,11 +43,47 @@ void check_set(const roam_host::DemonstrationSet& set) {
   (void)set.hash();
 }
 
+// load_mat on the file; returns the sample counts of what it loaded (empty: an InputError).
+std::vector<std::size_t> check_load_mat(const std::string& path) {
+  roam_host::DemonstrationSet set;
+  try {
+    set = roam_host::load_mat(path, {}, 1);
+  } catch (const roam_host::InputError& e) {
+    ROAM_FUZZ_CHECK(std::string_view(e.what()).rfind(path, 0) == 0,
+                    std::string("load_mat: an InputError that does not name the file: ") + e.what());
+    return {};
+  }
+  const int dim = set.dimension;
+  ROAM_FUZZ_CHECK(dim == 2 || dim == 3, "load_mat: not 2D or 3D");
+  ROAM_FUZZ_CHECK(!set.demos.empty(), "load_mat: no demonstrations and no error");
+  std::vector<std::size_t> counts;
+  for (const roam_host::Demonstration& d : set.demos) {
+    const std::size_t n = d.size();
+    const auto dn = std::size_t(dim) * n;
+    ROAM_FUZZ_CHECK(n >= 2 && d.position.size() == dn && d.velocity.size() == dn &&
+                        d.end_position.size() == std::size_t(dim),
+                    "load_mat: a malformed demonstration");
+    ROAM_FUZZ_CHECK(roam_fuzz::finite_vector(d.position.data(), int(dn)) &&
+                        roam_fuzz::finite_vector(d.velocity.data(), int(dn)),
+                    "load_mat: a non-finite number");
+    ROAM_FUZZ_CHECK(d.end_position == set.demos.front().end_position, "load_mat: ends not aligned");
+    for (std::size_t k = 1; k < n; ++k) ROAM_FUZZ_CHECK(d.t[k] > d.t[k - 1], "load_mat: t not increasing");
+    counts.push_back(n);
+  }
+  ROAM_FUZZ_CHECK(set.end_shift.empty() || set.end_shift.size() == std::size_t(dim) * set.demos.size(),
+                  "load_mat: shifts not one per demonstration");
+  ROAM_FUZZ_CHECK(roam_fuzz::finite_vector(set.end_shift.data(), int(set.end_shift.size())),
+                  "load_mat: a non-finite shift");
+  (void)set.hash();
+  return counts;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static roam_fuzz::MemoryFile file(/*on_disk=*/true);
   const std::string& path = file.write(data, size);
+  const std::vector<std::size_t> mat_counts = check_load_mat(path);
   roam_host::DemonstrationSet all;
   try {
     all = roam_host::load_lasa(path, {}, 1);
@@ -51,6 +93,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   check_set(all);
+  std::vector<std::size_t> lasa_counts;
+  for (const roam_host::Demonstration& d : all.demos) lasa_counts.push_back(d.size());
+  ROAM_FUZZ_CHECK(mat_counts == lasa_counts, "load_mat and load_lasa disagree on a LASA file");
 
   const roam_host::Demonstration& first = all.demos.front();
   roam_host::DemonstrationSet half;

@@ -1,7 +1,9 @@
 // make_mat_seeds — writes the synthetic seed corpus of the lasa_mat fuzz target: small MATLAB v5
 // files with the layout roam_host::load_lasa reads (a 1×N cell array `demos` of 1×1 structs
-// with `pos` 2×n, `t` 1×n, `vel` 2×n, plus the `dt` and `acc` the LASA files carry), and a few
-// near misses (a missing field, a wrong shape, a NaN, a v7.3 file). The LASA files themselves
+// with `pos` 2×n, `t` 1×n, `vel` 2×n, plus the `dt` and `acc` the LASA files carry), files in
+// ds-opt's layout (an N×1 or 1×N cell array `data` of [position; velocity] 2D×n matrices,
+// optional `dt`, ends apart), and a few near misses (a missing field, a wrong shape, a NaN, a
+// v7.3 file, a 5-row matrix). The LASA files themselves
 // may not be redistributed, so the corpus is generated, not copied: the curves are made up
 // here.
 //   make_mat_seeds OUT_DIR     (then minimize with fuzz_lasa_mat -merge=1)
@@ -90,6 +92,37 @@ bool write(const std::string& file, const std::vector<Demo>& demos, matio_compre
   return ok;
 }
 
+// ds-opt's layout: `data`, one (2·dim)×n matrix per demonstration (positions, then velocities;
+// column-major), optional `dt`. Demonstration i ends at (i, 0, …) · 0.01: the ends are apart.
+bool write_ds_opt(const std::string& file, int dim, const std::vector<std::size_t>& lengths, bool with_dt,
+                  bool column_cell, std::size_t rows_override = 0) {
+  mat_t* mat = Mat_CreateVer(file.c_str(), nullptr, MAT_FT_MAT5);
+  if (mat == nullptr) return false;
+  bool ok = true;
+  if (with_dt) {
+    Var dt = matrix("dt", 1, 1, {0.02});
+    ok = Mat_VarWrite(mat, dt.get(), MAT_COMPRESSION_ZLIB) == 0;
+  }
+  std::size_t dims[2] = {column_cell ? lengths.size() : 1, column_cell ? 1 : lengths.size()};
+  Var cell{Mat_VarCreate("data", MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0)};
+  for (std::size_t i = 0; i < lengths.size(); ++i) {
+    const std::size_t n = lengths[i], rows = rows_override ? rows_override : std::size_t(2 * dim);
+    std::vector<double> m(rows * n, 0.0);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double s = double(n - 1 - k) / double(n - 1);
+      for (std::size_t r = 0; r < rows; ++r) {
+        const double end = r == 0 ? 0.01 * double(i) : 0.0;
+        m[k * rows + r] = r < std::size_t(dim) ? end + s * std::cos(double(r + 1) * s) : -std::sin(s);
+      }
+    }
+    Mat_VarSetCell(cell.get(), int(i), matrix("", rows, n, m).release());
+  }
+  ok = ok && Mat_VarWrite(mat, cell.get(), MAT_COMPRESSION_ZLIB) == 0;
+  Mat_Close(mat);
+  std::printf("%s: %s\n", ok ? "wrote" : "FAILED", file.c_str());
+  return ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -115,5 +148,8 @@ int main(int argc, char** argv) {
   wrong.pos_rows = 4;  // 4×2 instead of 2×4
   ok &= write(out + "wrong_shape.mat", {wrong}, MAT_COMPRESSION_ZLIB);
   ok &= write(out + "v73.mat", {curve(3, 1.0, 1.0)}, MAT_COMPRESSION_NONE, MAT_FT_MAT73);
+  ok &= write_ds_opt(out + "ds_opt_3d_dt.mat", 3, {5, 4, 6}, true, true);
+  ok &= write_ds_opt(out + "ds_opt_2d_row.mat", 2, {4, 3}, false, false);
+  ok &= write_ds_opt(out + "ds_opt_five_rows.mat", 3, {4}, false, true, 5);
   return ok ? 0 : 1;
 }
