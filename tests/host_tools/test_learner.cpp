@@ -441,10 +441,11 @@ TEST_CASE("learner: the normalization is the mean and standard deviation of all 
         var += (Eigen::Map<const Vec<2>>(&d.position[2 * i]) - mean).cwiseAbs2();
       }
     }
-    const Vec<2> sd = (var / n).cwiseSqrt();  // population standard deviation
+    const Vec<2> sd = (var / n).cwiseSqrt();  // population standard deviation per axis
+    const double rms_sd = std::sqrt(sd.squaredNorm() / 2.0);  // one scale for both axes
     for (int j = 0; j < 2; ++j) {
       CHECK(m.position_mean[std::size_t(j)] == doctest::Approx(mean[j]).epsilon(1e-10).scale(sd[j]));
-      CHECK(m.position_scale[std::size_t(j)] == doctest::Approx(sd[j]).epsilon(1e-9));
+      CHECK(m.position_scale[std::size_t(j)] == doctest::Approx(rms_sd).epsilon(1e-9));
     }
     const Vec<2> a = physical_attractor<2>(m);
     const Vec<2> expected = end / double(set.demos.size());
@@ -461,16 +462,46 @@ TEST_CASE("learner: the normalization is the mean and standard deviation of all 
   CHECK(physical_attractor<2>(lasa("Multi_Models_2").model).norm() < 1e-9);
 }
 
-TEST_CASE("learner: a flat demonstration set keeps a small positive scale on the constant axis") {
+TEST_CASE("learner: a flat demonstration set gets a positive scale on the constant axis") {
   DemonstrationSet set;
   set.source = "flat.csv";
   for (int i = 0; i < 3; ++i) {
     set.demos.push_back(make_demo<2>([i](double s) { return Vec<2>(40.0 * (1 - s) + i, 2.0); }, 200, 2.0));
   }
+  // Isotropic (default): the constant axis shares the moving one's scale.
   const ModelData m = roam_host::learn_model(set, LearnOptions{});
-  CHECK(m.position_scale[1] == doctest::Approx(1e-3 * m.position_scale[0]));
+  CHECK(m.position_scale[1] == m.position_scale[0]);
+  CHECK(m.position_scale[0] > 1.0);
   CHECK(roam::model_is_valid(m.view<2>()));
   check_rollouts<2>(m, demo_starts<2>(set), "flat");
+  // Per axis: the constant axis keeps a small positive scale.
+  LearnOptions per_axis;
+  per_axis.isotropic_scale = false;
+  const ModelData q = roam_host::learn_model(set, per_axis);
+  CHECK(q.position_scale[1] == doctest::Approx(1e-3 * q.position_scale[0]));
+  CHECK(roam::model_is_valid(q.view<2>()));
+  check_rollouts<2>(q, demo_starts<2>(set), "flat, per axis");
+}
+
+TEST_CASE("learner: isotropic scaling keeps a start off the data's thin axis near the data") {
+  // Demonstrations spread 20 along x but only ±0.5 along y; a start 2 off in y is 4 per-axis
+  // standard deviations away (outside the regions), yet close in the workspace's geometry.
+  DemonstrationSet set;
+  set.source = "thin.csv";
+  for (int i = 0; i < 3; ++i) {
+    const double y = 0.5 * double(i - 1);
+    set.demos.push_back(make_demo<2>([y](double s) { return Vec<2>(20.0 * (1 - s), y * (1 - s)); }, 200, 2.0));
+  }
+  LearnOptions per_axis;
+  per_axis.isotropic_scale = false;
+  const ModelData iso = roam_host::learn_model(set, LearnOptions{});
+  const ModelData aniso = roam_host::learn_model(set, per_axis);
+  const Vec<2> start(15.0, 2.0);
+  const auto a = roam::evaluate_learned(iso.view<2>(), start);
+  const auto b = roam::evaluate_learned(aniso.view<2>(), start);
+  CHECK((a.status & roam::kInfoOutsideRegions) == 0);
+  CHECK((b.status & roam::kInfoOutsideRegions) != 0);
+  check_rollouts<2>(iso, {start}, "thin, isotropic");
 }
 
 TEST_CASE("learner: same input and seed give a byte-identical model file") {
@@ -537,10 +568,13 @@ TEST_CASE("learner: a fixed number of clusters K gives at most K clusters") {
 
 TEST_CASE("learner: branching demonstrations make a tree whose branches both lead to the trunk") {
   const DemonstrationSet set = branching_set();
+  for (const bool isotropic : {true, false}) {
   for (int k : {0, 6, 12}) {
     LearnOptions o;
     o.clusters = k;
+    o.isotropic_scale = isotropic;
     const ModelData m = roam_host::learn_model(set, o);
+    CAPTURE(isotropic);
     CAPTURE(k);
     CAPTURE(m.cluster_count);
     check_tree(m);
@@ -558,12 +592,21 @@ TEST_CASE("learner: branching demonstrations make a tree whose branches both lea
       CHECK(seq[std::size_t(p)] > seq[std::size_t(c)]);
     }
 
-    // Branch clusters (physical centers right of the merge, above / below the axis) lead to
-    // the root without passing through the other branch.
+    // Branch clusters (cells that only one branch's demonstrations visit: ≥ 95 % of their
+    // samples) lead to the root without passing through the other branch's cells. Cells both
+    // branches fill (the trunk, and near the merge) belong to neither.
+    std::vector<int> from_a(std::size_t(m.cluster_count), 0), from_b(std::size_t(m.cluster_count), 0);
+    for (std::size_t di = 0; di < set.demos.size(); ++di) {
+      const auto& d = set.demos[di];
+      for (std::size_t i = 0; i < d.size(); ++i) {
+        const int c = nearest_center<2>(m, to_normalized<2>(m, Eigen::Map<const Vec<2>>(&d.position[2 * i])));
+        ++(di < 3 ? from_a : from_b)[std::size_t(c)];
+      }
+    }
     int on_a = 0, on_b = 0;
     const auto branch_of = [&](int c) {
-      const Vec<2> x = to_physical<2>(m, center<2>(m, c));
-      return x[0] > 18 && x[1] > 0.5 ? 1 : (x[0] > 18 && x[1] < -0.5 ? -1 : 0);
+      const double a = from_a[std::size_t(c)], b = from_b[std::size_t(c)];
+      return a >= 0.95 * (a + b) && a > 0 ? 1 : (b >= 0.95 * (a + b) && b > 0 ? -1 : 0);
     };
     for (int c = 0; c < m.cluster_count; ++c) {
       const int branch = branch_of(c);
@@ -580,11 +623,16 @@ TEST_CASE("learner: branching demonstrations make a tree whose branches both lea
     const Vec<2> r = to_physical<2>(m, center<2>(m, root));
     CHECK(r[0] < 15);
     CHECK(std::abs(r[1]) < 3);
-    CHECK(on_a >= 1);
-    CHECK(on_b >= 1);
+    // Fixed K: some cells are one branch's, so the check above is not vacuous. (The automatic
+    // choice with one scale for both axes settles on K = 3, whose cells all hold both branches.)
+    if (k > 0 || !isotropic) {
+      CHECK(on_a >= 1);
+      CHECK(on_b >= 1);
+    }
     check_local_attractors<2>(m, "branching");
     check_rollouts<2>(m, demo_starts<2>(set), "branching demo starts");
     check_rollouts<2>(m, random_starts<2>(m, 50, 99), "branching random starts");
+  }
   }
 }
 

@@ -1,7 +1,7 @@
 // Learning a K-Means cluster model from demonstrations. See roam/learned_model.hpp for what the
 // tables mean at evaluation time; this file decides their values.
 //
-// Steps: normalize (mean, standard deviation); cluster the features [ξ̂, v̂, s] with k-means++
+// Steps: normalize (mean, one standard deviation for all axes); cluster the features [ξ̂, v̂, s] with k-means++
 // (OpenCV, seeded); refine the centers in position space (at run time only the position is
 // known); build the tree from the transitions the demonstrations make (parent = the most used
 // successor with a higher mean sequence value); place each cluster's local attractor just
@@ -48,7 +48,7 @@ struct Prepared {
 };
 
 template <int D>
-Prepared<D> prepare(const DemonstrationSet& set) {
+Prepared<D> prepare(const DemonstrationSet& set, bool isotropic) {
   Prepared<D> p;
   std::size_t total = 0;
   for (const auto& d : set.demos) total += d.size();
@@ -65,11 +65,18 @@ Prepared<D> prepare(const DemonstrationSet& set) {
   }
   p.mean = sum / double(total);
   const Vec<D> var = (sq / double(total) - p.mean.cwiseProduct(p.mean)).cwiseMax(0.0);
-  p.scale = var.cwiseSqrt();
-  const double largest = p.scale.maxCoeff();
-  if (!(largest > 0)) throw InputError(set.source + ": the demonstrations do not move");
-  // A flat demonstration set (one axis constant) keeps a small, positive scale on that axis.
-  p.scale = p.scale.cwiseMax(1e-3 * largest);
+  if (!(var.maxCoeff() > 0)) throw InputError(set.source + ": the demonstrations do not move");
+  if (isotropic) {
+    // One scale for every axis (the RMS standard deviation): the axes share a unit, and the
+    // cells, distances and kernels then keep the workspace's geometry. Per-axis scaling
+    // stretches an axis the demonstrations barely use, so a start slightly off along it lands
+    // far outside the data in normalized space.
+    p.scale = Vec<D>::Constant(std::sqrt(var.sum() / double(D)));
+  } else {
+    p.scale = var.cwiseSqrt();
+    // A flat demonstration set (one axis constant) keeps a small, positive scale on that axis.
+    p.scale = p.scale.cwiseMax(1e-3 * p.scale.maxCoeff());
+  }
   p.attractor = (end / double(set.demos.size()) - p.mean).cwiseQuotient(p.scale);
 
   std::vector<double> speeds;
@@ -391,7 +398,7 @@ Regressor train_svr(const std::vector<Vec<D>>& x, const std::vector<double>& y, 
 template <int D>
 ModelData learn_impl(const DemonstrationSet& set, const LearnOptions& o) {
   const auto start = std::chrono::steady_clock::now();
-  const Prepared<D> p = prepare<D>(set);
+  const Prepared<D> p = prepare<D>(set, o.isotropic_scale);
 
   Fit<D> fit;
   if (o.clusters > 0) {

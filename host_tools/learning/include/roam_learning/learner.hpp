@@ -16,6 +16,7 @@ struct LearnOptions {
   int min_clusters = 3;        // range searched by the automatic choice
   int max_clusters = 12;
   std::uint64_t seed = 1;
+  bool isotropic_scale = true;  // one normalization scale for all axes (false: one per axis)
   int kmeans_attempts = 5;     // k-means++ restarts
   double weight_position = 1.0, weight_direction = 2.0, weight_sequence = 3.0;
   double max_deviation = 0.4 * 3.14159265358979323846;  // φ_max
