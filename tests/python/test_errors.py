@@ -137,7 +137,7 @@ def test_scenes_that_cannot_go_with_a_model(model):
     raises(r"^velocities: expected as many rows as positions \(2\), got 1$", roam.metrics.rmse,
            model, [[0, 0], [1, 1]], [[0, 0]])
     raises(r"^positions\[0, 0\]: must be a finite number \(got nan\)$", roam.metrics.edot, model, [[np.nan, 0]], [[0, 0]])
-    raises(r"^k: must be 0 to 3 \(got 9\)$", model.region_outline, 9)
+    raises(r"^k: must be 0 to 2 \(got 9\)$", model.region_outline, 9)  # the arch model: 3 clusters
 
 
 def test_options_of_the_wrong_type(model, scene):

@@ -107,13 +107,13 @@ def test_load_save_round_trip_and_properties(arch, tmp_path):
     svs = sum(len(r["coefficients"]) for r in regressors)
     k, d = len(clusters), doc["dimension"]
     scalars = 3 * d + 2 * k * d + svs * (d + 1) + 2 * len(regressors)
-    assert model.dimension == 2 and model.cluster_count == k == 4 and model.support_vector_count == svs
-    assert model.parents.count(-1) == 1 and len(model.parents) == 4
+    assert model.dimension == 2 and model.cluster_count == k == 3 and model.support_vector_count == svs
+    assert model.parents.count(-1) == 1 and len(model.parents) == 3
     assert model.training["source"] == str(DEMOS_CSV) and model.training["clusters"] == "auto"
     assert model.training["end_shift"] == []  # the demonstrations end at one point
     assert model.table_bytes("float") == 4 * scalars + 4 * k + 4 * (len(regressors) + 1)
     assert model.table_bytes("double") == 8 * scalars + 4 * k + 4 * (len(regressors) + 1)
-    assert repr(model) == f"roam.Model(2D, 4 clusters, {svs} support vectors)"
+    assert repr(model) == f"roam.Model(2D, 3 clusters, {svs} support vectors)"
 
 
 def test_evaluate_matches_roam_field(arch, tmp_path):
