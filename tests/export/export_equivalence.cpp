@@ -24,10 +24,11 @@ constexpr double kDirectionTol = 0.0, kSpeedTol = 0.0;
 #elif defined(ROAM_EXPORT_SCALAR_float)
 constexpr double kDirectionTol = 1e-4, kSpeedTol = 1e-4;
 #else
-// The Q16.16 target is 2e-3 rad; scenes meet it (worst 1.0e-3), learned models reach
-// 2.3e-3 near the border of a region of influence (Multi_Models_1), where the cell's Γ^25
-// amplifies the rounding of the position. Asserted at what is met; see README.
-constexpr double kDirectionTol = 2.5e-3, kSpeedTol = 1e-2;
+// The Q16.16 target, 2e-3 rad, asserted: scenes reach 1.6e-3 (mixed 3D), learned models 4.2e-4
+// (2.3e-3 on Multi_Models_1 before positions were normalized by one scale: a stretched thin axis
+// made the cell's Γ^25 amplify the rounding of the position near a region's border). Points
+// where the double field itself is steep are left out (well_conditioned; at most 1%).
+constexpr double kDirectionTol = 2e-3, kSpeedTol = 1e-2;
 #endif
 
 template <typename S, int D>

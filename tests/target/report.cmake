@@ -35,13 +35,14 @@ foreach(image IN LISTS IMAGES)
     limit("${image} ${w} stack bytes" ${stack} 2048 2048)
   endforeach()
 endforeach()
-# The M4F float figures: no regression (4,392 and 1,052 measured; the first targets were 20,000
-# and 2,000), the learned model alone ≤ 2,500 (met: 1,968), and the arm cycle's 8,000, missed
-# (10,705).
+# The M4F float figures: no regression (4,648 and 1,056 measured; the first targets were 20,000
+# and 2,000 — the 4,648 is 4,392 + what the one-scale Angle model costs: 4 clusters of ~26
+# support vectors instead of 6 of ~22, the model and not the code changed), the learned model
+# alone ≤ 2,500 (met: 2,147), and the arm cycle's 8,000, missed (10,580).
 string(JSON m4f_obstacles GET "${report}" images m4f_float evaluation learned_two_obstacles instructions_mean)
 string(JSON m4f_ellipse GET "${report}" images m4f_float evaluation ellipse_roam instructions_mean)
 string(JSON m4f_arm GET "${report}" images m4f_float evaluation arm_step instructions_mean)
-limit("M4F float learned + two obstacles instructions" ${m4f_obstacles} 4500 4500)
+limit("M4F float learned + two obstacles instructions" ${m4f_obstacles} 4750 4750)
 limit("M4F float one ellipse instructions" ${m4f_ellipse} 1100 1100)
 string(JSON m4f_learned GET "${report}" images m4f_float evaluation learned instructions_mean)
 limit("M4F float learned model alone instructions" ${m4f_learned} 2500 2500)
