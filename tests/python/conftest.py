@@ -43,22 +43,24 @@ def write_points(path, points):
             f.write(",".join(repr(float(v)) for v in p) + "\n")
 
 
-def lasa_file(shape):
-    directory = Path(os.environ.get("ROAM_LASA_DIR", SOURCE_DIR.parent / "shared" / "datasets" / "lasa"))
-    path = directory / f"{shape}.mat"
+def _dataset_file(variable, folder, name, what):
+    """A file of a dataset read from a path (never part of the repository): $variable, else
+    ../shared/datasets/<folder> beside the checkout. A test that needs it fails when it is
+    missing, saying where it looked."""
+    directory = Path(os.environ.get(variable, SOURCE_DIR.parent / "shared" / "datasets" / folder))
+    path = directory / f"{name}.mat"
     if not path.exists():
-        pytest.fail(f"{path} missing: this test needs the LASA dataset (set ROAM_LASA_DIR, or "
-                    "scripts/fetch-lasa.sh DIR, then reconfigure)")
+        pytest.fail(f"{path} missing: this test needs {what} (set {variable}, then reconfigure)")
     return path
+
+
+def lasa_file(shape):
+    return _dataset_file("ROAM_LASA_DIR", "lasa", shape,
+                         "the LASA dataset (or scripts/fetch-lasa.sh DIR)")
 
 
 def dsopt_file(name):
-    directory = Path(os.environ.get("ROAM_DSOPT_DIR", SOURCE_DIR.parent / "shared" / "datasets" / "ds-opt"))
-    path = directory / f"{name}.mat"
-    if not path.exists():
-        pytest.fail(f"{path} missing: this test needs the ds-opt robot demonstrations (set "
-                    "ROAM_DSOPT_DIR, then reconfigure)")
-    return path
+    return _dataset_file("ROAM_DSOPT_DIR", "ds-opt", name, "the ds-opt robot demonstrations")
 
 
 def bits(a):
