@@ -23,7 +23,8 @@ foreach(scalar IN ITEMS float double q16.16)
   target_link_libraries(${target} PRIVATE roam_codegen doctest::doctest roam_warnings)
   roam_add_lasa_models(${target} SCALAR ${scalar} SHAPES ${shapes})
   # In Q16.16 the 3D robot model (metres: 1 LSB = 15 µm, regions a few cm) misses the bounds
-  # (measured: 6.9e-3 rad worst, 5% of the grid too steep to compare), so it is exported and
+  # (measured: 6.9e-3 rad worst, 5% of the grid too steep to compare; 8.2e-3 and 4.6% with one
+  # normalization scale for all axes), so it is exported and
   # compared in float and double only; the q16.16 list is empty.
   if(scalar STREQUAL "q16.16")
     roam_add_lasa_models(${target} SCALAR ${scalar} SHAPES "" LIST dsopt_models DSOPT)
