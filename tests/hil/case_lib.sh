@@ -29,17 +29,20 @@ case $CASE in *cia402*) ;; *) STREAM_VM_OPTS+=(--current-limit-a 10) ;; esac
 # 0.96 (the obstacle itself is never entered, in both tiers), and injected drive faults come
 # FAULT_AFTER_S = 5 s after the simulator starts instead of 3. (Either way after the streamer
 # has started, which takes about a second in the VM, and configured and armed the drives: a
-# CiA 402 drive rebooting during its configuration is rightly no fault.) The latency bounds stay.
+# CiA 402 drive rebooting during its configuration is rightly no fault.) The teaching hand of
+# teach and repeat starts PLAY_DELAY_S = 6 s after the simulator instead of 4: a sanitized
+# roam record once took over 2.5 s to start listening and missed the first 0.8 s of a
+# demonstration. The latency bounds stay.
 # Sanitized, the CiA 402 drives' RPDO event timer is 300 ms (CIA_VM_OPTS, for the cases that do
 # not set it) instead of 100: a 180 ms stall of the VM at the start of streaming fired it once.
 if [ "${ROAM_HIL_SANITIZED:-0}" = 1 ]; then
-  RATE_HZ=250 FLOOD_X=4 MARGIN_MIN=0.95 FAULT_AFTER_S=5
+  RATE_HZ=250 FLOOD_X=4 MARGIN_MIN=0.95 FAULT_AFTER_S=5 PLAY_DELAY_S=6
   CIA_VM_OPTS=(--rpdo-timeout-ms 300)
 else
   # 0.96: the one-scale Angle model passes the ellipse's margin 1.8–2.1% inside it at 500 Hz and
   # at 250 Hz alike (0.979–0.984 measured, loaded and quiet; the ideal rollout keeps 1.058): the
   # drives' response, not the rate — 0.98 sat on that figure. The obstacle itself: Γ ≥ 1.
-  RATE_HZ=500 FLOOD_X=1 MARGIN_MIN=0.96 FAULT_AFTER_S=3
+  RATE_HZ=500 FLOOD_X=1 MARGIN_MIN=0.96 FAULT_AFTER_S=3 PLAY_DELAY_S=4
   CIA_VM_OPTS=()
 fi
 

@@ -64,7 +64,7 @@ fi
 # The hand rests half of --play-pause-s at each end (0.8 s): longer than the recorder's --rest-s
 # (0.5 s) and its 0.1 s speed window, also when the VM runs late, so each demonstration ends
 # before the hand lifts the arm to the next start.
-start_sim "${SIM_OPTS[@]}" --robot "$ROBOT" "${SIM_START[@]}" --play "$OUT.play.csv" --play-start-delay-s 2.5 --play-pause-s 1.6
+start_sim "${SIM_OPTS[@]}" --robot "$ROBOT" "${SIM_START[@]}" --play "$OUT.play.csv" --play-start-delay-s "$PLAY_DELAY_S" --play-pause-s 1.6
 "$BIN/roam" record --iface vcan0 "${REC[@]}" --robot "$ROBOT" --rate-hz 100 --rest-s 0.5 --demos 4 --duration-s 60 \
   --heartbeat-timeout-ms 600 --feedback-timeout-ms 600 --out "$OUT.demos.csv" > "$OUT.record.out" 2>&1
 rc=$?
