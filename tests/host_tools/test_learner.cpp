@@ -695,7 +695,7 @@ TEST_CASE("learner: a model written and read back evaluates bit for bit like the
   fs::remove_all(dir);
 }
 
-TEST_CASE("learner: learned LASA fields are finite everywhere and point within π/2 of ĉ") {
+TEST_CASE("learner: learned LASA fields are finite everywhere and point within π/2 of their cell's ĉ") {
   for (const char* name : {"Angle", "Sine", "Snake", "heee", "Multi_Models_1", "Multi_Models_2"}) {
     const LearnedShape& s = lasa(name);
     const auto view = s.model.view<2>();
@@ -718,11 +718,14 @@ TEST_CASE("learner: learned LASA fields are finite everywhere and point within �
         ++bad;
         return;
       }
-      if ((r.status & roam::kInfoOutsideRegions) != 0 || !(r.velocity.norm() > 0)) return;
-      ++inside;
+      if (!(r.velocity.norm() > 0)) return;
+      // Outside the regions too: the distance to the cell's local attractor decreases there.
+      if ((r.status & roam::kInfoOutsideRegions) == 0) ++inside;
       // Measured in normalized coordinates, where the convergence argument is made.
       const Vec<2> v = r.velocity.cwiseQuotient(Eigen::Map<const Vec<2>>(s.model.position_scale.data()));
-      const Vec<2> c = r.convergence.cwiseQuotient(Eigen::Map<const Vec<2>>(s.model.position_scale.data()));
+      // ĉ of the cell: toward its local attractor (the distance to it is what decreases).
+      const Vec<2> c = local_attractor<2>(s.model, r.cluster) - to_normalized<2>(s.model, x);
+      if (!(c.norm() > 0)) return;
       const double angle = roam::angle_between<double, 2>(c.normalized(), v.normalized());
       if (angle > worst_angle) {
         worst_angle = angle;
@@ -752,6 +755,113 @@ TEST_CASE("learner: learned LASA fields are finite everywhere and point within �
     CHECK(backwards == 0);
     CHECK(roam::evaluate_learned(view, physical_attractor<2>(s.model)).velocity == Vec<2>::Zero());
   }
+}
+
+// The issue's protocol for jumps: dense horizontal lines over 1.5× the data's box, each
+// interval whose direction changes by more than 0.02 rad bisected 45 times toward its larger
+// half (to ~1e-13 of the box). A change that survives is a jump; it may lie only on a wall
+// between cells that are not parent and child — a separatrix, which the field leaves on both
+// sides — never on a transparent face, the region's edge or outside. Speed likewise.
+struct JumpSurvey {
+  int lines = 0, candidates = 0, wall_jumps = 0, walls_not_separating = 0, other_jumps = 0,
+      speed_jumps = 0;
+  double worst_other = 0;
+  Vec<2> other_at = Vec<2>::Zero();
+};
+
+JumpSurvey survey_jumps(const ModelData& m, const DemonstrationSet& demos, int lines, int samples) {
+  const auto view = m.view<2>();
+  Vec<2> lo = Vec<2>::Constant(1e300), hi = -lo;
+  for (const auto& d : demos.demos) {
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      lo = lo.cwiseMin(Eigen::Map<const Vec<2>>(&d.position[2 * i]));
+      hi = hi.cwiseMax(Eigen::Map<const Vec<2>>(&d.position[2 * i]));
+    }
+  }
+  const Vec<2> mid = 0.5 * (lo + hi), half = 0.75 * (hi - lo);
+  const auto direction = [&](const Vec<2>& x, double* speed) {
+    const auto r = roam::evaluate_learned(view, x);
+    *speed = r.velocity.norm();
+    // In normalized coordinates, where the cells are.
+    const Vec<2> v = r.velocity.cwiseQuotient(Eigen::Map<const Vec<2>>(m.position_scale.data()));
+    return Vec<2>(v.norm() > 0 ? Vec<2>(v.normalized()) : Vec<2>::Zero());
+  };
+  const auto angle = [](const Vec<2>& a, const Vec<2>& b) {
+    return std::atan2(std::abs(a[0] * b[1] - a[1] * b[0]), a.dot(b));
+  };
+  JumpSurvey out;
+  const double width = 2 * half[0];
+  for (int li = 0; li < lines; ++li) {
+    const double y = mid[1] + half[1] * (2.0 * (li + 0.5) / lines - 1);
+    ++out.lines;
+    double sa = 0, sb = 0;
+    Vec<2> xa(mid[0] - half[0], y);
+    Vec<2> da = direction(xa, &sa);
+    for (int i = 1; i <= samples; ++i) {
+      const Vec<2> xb(mid[0] - half[0] + width * i / samples, y);
+      const Vec<2> db = direction(xb, &sb);
+      const bool speed_step = std::abs(sa - sb) > 0.02 * std::max(sa, sb);
+      if (angle(da, db) > 0.02 || speed_step) {
+        ++out.candidates;
+        Vec<2> l = xa, r = xb, dl = da, dr = db;
+        double sl = sa, sr = sb;
+        for (int it = 0; it < 45; ++it) {
+          const Vec<2> c = 0.5 * (l + r);
+          double sc = 0;
+          const Vec<2> dc = direction(c, &sc);
+          const double left = angle(dl, dc) + std::abs(sl - sc) / std::max(sl, 1e-300);
+          const double right = angle(dc, dr) + std::abs(sc - sr) / std::max(sr, 1e-300);
+          if (left >= right) {
+            r = c, dr = dc, sr = sc;
+          } else {
+            l = c, dl = dc, sl = sc;
+          }
+        }
+        const double jump = angle(dl, dr);
+        const double rel_speed = std::abs(sl - sr) / std::max({sl, sr, 1e-300});
+        if (jump > 1e-3 || rel_speed > 1e-3) {
+          // Which face: the two nearest centers at the jump.
+          const int k1 = nearest_center<2>(m, to_normalized<2>(m, l));
+          const int k2 = nearest_center<2>(m, to_normalized<2>(m, r));
+          const bool tree_pair = k1 != k2 && (m.parent[std::size_t(k1)] == k2 || m.parent[std::size_t(k2)] == k1);
+          if (jump > 1e-3 && k1 != k2 && !tree_pair) {
+            ++out.wall_jumps;
+            // A separatrix: each side moves away from the wall, into its own cell.
+            const Vec<2> n = center<2>(m, k2) - center<2>(m, k1);
+            if (!(dl.dot(n) < 0 && dr.dot(n) > 0)) ++out.walls_not_separating;
+          } else if (jump > 1e-3) {
+            ++out.other_jumps;
+            if (jump > out.worst_other) {
+              out.worst_other = jump;
+              out.other_at = 0.5 * (l + r);
+            }
+          }
+          // The speed is blended over every face: it never jumps.
+          if (rel_speed > 1e-3) ++out.speed_jumps;
+        }
+      }
+      xa = xb, da = db, sa = sb;
+    }
+  }
+  return out;
+}
+
+TEST_CASE("learner: learned LASA fields are continuous except on the walls between unrelated cells") {
+  std::ostringstream report;
+  for (const char* name : {"Angle", "Sine", "heee", "Leaf_1", "Multi_Models_1", "Multi_Models_3"}) {
+    const LearnedShape& s = lasa(name);
+    const JumpSurvey j = survey_jumps(s.model, s.all(), 40, 1500);
+    CAPTURE(std::string(name));
+    CAPTURE(j.worst_other);
+    CAPTURE(j.other_at.transpose());
+    CHECK(j.lines == 40);
+    CHECK(j.other_jumps == 0);
+    CHECK(j.speed_jumps == 0);
+    CHECK(j.walls_not_separating == 0);
+    report << name << ": " << j.candidates << " steep intervals, " << j.wall_jumps
+           << " jumps on walls; ";
+  }
+  MESSAGE("continuity survey (40 lines × 1500 samples, bisected): " << report.str());
 }
 
 TEST_CASE("learner: every rollout on LASA converges, from the demo starts and random starts") {

@@ -224,9 +224,10 @@ TEST_CASE("learned cell: Γ grows toward the center along every ray, and the nor
 TEST_CASE("learned velocity: without deviation it heads for the local attractor") {
   const auto t = line_model(0.0, 1.0);
   const auto m = t.view();
-  // Where ĉ points away from the wall along u (|θc| ≥ π/2) the cell leaves ĉ untouched.
-  for (const V2& x : {V2(2.5, 0.3), V2(3.0 - 1e-9, 0.5), V2(2, 2.4), V2(3.2, -1.9), V2(4.7, 1.1),
-                      V2(0.5, 0.5), V2(-1.0, -1.0)}) {
+  // Where ĉ points away from the wall along u (|θc| ≥ π/2) the cell leaves ĉ untouched (away
+  // from the transparent faces x = 1 and x = 3, whose bands reach 0.3 into each side).
+  for (const V2& x : {V2(2.5, 0.3), V2(2, 2.4), V2(3.4, -1.9), V2(4.7, 1.1), V2(0.5, 0.5),
+                      V2(-1.0, -1.0)}) {
     const auto r = roam::evaluate_learned(m, x);
     CAPTURE(x.transpose());
     REQUIRE(r.ok());
@@ -240,7 +241,7 @@ TEST_CASE("learned velocity: without deviation it heads for the local attractor"
   CHECK(roam::evaluate_learned(m, V2(0.5, 0.5)).cluster == 0);
   // Toward the transparent parent face the virtual wall behind it (the ball, Γ > 1) pulls ĉ
   // toward its tangent by at most w ≤ 1/Γ of the remaining angle, never beyond π/2.
-  for (const V2& x : {V2(1.5, 0.2), V2(1.2, -0.8), V2(3.5, 0.1)}) {
+  for (const V2& x : {V2(1.5, 0.2), V2(1.35, -0.8), V2(3.5, 0.1)}) {
     const auto r = roam::evaluate_learned(m, x);
     const int k = r.cluster;
     const double gamma = roam::detail::cell_surface(m, k, x).gamma;
@@ -261,16 +262,29 @@ TEST_CASE("learned velocity: a constant deviation turns ĉ in the cell middle, n
     CHECK((unit(r.convergence) - toward_local(t, r.cluster, x)).norm() < 1e-12);
     CHECK(r.convergence.norm() == doctest::Approx(r.velocity.norm()));
   }
-  // On a wall (the face x = 3 of cluster 1, its ball, the root's face x = 1) Γ = 1: ĉ exactly.
-  for (const V2& x : {V2(3.0 - 1e-12, 0.5), V2(2, 2.5 - 1e-12), V2(1.0 - 1e-12, -0.4)}) {
+  // On a wall (the ball of cluster 1 and of the root) Γ = 1: ĉ exactly.
+  for (const V2& x : {V2(2, 2.5 - 1e-12), V2(2, -2.5 + 1e-12), V2(0, 2.5 - 1e-12)}) {
     const auto r = roam::evaluate_learned(m, x);
     CAPTURE(x.transpose());
     CHECK(std::abs(signed_angle(toward_local(t, r.cluster, x), r.velocity)) < 1e-9);
   }
-  // In between, the turn grows monotonically from the wall inward (cluster 1, y = 0.2).
+  // On a transparent face (x = 1 between the root and cluster 1, x = 3 between 1 and 2) both
+  // sides give g = unit(ĉ_child + ĉ_parent), which crosses into the parent.
+  for (const V2& x : {V2(1, 0.4), V2(3, 0.5), V2(3, -1.2)}) {
+    const int child = x[0] > 2 ? 2 : 1;
+    const V2 g = unit(toward_local(t, child, x) + toward_local(t, child - 1, x));
+    for (double side : {-1e-12, 1e-12}) {
+      const auto r = roam::evaluate_learned(m, V2(x[0] + side, x[1]));
+      CAPTURE(x.transpose());
+      CAPTURE(side);
+      CHECK((unit(r.velocity) - g).norm() < 1e-6);
+      CHECK(r.velocity[0] < 0);  // toward the parent (smaller x)
+    }
+  }
+  // In between, the turn grows monotonically from the ball inward (cluster 1, x = 2).
   double previous = -1;
-  for (double x = 2.999; x > 2.05; x -= 0.05) {
-    const V2 p(x, 0.2);
+  for (double y = 2.499; y > 0.05; y -= 0.05) {
+    const V2 p(2, y);
     const double turn = signed_angle(toward_local(t, 1, p), roam::evaluate_learned(m, p).velocity);
     CHECK(turn >= previous - 1e-12);
     CHECK(turn <= 0.3 + 1e-12);
@@ -549,7 +563,9 @@ TEST_CASE("inside the regions the learned direction stays within π/2 of ĉ (the
       for (double y = -2.6; y <= 2.6; y += 0.02) {
         const auto r = roam::evaluate_learned(mg, V2(x, y));
         if ((r.status & roam::kInfoOutsideRegions) != 0 || r.velocity == V2::Zero()) continue;
-        const double a = roam::angle_between<double, 2>(unit(r.convergence), unit(r.velocity));
+        // Against the cell's ĉ (toward its local attractor): the distance to it decreases.
+        const double a = roam::angle_between<double, 2>(toward_local(t, r.cluster, V2(x, y)),
+                                                         unit(r.velocity));
         if (a > worst) {
           worst = a;
           worst_at = V2(x, y);

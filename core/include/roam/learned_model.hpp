@@ -11,19 +11,26 @@
 //      at max_deviation (< π/2); in 3D and up θ is a tangent vector in the basis of ĉ;
 //   3. transitions         ROAM with the cell as an inverted obstacle whose parent face is
 //      transparent: Γ = (R(u)/‖x̂ − c_k‖)^gamma_power, R(u) the distance from c_k to the cell
-//      boundary (parent face excluded) along u = (x̂ − c_k)/‖x̂ − c_k‖; convergence dynamics ĉ.
-//      Because a_k lies inside every non-parent half-space of the convex cell, ĉ points inward
-//      at every wall: the motion leaves a cell only through its parent face, never comes back
-//      (the parent's face toward it is a wall), and the root holds the attractor. With the
-//      deviation below π/2 and a speed bounded below away from the attractor, the distance to
-//      a_k decreases strictly in every cell: every start converges.
-//   4. speed               an RBF SVR of the demonstrated speed, clamped to [min, max] and
-//      faded to zero within fade_radius of the attractor.
-// Outside every region the direction turns from ĉ (at the region border, continuous with the
-// inside) to the nearest center (over shell_width), so the motion returns into the regions.
+//      boundary (parent face excluded) along u = (x̂ − c_k)/‖x̂ − c_k‖;
+//   4. faces               near the face between a child c and its parent p both cells head
+//      for g = unit(ĉ_c + ĉ_p): the parent's convergence direction turns to g toward the face,
+//      the child's output turns to g toward it, over C¹ bands. g crosses from c into p, so the
+//      field is continuous there and the motion crosses only that way. At a wall (a face
+//      between cells that are not parent and child) the output is ĉ, into the cell on each
+//      side: a separatrix, the one place the direction jumps.
+//   5. speed               the RBF SVRs of the demonstrated speed of the cells near x̂, blended
+//      (continuous everywhere), clamped to [min, max] and faded to zero within fade_radius of
+//      the attractor.
+// Because a_k lies inside every non-parent half-space of the convex cell, the motion leaves a
+// cell only through its parent face and never comes back; and with every output within π/2 of
+// ĉ and a speed bounded below, the distance to a_k decreases strictly in every cell: every
+// start converges.
+// Outside every region the direction turns from the border's value to the nearest center (over
+// shell_width), so the motion returns into the regions.
 // Velocities come out in physical units: v = speed · normalize(scale ⊙ direction).
 //
-// Formulas: docs/algorithm.md §6 (and §10.2 for where it departs from the reference).
+// Formulas: docs/algorithm.md §6 (§6.10 the faces, §6.12 what is continuous where; §10.2 for
+// where it departs from the reference).
 #ifndef ROAM_LEARNED_MODEL_HPP_INCLUDED
 #define ROAM_LEARNED_MODEL_HPP_INCLUDED
 
@@ -61,8 +68,9 @@ struct LearnedModel {
   const S* svr_gamma = nullptr;             // [K·D], RBF exp(−γ‖x̂ − s‖²)
 };
 
-/// One learned evaluation: velocity, the region's reference (convergence) velocity of the same
-/// speed, and the cluster the position belongs to.
+/// One learned evaluation: velocity, the convergence velocity of the same speed (the cell's
+/// reference direction, turned to g near its transparent faces like the velocity), and the
+/// cluster the position belongs to.
 template <typename S, int D>
 struct LearnedSample {
   Vector<S, D> velocity = Vector<S, D>::Zero();
@@ -160,6 +168,124 @@ inline Vector<S, D> to_physical_direction(const LearnedModel<S, D>& m, const Vec
   return n > S(0) ? Vector<S, D>(v / n) : Vector<S, D>::Zero();
 }
 
+/// Depth of the transition at a face, as a fraction of half the distance between the two
+/// centers: on the child's side of its parent face 0.3; on the parent's side (and at walls)
+/// 0.08 — less than the 0.1 by which the learner places a local attractor across its face and
+/// the 0.1 of slack it keeps from every other face, so that in that band ĉ_child and ĉ_parent
+/// both point away from the face, and g = unit(ĉ_parent + ĉ_child) is never a sum of opposites.
+template <typename S>
+constexpr S child_side_band() {
+  return S(0.3);
+}
+template <typename S>
+constexpr S parent_side_band() {
+  return S(0.08);
+}
+/// Depth of the speed's blend, in R_region² (see face_blend).
+template <typename S>
+constexpr S speed_band() {
+  return S(0.15);
+}
+
+/// 1 on a face, falling C¹-smoothly (1 − 3t² + 2t³) to 0 at t = 1, t the distance to the face
+/// in band depths. t = (ρ_j² − ρ_k²)/(band · ‖c_j − c_k‖²) is that distance without a root:
+/// ρ_j² − ρ_k² = 2 ‖c_j − c_k‖ · (distance of x̂ to the mid-plane).
+template <typename S>
+inline S face_proximity(S rho_j_sq, S rho_k_sq, S pair_sq, S band) {
+  const S span = band * pair_sq;
+  const S d = rho_j_sq - rho_k_sq;
+  if (!(d < span)) return S(0);
+  if (!(d > S(0))) return S(1);
+  const S t = d / span;
+  return S(1) - t * t * (S(3) - S(2) * t);
+}
+
+template <typename S, int D>
+inline Vector<S, D> unit_or(const Vector<S, D>& v, const Vector<S, D>& fallback) {
+  const S n = math::norm(v);
+  return n > S(0) ? math::unit(v, n) : fallback;
+}
+
+/// The reference direction of cluster j at xn: toward its local attractor (at the local
+/// attractor itself, from its center toward its parent's; zero at the global attractor).
+// Out of line: called for the cell, each child near its face and the parent (one copy of the
+// code instead of three on a microcontroller).
+#if defined(__GNUC__)
+#define ROAM_DETAIL_OUT_OF_LINE __attribute__((noinline))
+#else
+#define ROAM_DETAIL_OUT_OF_LINE
+#endif
+template <typename S, int D>
+ROAM_DETAIL_OUT_OF_LINE Vector<S, D> reference_direction(const LearnedModel<S, D>& m, int j,
+                                                         const Vector<S, D>& xn) {
+  Vector<S, D> c_dir = row<S, D>(m.local_attractor, j) - xn;
+  S c_norm = math::norm(c_dir);
+  if (!(c_norm > S(0))) {
+    if (m.parent[j] < 0) return Vector<S, D>::Zero();
+    c_dir = row<S, D>(m.centers, m.parent[j]) - row<S, D>(m.centers, j);
+    c_norm = math::norm(c_dir);
+  }
+  return math::unit(c_dir, c_norm);
+}
+
+/// How the faces of the cell around xn share out the direction near them (section "Continuity"
+/// of docs/algorithm.md): every face j has a proximity a_j (1 on it, 0 beyond the band); the
+/// weight of "near face j only" is a_j Π_{u≠j} (1 − a_u), of "near no face" Π (1 − a_u).
+/// Toward a child c the direction goes to g_c = unit(ĉ_k + ĉ_c), toward the parent to
+/// g_p = unit(ĉ_k + ĉ_p) — the same value from both sides of the face — and at a wall to ĉ_k.
+template <typename S, int D>
+struct FaceBlend {
+  S none = S(1);     // near no face
+  S child = S(0);    // near one child face
+  S parent = S(0);   // near the parent face
+  S wall = S(0);     // near one wall
+  Vector<S, D> child_sum = Vector<S, D>::Zero();  // Σ weight · g_c
+  S speed_sum = S(0), speed_weight = S(1);        // the blended speed's Σ a_j s_j and Σ a_j
+  S total() const { return none + child + parent + wall; }
+};
+
+/// One pass over the other cells: the face shares and the blended speed. The speed weights
+/// a_j come from ρ_j² − ρ_k² on the one scale R_region² (ρ_k the nearest; a per-pair scale would
+/// make them jump where the nearest center changes), so Σ_j a_j s_j / Σ_j a_j (a_k = 1) is
+/// continuous everywhere.
+template <typename S, int D>
+inline FaceBlend<S, D> face_blend(const LearnedModel<S, D>& m, int k, const Vector<S, D>& xn,
+                                  S rho_k_sq, const Vector<S, D>& c_hat) {
+  FaceBlend<S, D> b;
+  const Vector<S, D> ck = row<S, D>(m.centers, k);
+  b.speed_sum = math::clamp(svr_value(m, k, D - 1, xn), m.min_speed, m.max_speed);
+  const S speed_scale_sq = m.region_radius * m.region_radius;
+  for (int j = 0; j < m.cluster_count; ++j) {
+    if (j == k) continue;
+    const Vector<S, D> cj = row<S, D>(m.centers, j);
+    const S rho_j_sq = (xn - cj).squaredNorm();
+    const S as = face_proximity(rho_j_sq, rho_k_sq, speed_scale_sq, speed_band<S>());
+    if (as > S(0)) {
+      b.speed_sum += as * math::clamp(svr_value(m, j, D - 1, xn), m.min_speed, m.max_speed);
+      b.speed_weight += as;
+    }
+    const bool is_parent = j == m.parent[k];
+    const S band = is_parent ? child_side_band<S>() : parent_side_band<S>();
+    const S a = face_proximity(rho_j_sq, rho_k_sq, (cj - ck).squaredNorm(), band);
+    if (!(a > S(0))) continue;
+    const S keep = S(1) - a, fresh = b.none * a;
+    b.child *= keep;
+    b.parent *= keep;
+    b.wall *= keep;
+    b.child_sum *= keep;
+    if (is_parent) {
+      b.parent += fresh;
+    } else if (m.parent[j] == k) {
+      b.child += fresh;
+      b.child_sum += fresh * unit_or(Vector<S, D>(c_hat + reference_direction(m, j, xn)), c_hat);
+    } else {
+      b.wall += fresh;
+    }
+    b.none *= keep;
+  }
+  return b;
+}
+
 }  // namespace detail
 
 /// Checks counts, offsets and values of a model's tables (not their learning quality).
@@ -223,27 +349,31 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
   out.cluster = k;
   const Vector<S, D> a = detail::row<S, D>(m.attractor, 0);
   const S to_attractor = math::norm(Vector<S, D>(xn - a));
-  S speed = math::clamp(detail::svr_value(m, k, D - 1, xn), m.min_speed, m.max_speed);
-  if (to_attractor < m.fade_radius) speed *= to_attractor / m.fade_radius;
+  const Vector<S, D> c_hat = detail::reference_direction(m, k, xn);
+  if (c_hat.isZero(S(0))) return out;  // at the attractor: at rest
 
-  const Vector<S, D> target = detail::row<S, D>(m.local_attractor, k);
-  Vector<S, D> c_dir = target - xn;
-  S c_norm = math::norm(c_dir);
-  if (!(c_norm > S(0))) {
-    if (m.parent[k] < 0) return out;  // at the attractor: at rest
-    c_dir = detail::row<S, D>(m.centers, m.parent[k]) - detail::row<S, D>(m.centers, k);
-    c_norm = math::norm(c_dir);
+  // Near a transparent face both cells head for the same direction (docs/algorithm.md §6.10):
+  // toward a child's face the convergence direction turns to g_c, and the output turns to g_p
+  // at the parent face.
+  const detail::FaceBlend<S, D> fb = detail::face_blend(m, k, xn, best, c_hat);
+  S speed = fb.speed_sum / fb.speed_weight;
+  if (to_attractor < m.fade_radius) speed *= to_attractor / m.fade_radius;
+  const S total = fb.total();
+  Vector<S, D> conv = c_hat;
+  if (fb.child > S(0)) {
+    conv = detail::unit_or(Vector<S, D>((total - fb.child) * c_hat + fb.child_sum), c_hat);
   }
-  const Vector<S, D> c_hat = math::unit(c_dir, c_norm);
 
   Vector<S, D> dir;
   const S rho = math::sqrt(best);
   if (rho > m.region_radius) {
-    // Outside the regions: from ĉ at the border toward the center, over the shell.
+    // Outside the regions: from the border's direction toward the center, over the shell —
+    // but not near a child face, where both sides must agree on g_c.
     out.status |= kInfoOutsideRegions;
     const Vector<S, D> inward = (detail::row<S, D>(m.centers, k) - xn) / rho;
-    const S blend = math::min(S(1), (rho - m.region_radius) / m.shell_width);
-    dir = exp_map(c_hat, blend * log_map(c_hat, inward));
+    S blend = math::min(S(1), (rho - m.region_radius) / m.shell_width);
+    if (total > S(0)) blend *= (total - fb.child) / total;
+    dir = exp_map(conv, blend * log_map(conv, inward));
   } else {
     Vector<S, D> f_hat;
     if constexpr (D == 2) {
@@ -257,12 +387,20 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
       if (tn > m.max_deviation) tangent *= m.max_deviation / tn;
       f_hat = exp_map(c_hat, tangent);
     }
-    RoamParams<S> cell;  // R = π/2: at every wall the output is ĉ, which points inward
-    dir = detail::rotated_direction(f_hat, c_hat, detail::cell_surface(m, k, xn), true, cell,
+    RoamParams<S> cell;  // R = π/2: at every wall the output is the convergence direction
+    dir = detail::rotated_direction(f_hat, conv, detail::cell_surface(m, k, xn), true, cell,
                                     false);
   }
+  Vector<S, D> conv_out = conv;
+  if (fb.parent > S(0)) {  // (then total ≥ fb.parent > 0)
+    const Vector<S, D> g = detail::unit_or(
+        Vector<S, D>(c_hat + detail::reference_direction(m, m.parent[k], xn)), c_hat);
+    const S rest = total - fb.parent;
+    dir = detail::unit_or(Vector<S, D>(fb.parent * g + rest * dir), dir);
+    conv_out = detail::unit_or(Vector<S, D>(fb.parent * g + rest * conv), conv);
+  }
   out.velocity = speed * detail::to_physical_direction(m, dir);
-  out.convergence = speed * detail::to_physical_direction(m, c_hat);
+  out.convergence = speed * detail::to_physical_direction(m, conv_out);
   if (!math::all_finite(out.velocity) || !math::all_finite(out.convergence)) {
     LearnedSample<S, D> bad;
     bad.status = kFaultNonFiniteResult;

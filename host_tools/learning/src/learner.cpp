@@ -440,6 +440,11 @@ ModelData learn_impl(const DemonstrationSet& set, const LearnOptions& o) {
     for (int j = 0; j < D; ++j) m.local_attractor.push_back(fit.tree.local_attractor[c][j]);
     m.parent.push_back(fit.tree.parent[c]);
     reach = std::max(reach, (fit.tree.local_attractor[c] - centers[c]).norm());
+    // A child's local attractor inside its parent's ball too: the parent's direction toward
+    // that child's face (unit(ĉ_parent + ĉ_child)) then points into the ball at its border.
+    if (fit.tree.parent[c] >= 0) {
+      reach = std::max(reach, (fit.tree.local_attractor[c] - centers[fit.tree.parent[c]]).norm());
+    }
   }
   m.region_radius = 1.15 * reach;
   m.shell_width = 0.5 * m.region_radius;
