@@ -12,7 +12,8 @@ add_executable(roam
   src/cmd_learn_bench.cpp
   src/cmd_plot.cpp
   src/cmd_robot.cpp
-  src/cmd_rollout.cpp)
+  src/cmd_rollout.cpp
+  src/cmd_synth.cpp)
 target_link_libraries(roam PRIVATE roam::schema roam::demonstrations roam::learning roam::plot
                                    roam_codegen CLI11::CLI11 roam_warnings)
 target_compile_definitions(roam PRIVATE ROAM_VERSION="${PROJECT_VERSION}")

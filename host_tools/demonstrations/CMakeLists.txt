@@ -11,6 +11,7 @@ add_library(roam_demonstrations STATIC
   src/demonstration_csv.cpp
   src/demonstration_set.cpp
   src/ds_opt.cpp
+  src/synthetic.cpp
   src/lasa.cpp
   src/mat_integrity.cpp
   src/matio_reader.cpp)

@@ -18,6 +18,8 @@ void add_rollout_command(CLI::App& roam);
 void add_plot_command(CLI::App& roam);
 void add_lasa_bench_command(CLI::App& roam);
 void add_learn_bench_command(CLI::App& roam);
+void add_synth_demos_command(CLI::App& roam);
+void add_synth_bench_command(CLI::App& roam);
 void add_export_command(CLI::App& roam);
 void add_robot_command(CLI::App& roam);
 #ifdef ROAM_HAVE_PORT
@@ -31,6 +33,7 @@ using AddCommand = void (*)(CLI::App& roam);
 inline constexpr AddCommand kCommands[] = {add_learn_command, add_field_command,
                                             add_rollout_command, add_plot_command,
                                             add_lasa_bench_command, add_learn_bench_command,
+                                            add_synth_demos_command, add_synth_bench_command,
                                             add_export_command,
                                             add_robot_command
 #ifdef ROAM_HAVE_PORT

@@ -326,6 +326,47 @@ double chamfer_distance(const Trajectory& a, const Trajectory& b) {
   return (sum_a + sum_b) / static_cast<double>(n + m);
 }
 
+double mean_distance_to_polyline(const Trajectory& a, const Trajectory& b) {
+  check_points(a, "mean_distance_to_polyline", "a");
+  check_points(b, "mean_distance_to_polyline", "b");
+  check_same_dim(a, b, "mean_distance_to_polyline");
+  const std::size_t d = static_cast<std::size_t>(a.dim);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    double nearest = distance(a.point(i), b.point(0), d);
+    for (std::size_t j = 1; j < b.size(); ++j) {
+      const double* p = b.point(j - 1);
+      const double* q = b.point(j);
+      double len_sq = 0.0, along = 0.0;
+      for (std::size_t c = 0; c < d; ++c) {
+        len_sq += (q[c] - p[c]) * (q[c] - p[c]);
+        along += (a.point(i)[c] - p[c]) * (q[c] - p[c]);
+      }
+      const double f = len_sq > 0.0 ? std::clamp(along / len_sq, 0.0, 1.0) : 0.0;
+      double e = 0.0;
+      for (std::size_t c = 0; c < d; ++c) {
+        const double y = p[c] + f * (q[c] - p[c]) - a.point(i)[c];
+        e += y * y;
+      }
+      nearest = std::min(nearest, std::sqrt(e));
+    }
+    sum += nearest;
+  }
+  return sum / static_cast<double>(a.size());
+}
+
+double winding_angle(const Trajectory& trajectory, const std::vector<double>& center) {
+  check_points(trajectory, "winding_angle", "trajectory");
+  if (trajectory.dim != 2 || center.size() != 2) bad("winding_angle", "needs 2D points and a 2D center");
+  double total = 0.0;
+  for (std::size_t k = 1; k < trajectory.size(); ++k) {
+    const double ax = trajectory.point(k - 1)[0] - center[0], ay = trajectory.point(k - 1)[1] - center[1];
+    const double bx = trajectory.point(k)[0] - center[0], by = trajectory.point(k)[1] - center[1];
+    total += std::atan2(ax * by - ay * bx, ax * bx + ay * by);  // atan2(0, 0) = 0
+  }
+  return total;
+}
+
 Reach reached(const Trajectory& trajectory, const std::vector<double>& attractor, double radius) {
   check_points(trajectory, "reached", "trajectory");
   if (attractor.size() != static_cast<std::size_t>(trajectory.dim)) {

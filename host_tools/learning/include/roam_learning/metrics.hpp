@@ -117,6 +117,15 @@ double dtw_distance(const Trajectory& a, const Trajectory& b);
 /// [Σ_i min_j ‖a_i - b_j‖ + Σ_j min_i ‖a_i - b_j‖] / (n_a + n_b). Not DTW. O(n·m).
 double chamfer_distance(const Trajectory& a, const Trajectory& b);
 
+/// Mean over the points of `a` of the distance to the polyline through the points of `b`
+/// (its segments, not only its vertices): how closely a rollout follows a demonstration.
+double mean_distance_to_polyline(const Trajectory& a, const Trajectory& b);
+
+/// The unwrapped angle (radians, counter-clockwise positive) that a 2D trajectory sweeps around
+/// `center`: the sum of the signed angles between consecutive points as seen from it. A step
+/// through `center` itself counts 0. std::invalid_argument unless dim == 2.
+double winding_angle(const Trajectory& trajectory, const std::vector<double>& center);
+
 struct Reach {
   bool reached = false;
   std::size_t first_index = 0;  ///< the first point with ‖x_k - attractor‖₂ <= radius
