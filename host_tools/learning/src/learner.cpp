@@ -186,7 +186,140 @@ Clusters<D> kmeans(const Prepared<D>& p, int k, const LearnOptions& o) {
     if (count[j] > 0) c.centers.push_back(sum[j] / count[j]);
   }
   refine_in_position_space(p, &c, 10);
+  for (int round = 0; round < o.sequence_split_rounds && split_out_of_sequence(p, &c, o); ++round) {
+    refine_in_position_space(p, &c, 3);
+  }
   return c;
+}
+
+// The partition must follow the demonstrations' progress, not only their position: the motion
+// leaves a cell only once, through its parent face, and in the root it heads for the attractor
+// within φ_max. So a cluster is split when
+//  * a demonstration leaves it and comes back much later (its sequence value jumps by more than
+//    o.sequence_gap between two visits): a start near the attractor in the root's cell, an inner
+//    turn of a spiral in an outer turn's cell;
+//  * it is the root and holds samples before their demonstration's final approach (the suffix
+//    that heads for the attractor within o.root_deviation_fraction·φ_max): the inner turns of a
+//    spiral, which the root's dynamics would cut.
+// Each visit (a demonstration's samples between such jumps) becomes a center of its own; visits
+// of different demonstrations close in progress and position are merged again, and the root's
+// final approaches of all demonstrations stay one cluster. Returns whether anything was split.
+// Switched on by the data only: LASA shapes rarely revisit a cell or swing around the
+// attractor, so their partitions mostly stay as k-means made them.
+template <int D>
+bool split_out_of_sequence(const Prepared<D>& p, Clusters<D>* c, const LearnOptions& o) {
+  const int k = int(c->centers.size());
+  const int root = nearest(c->centers, p.attractor);
+  struct Visit {
+    Vec<D> sum = Vec<D>::Zero();
+    double seq = 0;
+    int count = 0;
+    bool final = false;  // the root's final approach
+  };
+  std::vector<std::vector<Visit>> visits(static_cast<std::size_t>(k));  // per cluster, all demos
+  std::vector<bool> broken(std::size_t(k), false);
+  visits[std::size_t(root)].emplace_back();
+  visits[std::size_t(root)][0].final = true;
+  const double root_limit = o.root_deviation_fraction * o.max_deviation;
+  for (const auto& idx : p.by_demo) {
+    // The final approach: the longest suffix heading for the attractor within root_limit
+    // (samples at the attractor itself, whose direction is noise, do not end it).
+    std::size_t final_from = idx.size();
+    while (final_from > 0) {
+      const auto& s = p.samples[std::size_t(idx[final_from - 1])];
+      const Vec<D> to = p.attractor - s.x;
+      if (to.norm() > 0.1 && std::acos(std::clamp(s.dir.dot(to.normalized()), -1.0, 1.0)) > root_limit) break;
+      --final_from;
+    }
+    std::vector<int> open(std::size_t(k), -1);  // the visit of this demo in each cluster
+    std::vector<double> last(std::size_t(k), -1.0);
+    for (std::size_t q = 0; q < idx.size(); ++q) {
+      const auto& s = p.samples[std::size_t(idx[q])];
+      const auto l = std::size_t(c->label[std::size_t(idx[q])]);
+      Visit* v = nullptr;
+      if (int(l) == root && q >= final_from) {
+        v = &visits[l][0];
+      } else {
+        if (open[l] < 0 || s.seq - last[l] > o.sequence_gap) {
+          if (open[l] >= 0) broken[l] = true;
+          open[l] = int(visits[l].size());
+          visits[l].emplace_back();
+        }
+        v = &visits[l][std::size_t(open[l])];
+        last[l] = s.seq;
+      }
+      v->sum += s.x;
+      v->seq += s.seq;
+      ++v->count;
+    }
+  }
+  // The root breaks when a good part of its samples (o.root_outside_fraction) are not on
+  // their final approach: a few samples of a curved approach are the regressor's to fit.
+  {
+    int outside = 0, all = 0;
+    for (const Visit& v : visits[std::size_t(root)]) {
+      all += v.count;
+      if (!v.final) outside += v.count;
+    }
+    if (outside > 0 && double(outside) >= o.root_outside_fraction * double(all)) broken[std::size_t(root)] = true;
+  }
+  // Visits of different demonstrations far apart in progress break a cluster too (the start of
+  // one demonstration in the cell of another's final approach).
+  for (int j = 0; j < k; ++j) {
+    double lo = 2, hi = -1;
+    for (const Visit& v : visits[std::size_t(j)]) {
+      if (v.count < 3) continue;
+      lo = std::min(lo, v.seq / v.count);
+      hi = std::max(hi, v.seq / v.count);
+    }
+    if (hi - lo > o.sequence_gap) broken[std::size_t(j)] = true;
+  }
+  bool split = false;
+  std::vector<Vec<D>> next;
+  for (int j = 0; j < k; ++j) {
+    if (!broken[std::size_t(j)] || int(c->centers.size()) - 1 + int(visits[std::size_t(j)].size()) > o.max_split_clusters) {
+      next.push_back(c->centers[std::size_t(j)]);
+      continue;
+    }
+    // The cluster's spread sets what counts as "close" for merging visits again.
+    double spread = 0;
+    int own = 0;
+    for (std::size_t i = 0; i < p.samples.size(); ++i) {
+      if (c->label[i] != j) continue;
+      spread += (p.samples[i].x - c->centers[std::size_t(j)]).squaredNorm();
+      ++own;
+    }
+    spread = std::sqrt(spread / std::max(own, 1));
+    std::vector<Visit> groups;
+    for (const Visit& v : visits[std::size_t(j)]) {
+      if (v.count == 0) continue;
+      bool merged = false;
+      for (Visit& g : groups) {
+        if (g.final == v.final && std::abs(g.seq / g.count - v.seq / v.count) < o.sequence_gap &&
+            (g.sum / g.count - v.sum / v.count).norm() < 0.5 * spread) {
+          g.sum += v.sum;
+          g.seq += v.seq;
+          g.count += v.count;
+          merged = true;
+          break;
+        }
+      }
+      if (!merged) groups.push_back(v);
+    }
+    int big = 0;  // a visit of one or two samples is noise at a face, not a separate stage
+    for (const Visit& g : groups) big += g.count >= 3 ? 1 : 0;
+    if (big < 2) {
+      next.push_back(c->centers[std::size_t(j)]);
+      continue;
+    }
+    split = true;
+    for (const Visit& g : groups) {
+      if (g.count >= 3) next.push_back(g.sum / g.count);
+    }
+  }
+  if (!split) return false;
+  c->centers = next;
+  return true;
 }
 
 template <int D>
@@ -267,13 +400,36 @@ int build_tree(const Prepared<D>& p, const Clusters<D>& c, Tree<D>* t) {
       if (list.size() < 16) list.push_back(0.5 * (p.samples[idx[i - 1]].x + p.samples[idx[i]].x));
     }
   }
+  // How many cells the demonstrations still cross from each cell to the root (breadth-first
+  // over their transitions, backwards from the root; k + 1 when they never lead there). The
+  // tree's order is (fewer crossings left, then higher mean sequence value): strict, so no cycle.
+  // The mean sequence value alone misorders cells that hold several demonstrations at different
+  // progress (the interleaved turns of spirals); the crossings follow each demonstration.
+  std::vector<int> hops(std::size_t(k), k + 1);
+  hops[std::size_t(t->root)] = 0;
+  for (std::vector<int> frontier{t->root}; !frontier.empty();) {
+    std::vector<int> next;
+    for (int q : frontier) {
+      for (int j = 0; j < k; ++j) {
+        if (moves[std::size_t(j)][std::size_t(q)] > 0 && hops[std::size_t(j)] > hops[std::size_t(q)] + 1) {
+          hops[std::size_t(j)] = hops[std::size_t(q)] + 1;
+          next.push_back(j);
+        }
+      }
+    }
+    frontier = next;
+  }
+  const auto later = [&](int q, int j) {
+    if (hops[std::size_t(q)] != hops[std::size_t(j)]) return hops[std::size_t(q)] < hops[std::size_t(j)];
+    return seq[std::size_t(q)] > seq[std::size_t(j)];
+  };
   t->parent.assign(k, -1);
   t->local_attractor.assign(k, p.attractor);
   for (int j = 0; j < k; ++j) {
     if (j == t->root) continue;
     std::vector<int> candidates;
     for (int q = 0; q < k; ++q) {
-      if (q != j && seq[q] > seq[j]) candidates.push_back(q);
+      if (q != j && later(q, j)) candidates.push_back(q);
     }
     std::sort(candidates.begin(), candidates.end(), [&](int a, int b) {
       if (moves[j][a] != moves[j][b]) return moves[j][a] > moves[j][b];

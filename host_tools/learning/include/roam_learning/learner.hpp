@@ -28,6 +28,16 @@ struct LearnOptions {
   double svr_c = 3.0;
   double svr_length_scale = 1.0;      // RBF length scale, relative to the cluster's spread
   double min_speed_fraction = 0.15;   // speed floor away from the attractor, × median speed
+  // Partitions that follow the demonstrations' progress (learner.cpp, split_out_of_sequence):
+  // a cluster a demonstration revisits after its sequence value moved on by more than
+  // sequence_gap is split, up to sequence_split_rounds times and max_split_clusters clusters.
+  // The same for a root that holds samples before their demonstration's final approach (the
+  // suffix within root_deviation_fraction·φ_max of the direction to the attractor).
+  double sequence_gap = 0.3;
+  double root_deviation_fraction = 0.75;
+  double root_outside_fraction = 0.2;  // of the root's samples, before the root is split
+  int sequence_split_rounds = 8;
+  int max_split_clusters = 48;
 };
 
 /// Learns a model; InputError when the demonstrations cannot make one (e.g. all at rest).
