@@ -15,7 +15,7 @@ roam_host_test(schema test_csv_io.cpp test_model_file.cpp test_robot_io.cpp test
 roam_host_test(demonstrations test_demonstrations.cpp test_demo_splitter.cpp)
 # matio directly too: the demonstration tests write damaged MAT files of their own.
 target_link_libraries(roam-demonstrations-tests PRIVATE PkgConfig::MATIO)
-roam_host_test(learning test_learner.cpp test_metrics.cpp)
+roam_host_test(learning test_learner.cpp test_metrics.cpp test_synthetic_motions.cpp)
 roam_host_test(plot test_plot.cpp)
 
 # ---- the command line: exit codes, messages, and what lands on disk ------------------------
@@ -101,6 +101,25 @@ roam_cli_test(field_bad_points_row
        --out ${cli_out}/never_written_row.csv
   EXIT_CODE 2 STDERR "roam: error: .*bad_row_2d.csv:3: column 2: not a number \"four\""
   OUTPUT ${cli_out}/never_written_row.csv OUTPUT_KIND absent)
+# Synthetic demonstrations (outward, spiral): written as CSV; synth-bench learns them and its
+# stderr says whether every rollout converged; bad options exit 2 and write nothing.
+roam_cli_test(synth_demos_spiral
+  ARGS synth-demos --shape spiral --demos 2 --samples 50 --out ${cli_out}/synth_spiral.csv
+  EXIT_CODE 0 OUTPUT ${cli_out}/synth_spiral.csv OUTPUT_FIRST_LINE "demo,t,x,y" OUTPUT_LINES 101)
+roam_cli_test(synth_demos_bad_shape
+  ARGS synth-demos --shape circle --out ${cli_out}/never_written_synth.csv
+  EXIT_CODE 2 STDERR "roam: error: --shape: expected outward or spiral"
+  OUTPUT ${cli_out}/never_written_synth.csv OUTPUT_KIND absent)
+roam_cli_test(synth_demos_bad_count
+  ARGS synth-demos --demos 13 --out ${cli_out}/never_written_synth.csv
+  EXIT_CODE 2 STDERR "roam: error: --demos: expected 1..12"
+  OUTPUT ${cli_out}/never_written_synth.csv OUTPUT_KIND absent)
+roam_cli_test(synth_bench
+  ARGS synth-bench --out ${cli_out}/synth_bench.csv
+  EXIT_CODE 0 STDERR "convergence 100%"
+  OUTPUT ${cli_out}/synth_bench.csv
+  OUTPUT_FIRST_LINE "shape,demo,clusters,train_time_s,distance_over_extent,max_radius_ratio,winding_rad,demo_winding_rad,demo_start_reached,random_starts,random_reached"
+  OUTPUT_LINES 7)
 roam_cli_test(help
   ARGS --help
   EXIT_CODE 0)
