@@ -196,16 +196,17 @@ Clusters<D> kmeans(const Prepared<D>& p, int k, const LearnOptions& o) {
 // leaves a cell only once, through its parent face, and in the root it heads for the attractor
 // within φ_max. So a cluster is split when
 //  * a demonstration leaves it and comes back much later (its sequence value jumps by more than
-//    o.sequence_gap between two visits): a start near the attractor in the root's cell, an inner
-//    turn of a spiral in an outer turn's cell;
-//  * it is the root and holds samples before their demonstration's final approach (the suffix
-//    that heads for the attractor within o.root_deviation_fraction·φ_max): the inner turns of a
-//    spiral, which the root's dynamics would cut.
-// Each visit (a demonstration's samples between such jumps) becomes a center of its own; visits
-// of different demonstrations close in progress and position are merged again, and the root's
-// final approaches of all demonstrations stay one cluster. Returns whether anything was split.
-// Switched on by the data only: LASA shapes rarely revisit a cell or swing around the
-// attractor, so their partitions mostly stay as k-means made them.
+//    o.sequence_gap between two visits): an inner turn of a spiral in an outer turn's cell;
+//  * its visits (of any demonstrations; a visit that holds a demonstration's start always
+//    counts) span more progress than that: a start near the attractor in the cell of another
+//    demonstration's final approach, or in the root;
+//  * it is the root and a good part of its samples head away from the attractor by more than
+//    o.root_deviation_fraction·φ_max: the inner turns of a spiral, which the root would cut.
+// Each visit becomes a center of its own (for the root: its samples before their
+// demonstration's final approach, the suffix within that angle, by visit; the final approaches
+// of all demonstrations stay one cluster); visits close in progress and position are merged
+// again. Returns whether anything was split. Switched on by the data: on LASA it changes 6 of
+// the 26 single shapes' models (README, "Motions away from the attractor and spirals").
 template <int D>
 bool split_out_of_sequence(const Prepared<D>& p, Clusters<D>* c, const LearnOptions& o) {
   const int k = int(c->centers.size());
@@ -215,6 +216,7 @@ bool split_out_of_sequence(const Prepared<D>& p, Clusters<D>* c, const LearnOpti
     double seq = 0;
     int count = 0;
     bool final = false;  // the root's final approach
+    bool start = false;  // holds a demonstration's first sample: where a rollout starts
   };
   std::vector<std::vector<Visit>> visits(static_cast<std::size_t>(k));  // per cluster, all demos
   std::vector<bool> broken(std::size_t(k), false);
@@ -251,24 +253,32 @@ bool split_out_of_sequence(const Prepared<D>& p, Clusters<D>* c, const LearnOpti
       v->sum += s.x;
       v->seq += s.seq;
       ++v->count;
+      v->start |= q == 0;
     }
   }
-  // The root breaks when a good part of its samples (o.root_outside_fraction) are not on
-  // their final approach: a few samples of a curved approach are the regressor's to fit.
+  // The root breaks when a good part of its samples (o.root_outside_fraction) head away from
+  // the attractor by more than root_limit, more than its dynamics turn well: a few such
+  // samples of a curved approach are the regressor's to fit.
   {
-    int outside = 0, all = 0;
-    for (const Visit& v : visits[std::size_t(root)]) {
-      all += v.count;
-      if (!v.final) outside += v.count;
+    int beyond = 0, all = 0;
+    for (std::size_t i = 0; i < p.samples.size(); ++i) {
+      if (c->label[i] != root) continue;
+      ++all;
+      const Vec<D> to = p.attractor - p.samples[i].x;
+      if (to.norm() > 0.1 && std::acos(std::clamp(p.samples[i].dir.dot(to.normalized()), -1.0, 1.0)) > root_limit) {
+        ++beyond;
+      }
     }
-    if (outside > 0 && double(outside) >= o.root_outside_fraction * double(all)) broken[std::size_t(root)] = true;
+    if (beyond > 0 && double(beyond) >= o.root_outside_fraction * double(all)) {
+      broken[std::size_t(root)] = true;
+    }
   }
   // Visits of different demonstrations far apart in progress break a cluster too (the start of
   // one demonstration in the cell of another's final approach).
   for (int j = 0; j < k; ++j) {
     double lo = 2, hi = -1;
     for (const Visit& v : visits[std::size_t(j)]) {
-      if (v.count < 3) continue;
+      if (v.count < 3 && !v.start) continue;
       lo = std::min(lo, v.seq / v.count);
       hi = std::max(hi, v.seq / v.count);
     }
@@ -300,21 +310,22 @@ bool split_out_of_sequence(const Prepared<D>& p, Clusters<D>* c, const LearnOpti
           g.sum += v.sum;
           g.seq += v.seq;
           g.count += v.count;
+          g.start |= v.start;
           merged = true;
           break;
         }
       }
       if (!merged) groups.push_back(v);
     }
-    int big = 0;  // a visit of one or two samples is noise at a face, not a separate stage
-    for (const Visit& g : groups) big += g.count >= 3 ? 1 : 0;
+    int big = 0;  // a visit of one or two samples is noise at a face, unless a demonstration starts there
+    for (const Visit& g : groups) big += g.count >= 3 || g.start ? 1 : 0;
     if (big < 2) {
       next.push_back(c->centers[std::size_t(j)]);
       continue;
     }
     split = true;
     for (const Visit& g : groups) {
-      if (g.count >= 3) next.push_back(g.sum / g.count);
+      if (g.count >= 3 || g.start) next.push_back(g.sum / g.count);
     }
   }
   if (!split) return false;

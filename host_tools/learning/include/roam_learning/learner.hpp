@@ -29,13 +29,14 @@ struct LearnOptions {
   double svr_length_scale = 1.0;      // RBF length scale, relative to the cluster's spread
   double min_speed_fraction = 0.15;   // speed floor away from the attractor, × median speed
   // Partitions that follow the demonstrations' progress (learner.cpp, split_out_of_sequence):
-  // a cluster a demonstration revisits after its sequence value moved on by more than
-  // sequence_gap is split, up to sequence_split_rounds times and max_split_clusters clusters.
-  // The same for a root that holds samples before their demonstration's final approach (the
-  // suffix within root_deviation_fraction·φ_max of the direction to the attractor).
+  // a cluster is split when a demonstration revisits it after its sequence value moved on by
+  // more than sequence_gap, when its visits span more progress than that, or (the root) when
+  // more than root_outside_fraction of its samples head away from the attractor by more than
+  // root_deviation_fraction·φ_max; up to sequence_split_rounds times and max_split_clusters
+  // clusters (which may exceed max_clusters, the automatic choice's k-means range).
   double sequence_gap = 0.3;
   double root_deviation_fraction = 0.75;
-  double root_outside_fraction = 0.2;  // of the root's samples, before the root is split
+  double root_outside_fraction = 0.1;
   int sequence_split_rounds = 8;
   int max_split_clusters = 48;
 };
