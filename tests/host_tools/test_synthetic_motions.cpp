@@ -186,7 +186,7 @@ TEST_CASE("synthetic: rollouts from the spirals' starts follow them and wind at 
     CAPTURE(i);
     CHECK(arrived);
     CHECK(metrics::mean_distance_to_polyline(r, demo) <= 0.02 * extent(demo));
-    // The issue's target is 0.95 · 4π; the learner reaches 3.66–3.84π (docs: README).
+    // The issue's target is 0.95 · 4π; the learner reaches 3.62–3.84π (README).
     CHECK(metrics::winding_angle(r, {0.0, 0.0}) >= 0.9 * 4 * kPi);
   }
   check_converges_from_random_starts(l.model);
