@@ -24,7 +24,7 @@ namespace metrics = roam_host::metrics;
 
 struct SynthOptions {
   std::string shape = "outward", out;
-  int demos = 3, samples = 400;
+  int demos = 3, samples = 400, clusters = 0;
   std::uint64_t seed = 1;
   double noise = 0.0, spacing_deg = 0.0;
 };
@@ -114,6 +114,7 @@ void run_synth_bench(const SynthOptions& o) {
     const roam_host::DemonstrationSet set = roam_host::synthetic_demonstrations(synthetic_options(o, shape));
     roam_host::LearnOptions lo;
     lo.seed = o.seed;
+    lo.clusters = o.clusters;
     const roam_host::ModelData model = roam_host::learn_model(set, lo);
     const auto randoms = random_starts(model, o.seed, 100);
     const int random_reached = count_converged(model, randoms, kArrivalRadius);
@@ -153,6 +154,8 @@ void add_synth_bench_command(CLI::App& roam) {
   CLI::App* cmd = roam.add_subcommand("synth-bench", "Learn the synthetic motions and measure how the rollouts follow them");
   o->shape = "all";
   cmd->add_option("--shape", o->shape, "all, outward or spiral")->capture_default_str();
+  cmd->add_option("--clusters", o->clusters, "0: automatic, else the number of k-means clusters (1..64)")
+      ->check(CLI::Range(0, 64))->capture_default_str();
   add_shared_options(cmd, o.get());
   cmd->callback([o] { run_synth_bench(*o); });
 }
