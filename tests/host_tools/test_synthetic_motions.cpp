@@ -165,6 +165,11 @@ TEST_CASE("metrics: distance to a polyline and winding angle") {
 TEST_CASE("synthetic: rollouts from the outward demos' starts go out as far as the demos and follow them") {
   const Learned l = learn(roam_host::SyntheticShape::outward);
   CHECK(l.model.cluster_count > 12);  // more than the automatic choice's k-means range
+  // The splits keep learning reproducible: the same input and seed, the same tables.
+  const Learned again = learn(roam_host::SyntheticShape::outward);
+  CHECK(again.model.centers == l.model.centers);
+  CHECK(again.model.parent == l.model.parent);
+  CHECK(again.model.sv_coefficients == l.model.sv_coefficients);
   for (std::size_t i = 0; i < l.set.demos.size(); ++i) {
     const metrics::Trajectory demo{2, l.set.demos[i].position};
     bool arrived = false;
