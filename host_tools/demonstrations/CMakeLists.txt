@@ -1,7 +1,7 @@
 # roam_demonstrations: recorded motions in. MAT-files, LASA and ds-opt layouts (mat_integrity.cpp
 # checks the file, matio_reader.cpp wraps libmatio, lasa.cpp and ds_opt.cpp read the demos;
 # ds_opt.cpp also tells the layouts apart) and CSV (demonstration_csv.cpp,
-# through roam_schema's CSV reader).
+# through roam_schema's CSV reader); synthetic.cpp generates demonstrations (outward, spiral).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)  # GLOBAL: the tests link it too
 find_package(ZLIB REQUIRED)  # the LASA loader checks compressed elements itself before matio reads them
