@@ -36,6 +36,9 @@ struct BenchOptions {
   std::string data, shapes = "all", out;
   std::uint64_t seed = 1;
   int random_starts = 100;
+  // The split: the protocol's 1–4 / 5–7, or e.g. 1,2,3 / 4 to judge a change of the learner on
+  // the training demonstrations alone (docs/algorithm.md §6.6).
+  std::string train_demos = "1,2,3,4", test_demos = "5,6,7";
 };
 
 struct ShapeResult {
@@ -52,8 +55,8 @@ struct ShapeResult {
 ShapeResult bench_shape(const std::string& dir, const std::string& name, bool multi,
                         const BenchOptions& o) {
   const std::string path = (std::filesystem::path(dir) / (name + ".mat")).string();
-  const auto train = roam_host::load_lasa(path, {1, 2, 3, 4}, 2);
-  const auto test = roam_host::load_lasa(path, {5, 6, 7}, 2);
+  const auto train = roam_host::load_lasa(path, roam_host::parse_demo_list(o.train_demos), 2);
+  const auto test = roam_host::load_lasa(path, roam_host::parse_demo_list(o.test_demos), 2);
   const auto all = roam_host::load_lasa(path, {}, 2);
   roam_host::LearnOptions lo;
   lo.seed = o.seed;
@@ -186,6 +189,10 @@ void add_lasa_bench_command(CLI::App& roam) {
   cmd->add_option("--out", o->out, "Report CSV")->required();
   cmd->add_option("--seed", o->seed, "Seed of learning and of the random starts")->capture_default_str();
   cmd->add_option("--random-starts", o->random_starts, "Random starts per shape")->capture_default_str();
+  cmd->add_option("--train-demos", o->train_demos, "Demonstrations to learn from, 1-based")
+      ->capture_default_str();
+  cmd->add_option("--test-demos", o->test_demos, "Demonstrations to test on, 1-based")
+      ->capture_default_str();
   cmd->callback([o] { run_bench(*o); });
 }
 

@@ -396,6 +396,110 @@ Regressor train_svr(const std::vector<Vec<D>>& x, const std::vector<double>& y, 
 }
 
 template <int D>
+double predict(const Regressor& r, const Vec<D>& x) {
+  double sum = r.bias;
+  for (std::size_t i = 0; i < r.coef.size(); ++i) {
+    const Vec<D> sv = Eigen::Map<const Vec<D>>(&r.sv[i * D]);
+    sum += r.coef[i] * std::exp(-r.gamma * (x - sv).squaredNorm());
+  }
+  return sum;
+}
+
+// One cluster's training samples: positions, the D targets (deviation coordinates, then the
+// speed), each sample's demonstration and whether it is the cluster's own (else a neighbour's
+// near the shared face).
+template <int D>
+struct Targets {
+  std::vector<Vec<D>> x;
+  std::vector<double> y[D];
+  std::vector<int> demo;
+  std::vector<bool> own;
+};
+
+// A deterministic, evenly spread subset of at most `cap` samples, leaving out demonstration
+// `skip` (−1: none): it keeps the support vector count (and the microcontroller's cost per
+// evaluation) bounded.
+template <int D>
+std::vector<int> spread_subset(const Targets<D>& t, int skip, std::size_t cap) {
+  std::vector<int> pool;
+  for (std::size_t i = 0; i < t.x.size(); ++i) {
+    if (t.demo[i] != skip) pool.push_back(int(i));
+  }
+  std::vector<int> chosen;
+  const std::size_t n = std::min(cap, pool.size());
+  for (std::size_t q = 0; q < n; ++q) chosen.push_back(pool[q * pool.size() / n]);
+  return chosen;
+}
+
+struct SvrSetting {
+  double length_factor = 1, c = 1;  // RBF length scale relative to the cluster's spread; SVR C
+};
+
+// Fits output `out` on the samples `chosen`. The speed is regressed around the mean speed of
+// those samples, so that away from the data the prediction falls back to that mean rather than
+// to whatever offset the SVR found (`fallback` when there are none).
+template <int D>
+Regressor fit_output(const Targets<D>& t, const std::vector<int>& chosen, int out, double length,
+                     double c, double epsilon, double target_scale, double fallback, bool centered) {
+  std::vector<Vec<D>> xs;
+  std::vector<double> ys;
+  for (int i : chosen) {
+    xs.push_back(t.x[std::size_t(i)]);
+    ys.push_back(t.y[out][std::size_t(i)]);
+  }
+  double offset = 0;
+  if (centered) {
+    offset = ys.empty() ? fallback : std::accumulate(ys.begin(), ys.end(), 0.0) / double(ys.size());
+    for (double& v : ys) v -= offset;
+  }
+  Regressor r = train_svr<D>(xs, ys, 1.0 / (2.0 * length * length), epsilon, c, target_scale);
+  r.bias += offset;
+  return r;
+}
+
+// Leave-one-demonstration-out cross-validation of (length scale, C) for output `out`: for every
+// demonstration among the cluster's own samples, fit on the other demonstrations' samples (the
+// same subset rule as the final fit) and predict that demonstration's own samples; the setting
+// with the smallest pooled squared error wins (ties: the earlier candidate, the grids list
+// the defaults first). Only the training demonstrations are used. Without two demonstrations
+// to compare, `fallback`.
+template <int D>
+SvrSetting choose_by_cross_validation(const Targets<D>& t, int out, double base_length,
+                                      std::size_t cap, const std::vector<double>& length_factors,
+                                      const std::vector<double>& cs, double epsilon,
+                                      double target_scale, bool centered, SvrSetting fallback) {
+  std::vector<int> demos;
+  for (std::size_t i = 0; i < t.x.size(); ++i) {
+    if (t.own[i] && std::find(demos.begin(), demos.end(), t.demo[i]) == demos.end()) demos.push_back(t.demo[i]);
+  }
+  std::sort(demos.begin(), demos.end());
+  if (demos.size() < 2 || length_factors.size() * cs.size() < 2) return fallback;
+  std::vector<std::vector<int>> train(demos.size());
+  for (std::size_t f = 0; f < demos.size(); ++f) train[f] = spread_subset(t, demos[f], cap);
+  SvrSetting best = fallback;
+  double best_error = std::numeric_limits<double>::infinity();
+  for (double lf : length_factors) {
+    for (double c : cs) {
+      double error = 0;
+      for (std::size_t f = 0; f < demos.size(); ++f) {
+        const Regressor r = fit_output<D>(t, train[f], out, lf * base_length, c, epsilon, target_scale,
+                                          0.0, centered);
+        for (std::size_t i = 0; i < t.x.size(); ++i) {
+          if (!t.own[i] || t.demo[i] != demos[f]) continue;
+          const double e = predict<D>(r, t.x[i]) - t.y[out][i];
+          error += e * e;
+        }
+      }
+      if (!(error >= best_error)) {
+        best_error = error;
+        best = SvrSetting{lf, c};
+      }
+    }
+  }
+  return best;
+}
+
+template <int D>
 ModelData learn_impl(const DemonstrationSet& set, const LearnOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const Prepared<D> p = prepare<D>(set, o.isotropic_scale);
@@ -452,8 +556,10 @@ ModelData learn_impl(const DemonstrationSet& set, const LearnOptions& o) {
   // Regressors: each cluster learns from its own samples and those of its tree neighbours
   // close to the shared face, relative to its own reference direction.
   m.sv_begin.push_back(0);
+  const std::size_t cap = std::size_t(std::max(o.max_training_points, 8));
+  const std::size_t speed_cap = std::size_t(std::max(o.max_speed_training_points, 8));
   for (int c = 0; c < k; ++c) {
-    std::vector<int> members;
+    Targets<D> t;
     double spread = 0;
     int own = 0;
     for (std::size_t i = 0; i < p.samples.size(); ++i) {
@@ -464,46 +570,39 @@ ModelData learn_impl(const DemonstrationSet& set, const LearnOptions& o) {
         take = plane_distance<D>(centers[c], centers[l], p.samples[i].x) < 0.3 * half;
       }
       if (!take) continue;
-      members.push_back(int(i));
-      if (l == c) {
-        spread += (p.samples[i].x - centers[c]).squaredNorm();
-        ++own;
-      }
-    }
-    spread = std::sqrt(spread / std::max(own, 1));
-    const double length = o.svr_length_scale * std::max(spread, 0.05);
-    const double gamma = 1.0 / (2.0 * length * length);
-    // A deterministic, evenly spread subset keeps the support vector count (and the
-    // microcontroller's cost per evaluation) bounded.
-    std::vector<int> chosen;
-    const std::size_t cap = std::size_t(std::max(o.max_training_points, 8));
-    for (std::size_t q = 0; q < std::min(cap, members.size()); ++q) {
-      chosen.push_back(members[q * members.size() / std::min(cap, members.size())]);
-    }
-    std::vector<Vec<D>> xs;
-    std::vector<std::vector<double>> dev(D - 1);
-    std::vector<double> speed;
-    for (int i : chosen) {
       const auto& s = p.samples[i];
       const Vec<D> to = fit.tree.local_attractor[c] - s.x;
       if (to.norm() == 0) continue;
       auto d = deviation<D>(to.normalized(), s.dir);
       if (d.norm() > o.max_deviation) d *= o.max_deviation / d.norm();
-      xs.push_back(s.x);
-      for (int q = 0; q < D - 1; ++q) dev[q].push_back(d[q]);
-      speed.push_back(s.speed);
+      t.x.push_back(s.x);
+      for (int q = 0; q < D - 1; ++q) t.y[q].push_back(d[q]);
+      t.y[D - 1].push_back(s.speed);
+      t.demo.push_back(s.demo);
+      t.own.push_back(l == c);
+      if (l == c) {
+        spread += (s.x - centers[c]).squaredNorm();
+        ++own;
+      }
     }
-    // The speed is regressed around the cluster's mean speed, so that away from the data the
-    // prediction falls back to that mean rather than to whatever offset the SVR found.
-    double mean_speed = p.median_speed;
-    if (!speed.empty()) mean_speed = std::accumulate(speed.begin(), speed.end(), 0.0) / double(speed.size());
-    for (double& v : speed) v -= mean_speed;
+    spread = std::sqrt(spread / std::max(own, 1));
+    const double base_length = std::max(spread, 0.05);
     for (int out = 0; out < D; ++out) {
+      const bool is_speed = out == D - 1;
+      SvrSetting setting{is_speed ? o.svr_speed_length_scale : o.svr_length_scale, o.svr_c};
+      if (o.cross_validate) {
+        setting = choose_by_cross_validation<D>(
+            t, out, base_length, is_speed ? speed_cap : cap, is_speed ? o.cv_speed_length_scales : o.cv_length_scales,
+            is_speed ? o.cv_speed_c : o.cv_c, is_speed ? o.svr_epsilon_speed : o.svr_epsilon_rad,
+            is_speed ? p.median_speed : 1.0, is_speed, setting);
+      }
+      const std::vector<int> chosen = spread_subset(t, -1, is_speed ? speed_cap : cap);
       const Regressor r =
-          out < D - 1 ? train_svr<D>(xs, dev[out], gamma, o.svr_epsilon_rad, o.svr_c, 1.0)
-                      : train_svr<D>(xs, speed, gamma, o.svr_epsilon_speed, o.svr_c, p.median_speed);
+          fit_output<D>(t, chosen, out, setting.length_factor * base_length, setting.c,
+                        is_speed ? o.svr_epsilon_speed : o.svr_epsilon_rad, is_speed ? p.median_speed : 1.0,
+                        is_speed ? p.median_speed : 0.0, is_speed);
       m.svr_gamma.push_back(r.gamma);
-      m.svr_bias.push_back(out < D - 1 ? r.bias : r.bias + mean_speed);
+      m.svr_bias.push_back(r.bias);
       m.support_vectors.insert(m.support_vectors.end(), r.sv.begin(), r.sv.end());
       m.sv_coefficients.insert(m.sv_coefficients.end(), r.coef.begin(), r.coef.end());
       m.sv_begin.push_back(std::uint32_t(m.sv_coefficients.size()));

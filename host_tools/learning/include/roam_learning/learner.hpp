@@ -8,6 +8,8 @@
 #include "roam_demonstrations/demonstrations.hpp"
 #include "roam_schema/model.hpp"
 
+#include <vector>
+
 namespace roam_host {
 
 // Defaults chosen on the LASA benchmark (docs: README, "Motion learning").
@@ -22,11 +24,21 @@ struct LearnOptions {
   double max_deviation = 0.4 * 3.14159265358979323846;  // φ_max
   double auto_clip_tolerance = 0.05;  // automatic K: fraction of samples beyond φ_max allowed
   double gamma_power = 25.0;   // exponent of the cells' Γ (sharper: learned deviation kept longer)
-  int max_training_points = 50;       // per cluster and regressor (keeps the SVR small)
+  int max_training_points = 50;       // per cluster, deviation regressors (keeps the SVR small)
+  int max_speed_training_points = 25;  // per cluster, speed regressor
   double svr_epsilon_rad = 0.12;      // deviation tube, rad
-  double svr_epsilon_speed = 0.30;    // speed tube, relative to the median speed
-  double svr_c = 3.0;
-  double svr_length_scale = 1.0;      // RBF length scale, relative to the cluster's spread
+  double svr_epsilon_speed = 0.20;    // speed tube, relative to the median speed
+  double svr_c = 3.0;                 // deviation C (and the speed's without cross-validation)
+  double svr_length_scale = 1.0;      // deviation RBF length scale, relative to the cluster's spread
+  double svr_speed_length_scale = 1.0;  // the speed's, without cross-validation
+  // (length scale, C) of each cluster's regressors, chosen from these grids by leave-one-
+  // demonstration-out cross-validation on the training demonstrations (docs/algorithm.md §6.6).
+  // A grid with fewer than two settings (one list empty) keeps the fixed values above. The
+  // deviation's grids are empty: choosing them so made held-out demonstrations worse.
+  bool cross_validate = true;
+  std::vector<double> cv_length_scales{}, cv_c{};
+  std::vector<double> cv_speed_length_scales{1.0, 2.0, 4.0, 8.0};
+  std::vector<double> cv_speed_c{3.0, 1.0, 10.0};
   double min_speed_fraction = 0.15;   // speed floor away from the attractor, × median speed
 };
 
