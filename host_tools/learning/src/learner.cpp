@@ -414,6 +414,7 @@ struct Targets {
   std::vector<double> y[D];
   std::vector<int> demo;
   std::vector<bool> own;
+  std::vector<Vec<D>> dir;  // unit direction of the motion
 };
 
 // A deterministic, evenly spread subset of at most `cap` samples, leaving out demonstration
@@ -429,6 +430,41 @@ std::vector<int> spread_subset(const Targets<D>& t, int skip, std::size_t cap) {
   const std::size_t n = std::min(cap, pool.size());
   for (std::size_t q = 0; q < n; ++q) chosen.push_back(pool[q * pool.size() / n]);
   return chosen;
+}
+
+// Adds, for every own sample among `chosen`, virtual samples shifted by ±offset along each
+// direction perpendicular to its motion, with the sample's direction (and speed), and their
+// deviations relative to the reference direction toward `target` at the shifted position.
+// They teach the regressor that motion beside a demonstration runs parallel to it: without
+// them the deviation, constant away from the samples, bends a motion beside them toward the
+// local attractor (the reference directions fan out from it). `chosen` gets their indices.
+template <int D>
+Targets<D> with_lateral_copies(const Targets<D>& t, std::vector<int>* chosen, const Vec<D>& target,
+                               double offset, double max_deviation) {
+  Targets<D> out = t;
+  const std::vector<int> base = *chosen;
+  for (int i : base) {
+    const std::size_t u = std::size_t(i);
+    if (!t.own[u]) continue;
+    const auto basis = roam::orthogonal_basis<double, D>(t.dir[u]);
+    for (int axis = 1; axis < D; ++axis) {
+      for (double side : {-1.0, 1.0}) {
+        const Vec<D> x = t.x[u] + side * offset * Vec<D>(basis.col(axis));
+        const Vec<D> to = target - x;
+        if (to.norm() == 0) continue;
+        auto d = deviation<D>(to.normalized(), t.dir[u]);
+        if (d.norm() > max_deviation) d *= max_deviation / d.norm();
+        out.x.push_back(x);
+        for (int q = 0; q < D - 1; ++q) out.y[q].push_back(d[q]);
+        out.y[D - 1].push_back(t.y[D - 1][u]);
+        out.demo.push_back(t.demo[u]);
+        out.own.push_back(false);
+        out.dir.push_back(t.dir[u]);
+        chosen->push_back(int(out.x.size()) - 1);
+      }
+    }
+  }
+  return out;
 }
 
 struct SvrSetting {
@@ -460,7 +496,8 @@ Regressor fit_output(const Targets<D>& t, const std::vector<int>& chosen, int ou
 // Leave-one-demonstration-out cross-validation of (length scale, C) for output `out`: for every
 // demonstration among the cluster's own samples, fit on the other demonstrations' samples (the
 // same subset rule as the final fit) and predict that demonstration's own samples; the setting
-// with the smallest pooled squared error wins (ties: the earlier candidate, the grids list
+// with the smallest summed absolute error wins (the benchmarks' RMSE is a mean of error norms,
+// and the ε-SVR's loss is absolute too) (ties: the earlier candidate, the grids list
 // the defaults first). Only the training demonstrations are used. Without two demonstrations
 // to compare, `fallback`.
 template <int D>
@@ -487,7 +524,7 @@ SvrSetting choose_by_cross_validation(const Targets<D>& t, int out, double base_
         for (std::size_t i = 0; i < t.x.size(); ++i) {
           if (!t.own[i] || t.demo[i] != demos[f]) continue;
           const double e = predict<D>(r, t.x[i]) - t.y[out][i];
-          error += e * e;
+          error += std::abs(e);
         }
       }
       if (!(error >= best_error)) {
@@ -580,6 +617,7 @@ ModelData learn_impl(const DemonstrationSet& set, const LearnOptions& o) {
       t.y[D - 1].push_back(s.speed);
       t.demo.push_back(s.demo);
       t.own.push_back(l == c);
+      t.dir.push_back(s.dir);
       if (l == c) {
         spread += (s.x - centers[c]).squaredNorm();
         ++own;
@@ -596,9 +634,19 @@ ModelData learn_impl(const DemonstrationSet& set, const LearnOptions& o) {
             is_speed ? o.cv_speed_c : o.cv_c, is_speed ? o.svr_epsilon_speed : o.svr_epsilon_rad,
             is_speed ? p.median_speed : 1.0, is_speed, setting);
       }
-      const std::vector<int> chosen = spread_subset(t, -1, is_speed ? speed_cap : cap);
+      // The deviation learns from a subset of the samples and, for each own sample, virtual
+      // copies shifted across the motion (section 6.6); the speed from a subset alone.
+      const double offset = D == 2 ? o.lateral_offset_2d : o.lateral_offset_3d;
+      const bool lateral = !is_speed && offset > 0;
+      const std::size_t per_sample = lateral ? std::size_t(1 + 2 * (D - 1)) : 1;
+      std::vector<int> chosen =
+          spread_subset(t, -1, std::max<std::size_t>(1, (is_speed ? speed_cap : cap) / per_sample));
+      const Targets<D> aug =
+          lateral ? with_lateral_copies<D>(t, &chosen, fit.tree.local_attractor[c],
+                                           offset * base_length, o.max_deviation)
+                  : t;
       const Regressor r =
-          fit_output<D>(t, chosen, out, setting.length_factor * base_length, setting.c,
+          fit_output<D>(aug, chosen, out, setting.length_factor * base_length, setting.c,
                         is_speed ? o.svr_epsilon_speed : o.svr_epsilon_rad, is_speed ? p.median_speed : 1.0,
                         is_speed ? p.median_speed : 0.0, is_speed);
       m.svr_gamma.push_back(r.gamma);

@@ -23,10 +23,13 @@ struct LearnOptions {
   double weight_position = 1.0, weight_direction = 2.0, weight_sequence = 3.0;
   double max_deviation = 0.4 * 3.14159265358979323846;  // φ_max
   double auto_clip_tolerance = 0.05;  // automatic K: fraction of samples beyond φ_max allowed
-  double gamma_power = 25.0;   // exponent of the cells' Γ (sharper: learned deviation kept longer)
-  int max_training_points = 50;       // per cluster, deviation regressors (keeps the SVR small)
+  double gamma_power = 25.0;    // exponent of the cells' Γ (sharper: learned deviation kept longer)
+  int max_training_points = 60;       // per cluster, deviation regressors, virtual ones included
+  // Virtual deviation samples beside the motion, at ± this × the cluster's length scale (0: none;
+  // docs/algorithm.md §6.6). Off in 3D, where they made the ds-opt sets worse.
+  double lateral_offset_2d = 0.3, lateral_offset_3d = 0.0;
   int max_speed_training_points = 25;  // per cluster, speed regressor
-  double svr_epsilon_rad = 0.12;      // deviation tube, rad
+  double svr_epsilon_rad = 0.15;      // deviation tube, rad
   double svr_epsilon_speed = 0.20;    // speed tube, relative to the median speed
   double svr_c = 3.0;                 // deviation C (and the speed's without cross-validation)
   double svr_length_scale = 1.0;      // deviation RBF length scale, relative to the cluster's spread
