@@ -267,6 +267,20 @@ else()
     OUTPUT ${angle_model} OUTPUT_KIND file
     FIXTURES_SETUP angle_model)
 endif()
+# lasa-bench on a split of the training demonstrations alone (how the learner's fixed choices are
+# judged, docs/algorithm.md §6.6): learn on 1–3, test on 4; one report row, every start arrives.
+if(NOT lasa_missing)
+  roam_cli_test(lasa_bench_training_split
+    ARGS lasa-bench --data ${lasa_dir} --shapes Angle --train-demos 1,2,3 --test-demos 4
+         --random-starts 10 --out ${cli_out}/lasa_bench_split.csv
+    EXIT_CODE 0 STDERR "roam lasa-bench: wrote .*; convergence 100%"
+    OUTPUT ${cli_out}/lasa_bench_split.csv OUTPUT_LINES 2
+    OUTPUT_FIRST_LINE "shape,multi_model,clusters,support_vectors,train_time_s,rmse_train,rmse_test,edot_train,edot_test,dtwd_train,dtwd_test,demo_starts,demo_reached,random_starts,random_reached,all_converged,table_bytes_float")
+endif()
+roam_cli_test(lasa_bench_bad_demo_list
+  ARGS lasa-bench --data ${lasa_dir} --shapes Angle --test-demos 0,4 --out ${cli_out}/never_written_split.csv
+  EXIT_CODE 2 STDERR "^roam: error: --test-demos: "
+  OUTPUT ${cli_out}/never_written_split.csv OUTPUT_KIND absent)
 add_test(NAME cli_corrupt_angle_model
          COMMAND ${CMAKE_COMMAND} -DIN=${angle_model} -DOUT=${models}/angle_schema_99.json
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/corrupt_model.cmake)

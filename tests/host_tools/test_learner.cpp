@@ -859,6 +859,90 @@ TEST_CASE("learner: training any one LASA shape takes under 5 seconds") {
   MESSAGE("training time per shape (s): " << report.str() << " total " << total << ", slowest " << slowest);
 }
 
+// ---- regressors' hyperparameters (docs/algorithm.md §6.6) -----------------------------------------
+
+// Held-out figures on the training demonstrations alone: learn on three of LASA demos 1–4,
+// measure on the fourth, for each of the four (never on 5–7, the benchmark's test demos).
+// Summed over a few shapes and the folds: the mean absolute velocity error (the benchmarks'
+// RMSE, per-point RMS over dimensions) and ė (1 − cos of the angle) at the held-out samples.
+struct HeldOut {
+  double velocity_error = 0, edot = 0;
+};
+
+HeldOut held_out(const LearnOptions& o) {
+  HeldOut h;
+  for (const char* name : {"Angle", "GShape", "Khamesh", "Sine", "Snake", "Trapezoid"}) {
+    const std::string path = (lasa_dir() / (std::string(name) + ".mat")).string();
+    for (int out = 1; out <= 4; ++out) {
+      std::vector<int> train;
+      for (int d = 1; d <= 4; ++d) {
+        if (d != out) train.push_back(d);
+      }
+      const ModelData m = roam_host::learn_model(roam_host::load_lasa(path, train, 2), o);
+      const DemonstrationSet held = roam_host::load_lasa(path, {out}, 2);
+      const auto view = m.view<2>();
+      double error = 0, edot = 0;
+      const Demonstration& d = held.demos.at(0);
+      for (std::size_t i = 0; i < d.size(); ++i) {
+        const Vec<2> x(d.position[2 * i], d.position[2 * i + 1]), v(d.velocity[2 * i], d.velocity[2 * i + 1]);
+        const Vec<2> f = roam::evaluate_learned(view, x).velocity;
+        error += (f - v).norm() / std::sqrt(2.0);
+        if (f.norm() > 0 && v.norm() > 0) edot += 1 - f.dot(v) / (f.norm() * v.norm());
+      }
+      h.velocity_error += error / double(d.size());
+      h.edot += edot / double(d.size());
+    }
+  }
+  return h;
+}
+
+TEST_CASE("learner: the speed's length scale and C are chosen per cluster from the grids") {
+  // The RBF γ of a regressor is 1/(2 (f·l)²), l the cluster's spread: the deviation keeps f = 1
+  // (its grids are empty), the speed's f comes from {1, 2, 4, 8}, so their γ ratio is f².
+  int widened = 0, clusters = 0;
+  for (const char* name : {"Angle", "Sine", "Snake", "Multi_Models_1"}) {
+    const ModelData& m = lasa(name).model;
+    for (int c = 0; c < m.cluster_count; ++c) {
+      const double ratio = m.svr_gamma[std::size_t(2 * c)] / m.svr_gamma[std::size_t(2 * c + 1)];
+      CAPTURE(std::string(name));
+      CAPTURE(c);
+      CAPTURE(ratio);
+      bool on_grid = false;
+      for (double f : {1.0, 2.0, 4.0, 8.0}) on_grid |= std::abs(ratio - f * f) < 1e-9 * f * f;
+      CHECK(on_grid);
+      widened += ratio > 1.5 ? 1 : 0;
+      ++clusters;
+    }
+  }
+  MESSAGE(widened << " of " << clusters << " speed regressors got a wider length scale");
+  CHECK(widened > 0);
+  CHECK(widened < clusters);
+
+  // Without cross-validation both use the fixed length scale.
+  LearnOptions fixed;
+  fixed.cross_validate = false;
+  const ModelData m = roam_host::learn_model(lasa("Angle").train, fixed);
+  for (int c = 0; c < m.cluster_count; ++c) {
+    CHECK(m.svr_gamma[std::size_t(2 * c)] == doctest::Approx(m.svr_gamma[std::size_t(2 * c + 1)]).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("learner: virtual samples beside the motion lower the held-out errors") {
+  LearnOptions none;
+  none.lateral_offset_2d = 0;
+  const HeldOut with = held_out(LearnOptions{}), without = held_out(none);
+  MESSAGE("held-out edot (sum over 6 shapes, 4 folds): " << with.edot << " with virtual samples, " << without.edot
+                                               << " without; velocity error " << with.velocity_error << " and "
+                                               << without.velocity_error);
+  CHECK(with.edot < 0.9 * without.edot);
+  CHECK(with.velocity_error < without.velocity_error);
+  // They count against the point budget: no regressor has more support vectors than it.
+  const ModelData& m = lasa("Angle").model;
+  for (std::size_t r = 0; r + 1 < m.sv_begin.size(); ++r) {
+    CHECK(m.sv_begin[r + 1] - m.sv_begin[r] <= std::uint32_t(LearnOptions{}.max_training_points));
+  }
+}
+
 // ---- errors ------------------------------------------------------------------------------------
 
 TEST_CASE("learner: demonstrations that do not move are an InputError naming the source") {

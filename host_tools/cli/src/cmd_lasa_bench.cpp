@@ -39,7 +39,19 @@ struct BenchOptions {
   // The split: the protocol's 1–4 / 5–7, or e.g. 1,2,3 / 4 to judge a change of the learner on
   // the training demonstrations alone (docs/algorithm.md §6.6).
   std::string train_demos = "1,2,3,4", test_demos = "5,6,7";
+  std::vector<int> train_list, test_list;  // parsed from the two above
 };
+
+// parse_demo_list, its message naming `option`.
+std::vector<int> demo_list(const std::string& option, const std::string& text) {
+  try {
+    return roam_host::parse_demo_list(text);
+  } catch (const roam_host::InputError& e) {
+    std::string what = e.what();
+    if (what.rfind("--demos", 0) == 0) what = option + what.substr(7);
+    throw roam_host::InputError(what);
+  }
+}
 
 struct ShapeResult {
   std::string name;
@@ -55,8 +67,8 @@ struct ShapeResult {
 ShapeResult bench_shape(const std::string& dir, const std::string& name, bool multi,
                         const BenchOptions& o) {
   const std::string path = (std::filesystem::path(dir) / (name + ".mat")).string();
-  const auto train = roam_host::load_lasa(path, roam_host::parse_demo_list(o.train_demos), 2);
-  const auto test = roam_host::load_lasa(path, roam_host::parse_demo_list(o.test_demos), 2);
+  const auto train = roam_host::load_lasa(path, o.train_list, 2);
+  const auto test = roam_host::load_lasa(path, o.test_list, 2);
   const auto all = roam_host::load_lasa(path, {}, 2);
   roam_host::LearnOptions lo;
   lo.seed = o.seed;
@@ -142,7 +154,9 @@ void print_mean(const std::vector<ShapeResult>& rs, const char* label) {
               m.dtwd_train / n, m.dtwd_test / n, m.demo_reached, m.demo_starts, m.random_reached, m.random_starts);
 }
 
-void run_bench(const BenchOptions& o) {
+void run_bench(BenchOptions o) {
+  o.train_list = demo_list("--train-demos", o.train_demos);
+  o.test_list = demo_list("--test-demos", o.test_demos);
   if (!std::filesystem::is_directory(o.data)) throw roam_host::InputError("--data: not a directory: " + o.data);
   const auto shapes = selected_shapes(o.shapes);
   std::vector<ShapeResult> results;

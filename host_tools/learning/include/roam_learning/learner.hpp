@@ -31,7 +31,7 @@ struct LearnOptions {
   int max_speed_training_points = 25;  // per cluster, speed regressor
   double svr_epsilon_rad = 0.15;      // deviation tube, rad
   double svr_epsilon_speed = 0.20;    // speed tube, relative to the median speed
-  double svr_c = 3.0;                 // deviation C (and the speed's without cross-validation)
+  double svr_c = 3.0;                 // C of the deviation, and of the speed without cross-validation
   double svr_length_scale = 1.0;      // deviation RBF length scale, relative to the cluster's spread
   double svr_speed_length_scale = 1.0;  // the speed's, without cross-validation
   // (length scale, C) of each cluster's regressors, chosen from these grids by leave-one-
@@ -41,7 +41,7 @@ struct LearnOptions {
   bool cross_validate = true;
   std::vector<double> cv_length_scales{}, cv_c{};
   std::vector<double> cv_speed_length_scales{1.0, 2.0, 4.0, 8.0};
-  std::vector<double> cv_speed_c{3.0, 1.0, 10.0};
+  std::vector<double> cv_speed_c{3.0};
   double min_speed_fraction = 0.15;   // speed floor away from the attractor, × median speed
 };
 
