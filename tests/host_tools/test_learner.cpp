@@ -898,7 +898,7 @@ HeldOut held_out(const LearnOptions& o) {
 
 TEST_CASE("learner: the speed's length scale and C are chosen per cluster from the grids") {
   // The RBF γ of a regressor is 1/(2 (f·l)²), l the cluster's spread: the deviation keeps f = 1
-  // (its grids are empty), the speed's f comes from {1, 2, 4, 8}, so their γ ratio is f².
+  // (its grids are empty), the speed's f comes from {1, 2, 4}, so their γ ratio is f².
   int widened = 0, clusters = 0;
   for (const char* name : {"Angle", "Sine", "Snake", "Multi_Models_1"}) {
     const ModelData& m = lasa(name).model;
@@ -908,7 +908,7 @@ TEST_CASE("learner: the speed's length scale and C are chosen per cluster from t
       CAPTURE(c);
       CAPTURE(ratio);
       bool on_grid = false;
-      for (double f : {1.0, 2.0, 4.0, 8.0}) on_grid |= std::abs(ratio - f * f) < 1e-9 * f * f;
+      for (double f : {1.0, 2.0, 4.0}) on_grid |= std::abs(ratio - f * f) < 1e-9 * f * f;
       CHECK(on_grid);
       widened += ratio > 1.5 ? 1 : 0;
       ++clusters;

@@ -40,7 +40,7 @@ struct LearnOptions {
   // deviation's grids are empty: choosing them so made held-out demonstrations worse.
   bool cross_validate = true;
   std::vector<double> cv_length_scales{}, cv_c{};
-  std::vector<double> cv_speed_length_scales{1.0, 2.0, 4.0, 8.0};
+  std::vector<double> cv_speed_length_scales{1.0, 2.0, 4.0};
   std::vector<double> cv_speed_c{3.0};
   double min_speed_fraction = 0.15;   // speed floor away from the attractor, × median speed
 };
