@@ -36,7 +36,22 @@ struct BenchOptions {
   std::string data, shapes = "all", out;
   std::uint64_t seed = 1;
   int random_starts = 100;
+  // The split: the protocol's 1–4 / 5–7, or e.g. 1,2,3 / 4 to judge a change of the learner on
+  // the training demonstrations alone (docs/algorithm.md §6.6).
+  std::string train_demos = "1,2,3,4", test_demos = "5,6,7";
+  std::vector<int> train_list, test_list;  // parsed from the two above
 };
+
+// parse_demo_list, its message naming `option`.
+std::vector<int> demo_list(const std::string& option, const std::string& text) {
+  try {
+    return roam_host::parse_demo_list(text);
+  } catch (const roam_host::InputError& e) {
+    std::string what = e.what();
+    if (what.rfind("--demos", 0) == 0) what = option + what.substr(7);
+    throw roam_host::InputError(what);
+  }
+}
 
 struct ShapeResult {
   std::string name;
@@ -52,8 +67,8 @@ struct ShapeResult {
 ShapeResult bench_shape(const std::string& dir, const std::string& name, bool multi,
                         const BenchOptions& o) {
   const std::string path = (std::filesystem::path(dir) / (name + ".mat")).string();
-  const auto train = roam_host::load_lasa(path, {1, 2, 3, 4}, 2);
-  const auto test = roam_host::load_lasa(path, {5, 6, 7}, 2);
+  const auto train = roam_host::load_lasa(path, o.train_list, 2);
+  const auto test = roam_host::load_lasa(path, o.test_list, 2);
   const auto all = roam_host::load_lasa(path, {}, 2);
   roam_host::LearnOptions lo;
   lo.seed = o.seed;
@@ -139,7 +154,9 @@ void print_mean(const std::vector<ShapeResult>& rs, const char* label) {
               m.dtwd_train / n, m.dtwd_test / n, m.demo_reached, m.demo_starts, m.random_reached, m.random_starts);
 }
 
-void run_bench(const BenchOptions& o) {
+void run_bench(BenchOptions o) {
+  o.train_list = demo_list("--train-demos", o.train_demos);
+  o.test_list = demo_list("--test-demos", o.test_demos);
   if (!std::filesystem::is_directory(o.data)) throw roam_host::InputError("--data: not a directory: " + o.data);
   const auto shapes = selected_shapes(o.shapes);
   std::vector<ShapeResult> results;
@@ -186,6 +203,10 @@ void add_lasa_bench_command(CLI::App& roam) {
   cmd->add_option("--out", o->out, "Report CSV")->required();
   cmd->add_option("--seed", o->seed, "Seed of learning and of the random starts")->capture_default_str();
   cmd->add_option("--random-starts", o->random_starts, "Random starts per shape")->capture_default_str();
+  cmd->add_option("--train-demos", o->train_demos, "Demonstrations to learn from, 1-based")
+      ->capture_default_str();
+  cmd->add_option("--test-demos", o->test_demos, "Demonstrations to test on, 1-based")
+      ->capture_default_str();
   cmd->callback([o] { run_bench(*o); });
 }
 
