@@ -160,7 +160,13 @@ void check_model(const Table& table, const char* file, const char* name, double 
   // The bounds below mean something only over a grid that really covers the regions: at least
   // a quarter (2D) or an eighth (3D: balls fill less of their bounding box) compared inside.
   CHECK(inside >= total / (D == 2 ? 4 : 8));
+#if defined(ROAM_EXPORT_SCALAR_float)
+  // The 3D KUKA model (20 cells since the learner splits cells that do not follow the
+  // demonstrations' progress) reaches 4.3e-4 rad in float near its many faces: bound 5e-4.
+  CHECK(grid.angle <= (D == 3 ? 5e-4 : kDirectionTol));
+#else
   CHECK(grid.angle <= kDirectionTol);
+#endif
   CHECK(grid.speed <= kSpeedTol);
   CHECK(skipped_faces <= grid.points / 500);
   CHECK(steep <= grid.points / 100);

@@ -13,8 +13,9 @@
 //      transparent: Γ = (R(u)/‖x̂ − c_k‖)^gamma_power, R(u) the distance from c_k to the cell
 //      boundary (parent face excluded) along u = (x̂ − c_k)/‖x̂ − c_k‖;
 //   4. faces               near the face between a child c and its parent p both cells head
-//      for g = unit(ĉ_c + ĉ_p): the parent's convergence direction turns to g toward the face,
-//      the child's output turns to g toward it, over C¹ bands. g crosses from c into p, so the
+//      for g = unit(ĉ_c + ĉ_p + κ f̂_c) (κ ≤ 2 keeps g within π/2 of ĉ_c and ĉ_p and crossing
+//      the face): the parent's convergence direction turns to g toward the face, the child's
+//      output turns to g toward it, over C¹ bands. g crosses from c into p, so the
 //      field is continuous there and the motion crosses only that way. At a wall (a face
 //      between cells that are not parent and child) the output is ĉ, into the cell on each
 //      side: a separatrix, the one place the direction jumps.
@@ -169,13 +170,13 @@ inline Vector<S, D> to_physical_direction(const LearnedModel<S, D>& m, const Vec
 }
 
 /// Depth of the transition at a face, as a fraction of half the distance between the two
-/// centers: on the child's side of its parent face 0.3; on the parent's side (and at walls)
+/// centers: on the child's side of its parent face 0.2; on the parent's side (and at walls)
 /// 0.08 — less than the 0.1 by which the learner places a local attractor across its face and
 /// the 0.1 of slack it keeps from every other face, so that in that band ĉ_child and ĉ_parent
 /// both point away from the face, and g = unit(ĉ_parent + ĉ_child) is never a sum of opposites.
 template <typename S>
 constexpr S child_side_band() {
-  return S(0.3);
+  return S(0.2);
 }
 template <typename S>
 constexpr S parent_side_band() {
@@ -228,11 +229,50 @@ ROAM_DETAIL_OUT_OF_LINE Vector<S, D> reference_direction(const LearnedModel<S, D
   return math::unit(c_dir, c_norm);
 }
 
+/// Cluster j's learned direction at xn: ĉ_j turned by its clipped, regressed deviation.
+template <typename S, int D>
+inline Vector<S, D> learned_direction(const LearnedModel<S, D>& m, int j, const Vector<S, D>& xn,
+                                      const Vector<S, D>& c_hat) {
+  if constexpr (D == 2) {
+    const S th = math::clamp(svr_value(m, j, 0, xn), -m.max_deviation, m.max_deviation);
+    return rotate_by(c_hat, th);
+  } else {
+    const Matrix<S, D> basis = orthogonal_basis(c_hat);
+    Vector<S, D> tangent = Vector<S, D>::Zero();
+    for (int o = 0; o < D - 1; ++o) tangent += svr_value(m, j, o, xn) * basis.col(o + 1);
+    const S tn = math::norm(tangent);
+    if (tn > m.max_deviation) tangent *= m.max_deviation / tn;
+    return exp_map(c_hat, tangent);
+  }
+}
+
+/// The direction both sides of the face between child c and parent p head for:
+/// g = unit(b + κ f̂_c), b = ĉ_c + ĉ_p, f̂_c the child's learned direction, κ ≤ 2 the largest
+/// that keeps g·v ≥ ½ b·v for v = ĉ_c, ĉ_p and the face normal n (c → p). In both bands b·v > 0
+/// for all three (section 6.10 of docs/algorithm.md), so g stays within π/2 of both reference
+/// directions and crosses the face from c into p; κ depends continuously on x.
+template <typename S, int D>
+inline Vector<S, D> face_direction(const LearnedModel<S, D>& m, int c,
+                                   const Vector<S, D>& c_hat_child, const Vector<S, D>& c_hat_parent,
+                                   const Vector<S, D>& f_hat_child) {
+  const Vector<S, D> b = c_hat_child + c_hat_parent;
+  const Vector<S, D> n = row<S, D>(m.centers, m.parent[c]) - row<S, D>(m.centers, c);
+  S kappa = S(2);
+  const auto limit = [&](const Vector<S, D>& v) {
+    const S fv = f_hat_child.dot(v);
+    if (fv < S(0)) kappa = math::min(kappa, S(0.5) * b.dot(v) / -fv);
+  };
+  limit(c_hat_child);
+  limit(c_hat_parent);
+  limit(unit_or(n, c_hat_child));
+  return unit_or(Vector<S, D>(b + math::max(kappa, S(0)) * f_hat_child), c_hat_child);
+}
+
 /// How the faces of the cell around xn share out the direction near them (section "Continuity"
 /// of docs/algorithm.md): every face j has a proximity a_j (1 on it, 0 beyond the band); the
 /// weight of "near face j only" is a_j Π_{u≠j} (1 − a_u), of "near no face" Π (1 − a_u).
-/// Toward a child c the direction goes to g_c = unit(ĉ_k + ĉ_c), toward the parent to
-/// g_p = unit(ĉ_k + ĉ_p) — the same value from both sides of the face — and at a wall to ĉ_k.
+/// Toward a child c the direction goes to g_c = face_direction(c), toward the parent to
+/// g_p = face_direction(k) — the same value from both sides of the face — and at a wall to ĉ_k.
 template <typename S, int D>
 struct FaceBlend {
   S none = S(1);     // near no face
@@ -277,7 +317,9 @@ inline FaceBlend<S, D> face_blend(const LearnedModel<S, D>& m, int k, const Vect
       b.parent += fresh;
     } else if (m.parent[j] == k) {
       b.child += fresh;
-      b.child_sum += fresh * unit_or(Vector<S, D>(c_hat + reference_direction(m, j, xn)), c_hat);
+      const Vector<S, D> c_child = reference_direction(m, j, xn);
+      b.child_sum += fresh * face_direction(m, j, c_child, c_hat,
+                                            learned_direction(m, j, xn, c_child));
     } else {
       b.wall += fresh;
     }
@@ -364,7 +406,8 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
     conv = detail::unit_or(Vector<S, D>((total - fb.child) * c_hat + fb.child_sum), c_hat);
   }
 
-  Vector<S, D> dir;
+  Vector<S, D> dir, f_hat;
+  bool have_f_hat = false;
   const S rho = math::sqrt(best);
   if (rho > m.region_radius) {
     // Outside the regions: from the border's direction toward the center, over the shell —
@@ -375,26 +418,17 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
     if (total > S(0)) blend *= (total - fb.child) / total;
     dir = exp_map(conv, blend * log_map(conv, inward));
   } else {
-    Vector<S, D> f_hat;
-    if constexpr (D == 2) {
-      const S th = math::clamp(detail::svr_value(m, k, 0, xn), -m.max_deviation, m.max_deviation);
-      f_hat = rotate_by(c_hat, th);
-    } else {
-      const Matrix<S, D> basis = orthogonal_basis(c_hat);
-      Vector<S, D> tangent = Vector<S, D>::Zero();
-      for (int o = 0; o < D - 1; ++o) tangent += detail::svr_value(m, k, o, xn) * basis.col(o + 1);
-      const S tn = math::norm(tangent);
-      if (tn > m.max_deviation) tangent *= m.max_deviation / tn;
-      f_hat = exp_map(c_hat, tangent);
-    }
+    f_hat = detail::learned_direction(m, k, xn, c_hat);
+    have_f_hat = true;
     RoamParams<S> cell;  // R = π/2: at every wall the output is the convergence direction
     dir = detail::rotated_direction(f_hat, conv, detail::cell_surface(m, k, xn), true, cell,
                                     false);
   }
   Vector<S, D> conv_out = conv;
   if (fb.parent > S(0)) {  // (then total ≥ fb.parent > 0)
-    const Vector<S, D> g = detail::unit_or(
-        Vector<S, D>(c_hat + detail::reference_direction(m, m.parent[k], xn)), c_hat);
+    if (!have_f_hat) f_hat = detail::learned_direction(m, k, xn, c_hat);
+    const Vector<S, D> g =
+        detail::face_direction(m, k, c_hat, detail::reference_direction(m, m.parent[k], xn), f_hat);
     const S rest = total - fb.parent;
     dir = detail::unit_or(Vector<S, D>(fb.parent * g + rest * dir), dir);
     conv_out = detail::unit_or(Vector<S, D>(fb.parent * g + rest * conv), conv);

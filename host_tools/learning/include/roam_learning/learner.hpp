@@ -23,7 +23,7 @@ struct LearnOptions {
   double weight_position = 1.0, weight_direction = 2.0, weight_sequence = 3.0;
   double max_deviation = 0.4 * 3.14159265358979323846;  // φ_max
   double auto_clip_tolerance = 0.05;  // automatic K: fraction of samples beyond φ_max allowed
-  double gamma_power = 100.0;   // exponent of the cells' Γ (sharper: learned deviation kept longer)
+  double gamma_power = 25.0;    // exponent of the cells' Γ (sharper: learned deviation kept longer)
   int max_training_points = 60;       // per cluster, deviation regressors, virtual ones included
   // Virtual deviation samples beside the motion, at ± this × the cluster's length scale (0: none;
   // docs/algorithm.md §6.6). Off in 3D, where they made the ds-opt sets worse.
