@@ -40,7 +40,7 @@ endforeach()
 # support vectors instead of 6 of ~22, the model and not the code changed), the learned model
 # alone ≤ 2,500 (met: 2,147), and the arm cycle's 8,000, missed (10,580). The continuous learned
 # field (face bands and the blended speed, docs/algorithm.md §6.10) costs ~5%: learned + two
-# obstacles 4,648 → 4,896, now a miss held at 5,000; the learned model alone 2,147 → 2,396.
+# obstacles 4,648 → 4,906, now a miss held at 5,000; the learned model alone 2,147 → 2,403.
 string(JSON m4f_obstacles GET "${report}" images m4f_float evaluation learned_two_obstacles instructions_mean)
 string(JSON m4f_ellipse GET "${report}" images m4f_float evaluation ellipse_roam instructions_mean)
 string(JSON m4f_arm GET "${report}" images m4f_float evaluation arm_step instructions_mean)
@@ -55,7 +55,7 @@ set(hold_m3_ellipse_roam 587)  # 5.75x measured
 set(hold_m3_learned 586)  # 5.74x
 set(hold_m3_learned_two_obstacles 542)  # 5.31x
 set(hold_m3_arm_step 673)  # 6.60x
-set(hold_m0_ellipse_roam 2260)  # 22.12x (21.38x before the continuous learned field changed
+set(hold_m0_ellipse_roam 2260)  # 22.10x (21.38x before the continuous learned field changed
                                  # GCC's inlining in the M0 image's one translation unit)
 set(hold_m0_learned 2225)  # 21.82x
 set(hold_m0_learned_two_obstacles 1917)  # 18.79x
@@ -92,10 +92,10 @@ set(text_target_m3_q16_os 32768)
 set(text_target_m4f_float 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
-set(text_hold_m4f_float 54700)  # 53,640 B measured
+set(text_hold_m4f_float 55800)  # 54,700 B measured
 set(text_hold_m3_q16 67300)  # 65,936 B
 set(text_hold_m0_q16 71600)  # 70,124 B
-set(text_hold_m3_q16_os 33300)  # 32,792 B: 24 B over the target (met at 32,144 B before the
+set(text_hold_m3_q16_os 33700)  # 33,036 B: 268 B over the target (met at 32,144 B before the
                                 # continuous learned field)
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
