@@ -105,6 +105,18 @@ void check_converges_from_random_starts(const roam_host::ModelData& model) {
   }
 }
 
+// Demonstration i of a learned set and the rollout from its start; CHECKs that it arrives.
+struct DemoRollout {
+  metrics::Trajectory demo, rollout;
+};
+DemoRollout roll_from_demo(const Learned& l, std::size_t i) {
+  DemoRollout out{{2, l.set.demos[i].position}, {}};
+  bool arrived = false;
+  out.rollout = roll(l.model, Vec2(out.demo.point(0)[0], out.demo.point(0)[1]), &arrived);
+  CHECK(arrived);
+  return out;
+}
+
 }  // namespace
 
 TEST_CASE("synthetic: the generators are deterministic, seeded and round-trip through CSV") {
@@ -171,13 +183,10 @@ TEST_CASE("synthetic: rollouts from the outward demos' starts go out as far as t
   CHECK(again.model.parent == l.model.parent);
   CHECK(again.model.sv_coefficients == l.model.sv_coefficients);
   for (std::size_t i = 0; i < l.set.demos.size(); ++i) {
-    const metrics::Trajectory demo{2, l.set.demos[i].position};
-    bool arrived = false;
-    const metrics::Trajectory r = roll(l.model, Vec2(demo.point(0)[0], demo.point(0)[1]), &arrived);
     CAPTURE(i);
-    CHECK(arrived);
-    CHECK(metrics::mean_distance_to_polyline(r, demo) <= 0.02 * extent(demo));
-    CHECK(max_radius(r) >= 0.95 * max_radius(demo));
+    const DemoRollout d = roll_from_demo(l, i);
+    CHECK(metrics::mean_distance_to_polyline(d.rollout, d.demo) <= 0.02 * extent(d.demo));
+    CHECK(max_radius(d.rollout) >= 0.95 * max_radius(d.demo));
   }
   check_converges_from_random_starts(l.model);
 }
@@ -185,15 +194,14 @@ TEST_CASE("synthetic: rollouts from the outward demos' starts go out as far as t
 TEST_CASE("synthetic: rollouts from the spirals' starts follow them and wind at least 3.6 pi of 4 pi") {
   const Learned l = learn(roam_host::SyntheticShape::spiral);
   for (std::size_t i = 0; i < l.set.demos.size(); ++i) {
-    const metrics::Trajectory demo{2, l.set.demos[i].position};
-    bool arrived = false;
-    const metrics::Trajectory r = roll(l.model, Vec2(demo.point(0)[0], demo.point(0)[1]), &arrived);
     CAPTURE(i);
-    CHECK(arrived);
+    const DemoRollout d = roll_from_demo(l, i);
+    const metrics::Trajectory& r = d.rollout;
+    const metrics::Trajectory& demo = d.demo;
     // The target is 2% of the extent; the outermost start misses it (2.2%, README), so the
     // bound is held at 2.5% until it is met.
     CHECK(metrics::mean_distance_to_polyline(r, demo) <= (i == 2 ? 0.025 : 0.02) * extent(demo));
-    // The issue's target is 0.95 · 4π; the learner reaches 3.62–3.84π (README).
+    // The issue's target is 0.95 · 4π; the learner reaches 3.66–3.86π (README).
     CHECK(metrics::winding_angle(r, {0.0, 0.0}) >= 0.9 * 4 * kPi);
   }
   check_converges_from_random_starts(l.model);

@@ -18,7 +18,7 @@
 //      output turns to g toward it, over C¹ bands. g crosses from c into p, so the
 //      field is continuous there and the motion crosses only that way. At a wall (a face
 //      between cells that are not parent and child) the output is ĉ, into the cell on each
-//      side: a separatrix, the one place the direction jumps.
+//      side: a separatrix, where the direction jumps (docs/algorithm.md §6.12: what else).
 //   5. speed               the RBF SVRs of the demonstrated speed of the cells near x̂, blended
 //      (continuous everywhere), clamped to [min, max] and faded to zero within fade_radius of
 //      the attractor.
@@ -172,8 +172,8 @@ inline Vector<S, D> to_physical_direction(const LearnedModel<S, D>& m, const Vec
 /// Depth of the transition at a face, as a fraction of half the distance between the two
 /// centers: on the child's side of its parent face 0.2; on the parent's side (and at walls)
 /// 0.08 — less than the 0.1 by which the learner places a local attractor across its face and
-/// the 0.1 of slack it keeps from every other face, so that in that band ĉ_child and ĉ_parent
-/// both point away from the face, and g = unit(ĉ_parent + ĉ_child) is never a sum of opposites.
+/// the 0.1 of slack it keeps from every other face, so that in both bands ĉ_child and ĉ_parent
+/// both point across the face toward the parent (face_direction relies on it).
 template <typename S>
 constexpr S child_side_band() {
   return S(0.2);
@@ -260,7 +260,9 @@ inline Vector<S, D> face_direction(const LearnedModel<S, D>& m, int c,
   S kappa = S(2);
   const auto limit = [&](const Vector<S, D>& v) {
     const S fv = f_hat_child.dot(v);
-    if (fv < S(0)) kappa = math::min(kappa, S(0.5) * b.dot(v) / -fv);
+    const S half = S(0.5) * b.dot(v);
+    // Compared before dividing: the quotient is then below κ ≤ 2 (no fixed-point overflow).
+    if (fv < S(0) && half < kappa * -fv) kappa = half / -fv;
   };
   limit(c_hat_child);
   limit(c_hat_parent);
@@ -268,8 +270,8 @@ inline Vector<S, D> face_direction(const LearnedModel<S, D>& m, int c,
   return unit_or(Vector<S, D>(b + math::max(kappa, S(0)) * f_hat_child), c_hat_child);
 }
 
-/// How the faces of the cell around xn share out the direction near them (section "Continuity"
-/// of docs/algorithm.md): every face j has a proximity a_j (1 on it, 0 beyond the band); the
+/// How the faces of the cell around xn share out the direction near them (docs/algorithm.md
+/// §6.10): every face j has a proximity a_j (1 on it, 0 beyond the band); the
 /// weight of "near face j only" is a_j Π_{u≠j} (1 − a_u), of "near no face" Π (1 − a_u).
 /// Toward a child c the direction goes to g_c = face_direction(c), toward the parent to
 /// g_p = face_direction(k) — the same value from both sides of the face — and at a wall to ĉ_k.
