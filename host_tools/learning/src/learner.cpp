@@ -256,13 +256,16 @@ bool split_out_of_sequence(const Prepared<D>& p, Clusters<D>* c, const LearnOpti
       v->start |= q == 0;
     }
   }
-  // The root breaks when a good part of its samples (o.root_outside_fraction) head away from
-  // the attractor by more than root_limit, more than its dynamics turn well: a few such
+  // The root breaks when a good part of its moving samples (o.root_outside_fraction) head away
+  // from the attractor by more than root_limit, more than its dynamics turn well: a few such
   // samples of a curved approach are the regressor's to fit.
   {
     int beyond = 0, all = 0;
     for (std::size_t i = 0; i < p.samples.size(); ++i) {
       if (c->label[i] != root) continue;
+      // A sample at rest has the sensor's noise for a direction (a robot's recording holds
+      // many near its end): it says nothing about inner turns.
+      if (p.samples[i].speed < o.root_min_speed_fraction * p.median_speed) continue;
       ++all;
       const Vec<D> to = p.attractor - p.samples[i].x;
       if (to.norm() > 0.1 && std::acos(std::clamp(p.samples[i].dir.dot(to.normalized()), -1.0, 1.0)) > root_limit) {

@@ -47,11 +47,14 @@ struct LearnOptions {
   // a cluster is split when a demonstration revisits it after its sequence value moved on by
   // more than sequence_gap, when its visits span more progress than that, or (the root) when
   // more than root_outside_fraction of its samples head away from the attractor by more than
-  // root_deviation_fraction·φ_max; up to sequence_split_rounds times and max_split_clusters
-  // clusters (which may exceed max_clusters, the automatic choice's k-means range).
+  // root_deviation_fraction·φ_max (counting only samples faster than root_min_speed_fraction
+  // × the median speed: at rest the direction is noise); up to sequence_split_rounds times and
+  // max_split_clusters clusters (which may exceed max_clusters, the automatic choice's k-means
+  // range).
   double sequence_gap = 0.3;
   double root_deviation_fraction = 0.75;
   double root_outside_fraction = 0.1;
+  double root_min_speed_fraction = 0.15;
   int sequence_split_rounds = 8;
   int max_split_clusters = 48;
 };
