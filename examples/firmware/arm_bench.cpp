@@ -62,7 +62,7 @@ class Figures {
     board::Line line;
     line.text("bench ").text(name).text(" evaluations=").integer(count_);
     line.text(" instructions_mean=").integer(
-        count_ > 0 ? std::int64_t(InstructionCounter::instructions(total_ticks_) / std::uint64_t(count_)) : 0);
+        std::int64_t(InstructionCounter::mean_instructions(total_ticks_, std::uint32_t(count_))));
     line.text(" instructions_max=").integer(std::int64_t(InstructionCounter::instructions(max_ticks_)));
     line.text(" stack_bytes_max=").integer(max_stack_).text("\n").write();
   }
@@ -85,13 +85,13 @@ void print(board::Line& line, const Q& q, const roam::ArmStep<S, 2, 3>& r) {
 /// Keeps every stride-th configuration; when full, every other one and twice the stride, so
 /// that the kept ones span the whole rollout however long it is.
 void keep(int step, const Q& q) {
-  static int stride = 4;
-  if (step % stride != 0) return;
+  static int stride = 4;  // a power of two
+  if ((step & (stride - 1)) != 0) return;
   if (g_kept_count == kKept) {
     for (int i = 0; i < kKept / 2; ++i) g_kept[i] = g_kept[2 * i];
     g_kept_count = kKept / 2;
     stride *= 2;
-    if (step % stride != 0) return;
+    if ((step & (stride - 1)) != 0) return;
   }
   g_kept[g_kept_count++] = q;
 }
@@ -109,7 +109,7 @@ bool rollout(const V2& start) {
   board::Line line;
   for (; step < kMaxSteps; ++step) {
     const roam::ArmStep<S, 2, 3> r = cycle(q);
-    if (step % kPrintEvery == 0 || r.goal || !r.ok()) {
+    if (board::divide(std::uint32_t(step), kPrintEvery).remainder == 0 || r.goal || !r.ok()) {
       line.text("arm ").integer(step);
       print(line, q, r);
     }
@@ -137,7 +137,7 @@ void bench() {
   board::Line line;
   const int n = g_kept_count;
   for (int i = 0; i < kSamples && n > 0; ++i) {
-    const Q q = g_kept[(i * n) / kSamples];
+    const Q q = g_kept[board::divide(std::uint32_t(i * n), kSamples).quotient];
     const roam::ArmStep<S, 2, 3> r = whole.measure([&] { return cycle(q); });
     line.text("arm_sample");
     print(line, q, r);

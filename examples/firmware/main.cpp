@@ -101,7 +101,7 @@ bool rollout() {
   board::Line line;
   for (; step < kMaxSteps && (x - attractor).norm() > S(1); ++step) {
     const roam::Result<S, 2> r = control_step(x);
-    if (step % kPrintEvery == 0) {
+    if (board::divide(std::uint32_t(step), kPrintEvery).remainder == 0) {
       line.text("step ").integer(step);
       print_vectors(line, x, r.velocity, r.status);
     }
@@ -147,7 +147,7 @@ void bench(const char* name, const V& lo, const V& hi, Evaluate evaluate) {
   }
   using board::InstructionCounter;
   line.text("bench ").text(name).text(" evaluations=").integer(kGrid * kGrid);
-  line.text(" instructions_mean=").integer(std::int64_t(InstructionCounter::instructions(total_ticks) / (kGrid * kGrid)));
+  line.text(" instructions_mean=").integer(std::int64_t(InstructionCounter::mean_instructions(total_ticks, kGrid * kGrid)));
   line.text(" instructions_max=").integer(std::int64_t(InstructionCounter::instructions(max_ticks)));
   line.text(" stack_bytes_max=").integer(max_stack).text("\n").write();
 }
@@ -182,7 +182,7 @@ void bench_primitive(const char* name, std::uint64_t loop_ticks, F f) {
   const std::uint64_t net = ticks > loop_ticks ? ticks - loop_ticks : 0;
   board::Line line;
   line.text("bench primitive name=").text(name).text(" calls=").integer(kCalls);
-  line.text(" instructions_mean=").integer(std::int64_t(board::InstructionCounter::instructions(net) / kCalls));
+  line.text(" instructions_mean=").integer(std::int64_t(board::InstructionCounter::mean_instructions(net, kCalls)));
   line.text("\n").write();
 }
 

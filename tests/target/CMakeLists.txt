@@ -19,7 +19,8 @@ endif()
 set(shape Angle)
 # image  toolchain  scalar  board  build type (Release: -O2; MinSizeRel: -Os, reported beside it)
 set(images "m4f_float\;cortex-m4f\;float\;mps2-an386\;Release" "m3_q16\;cortex-m3\;q16.16\;mps2-an385\;Release"
-           "m0_q16\;cortex-m0\;q16.16\;microbit\;Release" "m3_q16_os\;cortex-m3\;q16.16\;mps2-an385\;MinSizeRel")
+           "m0_q16\;cortex-m0\;q16.16\;microbit\;Release" "m3_q16_os\;cortex-m3\;q16.16\;mps2-an385\;MinSizeRel"
+           "m0_q16_os\;cortex-m0\;q16.16\;microbit\;MinSizeRel" "m4f_float_os\;cortex-m4f\;float\;mps2-an386\;MinSizeRel")
 roam_lasa_missing(missing SHAPES ${shape})
 if(missing)
   # No dataset, no model to compile in: the tier's tests fail saying why, nothing is built.
@@ -71,5 +72,5 @@ foreach(spec IN LISTS images)
                        FIXTURES_SETUP target_figures_${image} TIMEOUT 400)
 endforeach()
 add_test(NAME target_report
-         COMMAND ${CMAKE_COMMAND} -DOUT_DIR=${out_dir} -DIMAGES=m4f_float,m3_q16,m0_q16,m3_q16_os -P ${CMAKE_CURRENT_SOURCE_DIR}/report.cmake)
-set_tests_properties(target_report PROPERTIES LABELS target FIXTURES_REQUIRED "target_figures_m4f_float;target_figures_m3_q16;target_figures_m0_q16;target_figures_m3_q16_os")
+         COMMAND ${CMAKE_COMMAND} -DOUT_DIR=${out_dir} -DIMAGES=m4f_float,m3_q16,m0_q16,m3_q16_os,m0_q16_os,m4f_float_os -P ${CMAKE_CURRENT_SOURCE_DIR}/report.cmake)
+set_tests_properties(target_report PROPERTIES LABELS target FIXTURES_REQUIRED "target_figures_m4f_float;target_figures_m3_q16;target_figures_m0_q16;target_figures_m3_q16_os;target_figures_m0_q16_os;target_figures_m4f_float_os")

@@ -3,9 +3,10 @@
 # targets (README, "On the target"). A met target is asserted as it stands; a missed one is
 # listed in "targets_missed" and held to what is measured now (a small margin above) so that it
 # can only get better — the bounds are in the `limit` calls below.
-# The -Os variant of the M3 image (m3_q16_os) is reported beside it: its text and instruction
-# counts, with the same stack bound; its ratio to the M4F is reported, not asserted.
-#   -DOUT_DIR -DIMAGES=m4f_float,m3_q16,m0_q16,m3_q16_os
+# The -Os variants of the three images (m3_q16_os, m0_q16_os, m4f_float_os) are reported beside
+# them: text and instruction counts, with the same stack bound and the same text targets; their
+# ratios to the M4F (-O2) are reported, not asserted.
+#   -DOUT_DIR -DIMAGES=m4f_float,m3_q16,m0_q16,m3_q16_os,m0_q16_os,m4f_float_os
 cmake_policy(VERSION 3.25)
 string(REPLACE "," ";" IMAGES "${IMAGES}")
 set(report "{\"images\": {}}")
@@ -62,8 +63,9 @@ set(hold_m0_learned_two_obstacles 1917)  # 18.79x
 set(hold_m0_arm_step 2536)  # 24.86x
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   set(hold_m3_os_${w} 100000)  # reported only
+  set(hold_m0_os_${w} 100000)
 endforeach()
-foreach(spec "m3_q16;m3;300" "m0_q16;m0;500" "m3_q16_os;m3_os;300")
+foreach(spec "m3_q16;m3;300" "m0_q16;m0;500" "m3_q16_os;m3_os;300" "m0_q16_os;m0_os;500")
   list(GET spec 0 image)
   list(GET spec 1 tag)
   list(GET spec 2 target)
@@ -87,16 +89,20 @@ foreach(spec "m3_q16;m3;300" "m0_q16;m0;500" "m3_q16_os;m3_os;300")
 endforeach()
 
 # Image text: M3 and M0 ≤ 32 KiB, M4F ≤ 28 KiB (the whole image: core, model, two scenes, the
-# arm and the measuring harness).
+# arm and the measuring harness, which divides 64-bit numbers by shift and subtract instead of
+# linking the C library's __aeabi_uldivmod: board/divide.hpp). Met at -Os on the M3 and the M0.
 set(text_target_m3_q16_os 32768)
+set(text_target_m0_q16_os 32768)
 set(text_target_m4f_float 28672)
+set(text_target_m4f_float_os 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
-set(text_hold_m4f_float 55800)  # 54,700 B measured
-set(text_hold_m3_q16 67300)  # 65,936 B
-set(text_hold_m0_q16 71600)  # 70,124 B
-set(text_hold_m3_q16_os 33700)  # 33,036 B: 268 B over the target (met at 32,144 B before the
-                                # continuous learned field)
+set(text_hold_m4f_float 54500)  # 53,460 B measured
+set(text_hold_m4f_float_os 36100)  # 35,364 B (newlib's float libm is ~7 KiB of it)
+set(text_hold_m3_q16 61700)  # 60,492 B
+set(text_hold_m0_q16 67000)  # 65,708 B
+set(text_hold_m3_q16_os 32768)  # met: 32,092 B
+set(text_hold_m0_q16_os 32768)  # met: 32,656 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
   limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})

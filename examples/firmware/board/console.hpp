@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "divide.hpp"
 #include "semihosting.hpp"
 
 namespace board {
@@ -26,8 +27,9 @@ class Line {
     int n = 0;
     std::uint64_t u = v < 0 ? std::uint64_t(0) - std::uint64_t(v) : std::uint64_t(v);
     do {
-      digits[n++] = char('0' + u % 10);
-      u /= 10;
+      const Quotient q = divide(u, 10);
+      digits[n++] = char('0' + q.remainder);
+      u = q.quotient;
     } while (u != 0 && n < 20);
     if (v < 0) text("-");
     while (n > 0 && size_ < kCapacity) buffer_[size_++] = digits[--n];
@@ -35,14 +37,10 @@ class Line {
   }
   /// `millis` thousandths as a decimal with three places: 12345 → "12.345".
   Line& thousandths(std::int64_t millis) {
-    if (millis < 0) {
-      text("-");
-      millis = -millis;
-    }
-    integer(millis / 1000).text(".");
-    const int frac = int(millis % 1000);
-    const char three[4] = {char('0' + frac / 100), char('0' + frac / 10 % 10), char('0' + frac % 10), 0};
-    return text(three);
+    if (millis < 0) text("-");
+    const Quotient q = divide(millis < 0 ? std::uint64_t(0) - std::uint64_t(millis) : std::uint64_t(millis), 1000);
+    integer(std::int64_t(q.quotient)).text(q.remainder < 10 ? ".00" : q.remainder < 100 ? ".0" : ".");
+    return integer(q.remainder);
   }
   void write() {
     buffer_[size_ < kCapacity ? size_ : kCapacity] = '\0';

@@ -9,6 +9,8 @@
 
 #include <cstdint>
 
+#include "divide.hpp"
+
 #ifndef ROAM_FIRMWARE_CLOCK_MHZ
 #define ROAM_FIRMWARE_CLOCK_MHZ 25
 #endif
@@ -18,7 +20,11 @@ namespace board {
 class InstructionCounter {
  public:
   /// Instructions in `ticks` SysTick ticks: 1 ns of virtual time per instruction.
-  static constexpr std::uint64_t instructions(std::uint64_t ticks) { return ticks * 1000u / kClockMhz; }
+  static std::uint64_t instructions(std::uint64_t ticks) { return divide(ticks * 1000u, kClockMhz).quotient; }
+  /// The mean of `ticks` over `count` calls, in instructions (0 when count is 0).
+  static std::uint64_t mean_instructions(std::uint64_t ticks, std::uint32_t count) {
+    return count == 0 ? 0 : divide(instructions(ticks), count).quotient;
+  }
 
   /// Starts SysTick free-running over its whole 24-bit range, polled (no interrupt).
   static void start() {
@@ -31,7 +37,7 @@ class InstructionCounter {
   static std::uint32_t ticks(std::uint32_t begin, std::uint32_t end) { return (begin - end) & 0x00FFFFFFu; }
 
  private:
-  static constexpr std::uint64_t kClockMhz = ROAM_FIRMWARE_CLOCK_MHZ;
+  static constexpr std::uint32_t kClockMhz = ROAM_FIRMWARE_CLOCK_MHZ;
   static volatile std::uint32_t& syst_csr() { return *reinterpret_cast<volatile std::uint32_t*>(0xE000E010u); }
   static volatile std::uint32_t& syst_rvr() { return *reinterpret_cast<volatile std::uint32_t*>(0xE000E014u); }
   static volatile std::uint32_t& syst_cvr() { return *reinterpret_cast<volatile std::uint32_t*>(0xE000E018u); }
