@@ -163,23 +163,24 @@ roam::Result<S, 2> learned_alone(const V& x) {
 // ---- the scalar's math primitives, one at a time ------------------------------------------
 // Instructions per call of each building block of the evaluation, over kCalls spread inputs,
 // less the cost of the same loop around an identity function. Inputs live in RAM, filled at
-// run time, so that nothing folds to a constant.
+// run time, so that nothing folds to a constant. Each primitive is called through a function
+// pointer, the identity too (the call's cost cancels): one loop in the image, not one per
+// primitive.
 constexpr int kCalls = 64;
 S g_pa[kCalls], g_pb[kCalls];  // g_pa in [0.05, 50): sqrt, log; g_pb in [−1, 1): exp, sin, pow
 volatile std::uint32_t g_primitive_sink = 0;
+using Primitive = S (*)(S, S);
 
-template <typename F>
-std::uint64_t primitive_ticks(F f) {
+[[gnu::noinline]] std::uint32_t primitive_ticks(Primitive f) {
   const std::uint32_t begin = board::InstructionCounter::now();
   for (int i = 0; i < kCalls; ++i) g_primitive_sink = bits(f(g_pa[i], g_pb[i]));
   const std::uint32_t end = board::InstructionCounter::now();
   return board::InstructionCounter::ticks(begin, end);
 }
 
-template <typename F>
-void bench_primitive(const char* name, std::uint64_t loop_ticks, F f) {
-  const std::uint64_t ticks = primitive_ticks(f);
-  const std::uint64_t net = ticks > loop_ticks ? ticks - loop_ticks : 0;
+[[gnu::noinline]] void bench_primitive(const char* name, std::uint32_t loop_ticks, Primitive f) {
+  const std::uint32_t ticks = primitive_ticks(f);
+  const std::uint32_t net = ticks > loop_ticks ? ticks - loop_ticks : 0;
   board::Line line;
   line.text("bench primitive name=").text(name).text(" calls=").integer(kCalls);
   line.text(" instructions_mean=").integer(std::int64_t(board::InstructionCounter::mean_instructions(net, kCalls)));
@@ -191,7 +192,7 @@ void bench_primitives() {
     g_pa[i] = S(0.05) + S(i) * S(0.78);
     g_pb[i] = S(i) * S(1.0 / 32) - S(1);
   }
-  const std::uint64_t loop = primitive_ticks([](S a, S) { return a; });
+  const std::uint32_t loop = primitive_ticks([](S a, S) { return a; });
   bench_primitive("mul", loop, [](S a, S b) { return a * b; });
   bench_primitive("div", loop, [](S a, S b) { return b / a; });
   bench_primitive("sqrt", loop, [](S a, S) { return roam::math::sqrt(a); });

@@ -53,14 +53,14 @@ limit("M4F float arm cycle instructions" ${m4f_arm} 8000 11200)
 
 # Q16.16 against the M4F float, per workload: M3 ≤ 3×, M0 ≤ 5× (hundredths).
 set(hold_m3_ellipse_roam 587)  # 5.75x measured
-set(hold_m3_learned 586)  # 5.74x
-set(hold_m3_learned_two_obstacles 542)  # 5.31x
-set(hold_m3_arm_step 673)  # 6.60x
+set(hold_m3_learned 448)  # 4.39x (5.40x before the fixed-point RBF sum)
+set(hold_m3_learned_two_obstacles 475)  # 4.65x
+set(hold_m3_arm_step 643)  # 6.30x
 set(hold_m0_ellipse_roam 2260)  # 22.10x (21.38x before the continuous learned field changed
                                  # GCC's inlining in the M0 image's one translation unit)
-set(hold_m0_learned 2225)  # 21.82x
-set(hold_m0_learned_two_obstacles 1917)  # 18.79x
-set(hold_m0_arm_step 2536)  # 24.86x
+set(hold_m0_learned 1732)  # 16.98x
+set(hold_m0_learned_two_obstacles 1711)  # 16.77x
+set(hold_m0_arm_step 2469)  # 24.20x
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   set(hold_m3_os_${w} 100000)  # reported only
   set(hold_m0_os_${w} 100000)
@@ -97,12 +97,12 @@ set(text_target_m4f_float 28672)
 set(text_target_m4f_float_os 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
-set(text_hold_m4f_float 54500)  # 53,460 B measured
-set(text_hold_m4f_float_os 36100)  # 35,364 B (newlib's float libm is ~7 KiB of it)
-set(text_hold_m3_q16 61700)  # 60,492 B
-set(text_hold_m0_q16 67000)  # 65,708 B
-set(text_hold_m3_q16_os 32768)  # met: 32,092 B
-set(text_hold_m0_q16_os 32768)  # met: 32,656 B
+set(text_hold_m4f_float 54500)  # 53,456 B measured
+set(text_hold_m4f_float_os 36100)  # 35,428 B (newlib's float libm is ~7 KiB of it)
+set(text_hold_m3_q16 58100)  # 56,964 B
+set(text_hold_m0_q16 63600)  # 62,384 B
+set(text_hold_m3_q16_os 32768)  # met: 31,272 B
+set(text_hold_m0_q16_os 32768)  # met: 31,872 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
   limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})

@@ -943,3 +943,78 @@ TEST_CASE("fixed point: ROAM deep inside a huge ellipse keeps the speed and matc
   CHECK(angle<2>(vq, rd.velocity) < 1e-4);
   CHECK(std::abs(vq.norm() / rd.velocity.norm() - 1) < 1e-4);
 }
+
+TEST_CASE("fixed point: the RBF sum and its kernel exponential against double") {
+  std::uint64_t state = 0x2545F4914F6CDD1Du;
+  auto next = [&state] {  // splitmix64: deterministic
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15u);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9u;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBu;
+    return z ^ (z >> 31);
+  };
+  // The kernel e^(−d / 2^48) · 2^16 at every Q16.16 exponent in [0, 24) (d = raw · 2^32) and at
+  // two million random d up to 80 (three coordinates of 5), against double.
+  double worst = 0;
+  auto check = [&](std::uint64_t d) {
+    const double want = std::exp(-std::ldexp(double(d), -48)) * 65536.0;
+    const double err = std::abs(double(roam::math::detail::rbf_kernel<16>(d)) - want);
+    worst = std::max(worst, err);
+    return err;
+  };
+  int bad = 0;
+  for (std::uint64_t y = 0; y < (std::uint64_t(24) << 16); ++y) bad += check(y << 32) > 0.52;
+  for (int i = 0; i < 2000000; ++i) bad += check(next() % (std::uint64_t(80) << 48)) > 0.52;
+  bad += check(~std::uint64_t(0)) > 0.52;
+  std::printf("fixed q16.16 rbf kernel      worst %.4f LSB\n", worst);
+  CHECK(bad == 0);
+  CHECK(roam::math::detail::rbf_kernel<16>(0) == 65536u);
+
+  // The sum: random regressions (1–60 points, √γ up to 8, coefficients up to ±4, positions in a
+  // box of ±3 around x) against the same formula in double on the same Q16.16 inputs: within
+  // 0.55 LSB per unit of Σ|c_i|, plus the final rounding.
+  auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * double(next() >> 11) * 0x1p-53; };
+  double worst_sum = 0;
+  roam::reset_fixed_point_overflows();
+  for (int trial = 0; trial < 3000; ++trial) {
+    const int n = 1 + int(next() % 60);
+    std::vector<Q> points(static_cast<std::size_t>(2 * n)), coefficients(static_cast<std::size_t>(n));
+    const roam::Vector<Q, 2> x(Q(uniform(-20, 20)), Q(uniform(-20, 20)));
+    const Q root_gamma = Q(uniform(0, 8));
+    const Q bias = Q(uniform(-2, 2));
+    double want = double(bias), budget = 0.5;
+    for (int i = 0; i < n; ++i) {
+      points[std::size_t(2 * i)] = Q(double(x[0]) + uniform(-3, 3));
+      points[std::size_t(2 * i + 1)] = Q(double(x[1]) + uniform(-3, 3));
+      coefficients[std::size_t(i)] = Q(uniform(-4, 4));
+      const double dx = double(root_gamma) * (double(x[0]) - double(points[std::size_t(2 * i)]));
+      const double dy = double(root_gamma) * (double(x[1]) - double(points[std::size_t(2 * i + 1)]));
+      want += double(coefficients[std::size_t(i)]) * std::exp(-(dx * dx + dy * dy));
+      budget += 0.55 * std::abs(double(coefficients[std::size_t(i)]));
+    }
+    const Q got = roam::math::rbf_sum<Q, 2>(bias, root_gamma, x, points.data(), coefficients.data(), std::uint32_t(n));
+    const double err = err_lsb(got, want);
+    worst_sum = std::max(worst_sum, err / budget);
+    if (err > budget) {
+      FAIL_CHECK("rbf_sum off by " << err << " LSB (budget " << budget << ") in trial " << trial);
+      break;
+    }
+  }
+  std::printf("fixed q16.16 rbf sum         worst %.3f of its error budget\n", worst_sum);
+  CHECK(roam::fixed_point_overflows() == 0);
+
+  // No point, far points, the range's corners: the bias; nothing saturates unseen.
+  const Q far_point[2] = {Q(30000), Q(-30000)};
+  const Q one[1] = {Q(1)};
+  const roam::Vector<Q, 2> corner(Q::from_raw(std::numeric_limits<std::int32_t>::min()), Q::from_raw(std::numeric_limits<std::int32_t>::max()));
+  CHECK(roam::math::rbf_sum<Q, 2>(Q(0.25), Q(3), corner, far_point, one, 0) == Q(0.25));
+  CHECK(roam::math::rbf_sum<Q, 2>(Q(0.25), Q(3), corner, far_point, one, 1) == Q(0.25));
+  CHECK(roam::math::rbf_sum<Q, 2>(Q(0.25), Q::from_raw(std::numeric_limits<std::int32_t>::max()),
+                                  roam::Vector<Q, 2>(Q(1), Q(1)), far_point, one, 1) == Q(0.25));
+  CHECK(roam::fixed_point_overflows() == 0);
+  // A sum beyond the range saturates, and counts, once.
+  std::vector<Q> same(200, Q(0)), big(100, Q(30000));
+  CHECK(roam::math::rbf_sum<Q, 2>(Q(0), Q(1), roam::Vector<Q, 2>(Q(0), Q(0)), same.data(), big.data(), 100) ==
+        std::numeric_limits<Q>::max());
+  CHECK(roam::fixed_point_overflows() == 1);
+  roam::reset_fixed_point_overflows();
+}

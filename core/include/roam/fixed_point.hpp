@@ -193,6 +193,14 @@ constexpr std::int32_t kAtanQ29[30] = {
     8192,      4096,      2048,      1024,     512,      256,      128,     64,
     32,        16,        8,         4,        2,        1};
 
+// The RBF kernel's exponential: 2^(−(i + 1/2)/32) · 2^31, i = 0 … 31, correctly rounded.
+inline constexpr std::uint32_t kExp2NegMidQ31[32] = {
+    2124350982, 2078830522, 2034285470, 1990694927, 1948038440, 1906295993, 1865448001, 1825475297,
+    1786359126, 1748081133, 1710623359, 1673968228, 1638098541, 1602997467, 1568648537, 1535035634,
+    1502142985, 1469955159, 1438457051, 1407633882, 1377471191, 1347954824, 1319070932, 1290805962,
+    1263146652, 1236080024, 1209593378, 1183674286, 1158310587, 1133490379, 1109202018, 1085434106};
+constexpr std::int64_t kLn2Q30 = 744261118;  // ln 2 · 2^30
+
 /// Leading zeros of a non-zero 32-bit value (ARMv6-M has no CLZ: there it is a library call).
 constexpr int clz32(std::uint32_t v) {
 #if defined(__GNUC__) || defined(__clang__)
@@ -787,6 +795,84 @@ struct NormImpl<Fixed<Storage, FracBits>> {
       sum = sum > ~std::uint64_t(0) - sq ? ~std::uint64_t(0) : sum + sq;
     }
     return Fixed<Storage, FracBits>::saturate(std::int64_t(fixed_detail::isqrt_rounded(sum)));
+  }
+};
+
+/// e^(−d / 2^(2F+16)) · 2^F rounded to nearest, the RBF kernel of rbf_sum (d: a squared scaled
+/// distance in Q.(2F+16), any value; 12 ≤ F ≤ 20). With z = d·log₂e = n + (i + 1/2)/32 + r,
+/// |r| ≤ 1/64: 2^(−(i+1/2)/32) from a table, 2^(−r) = e^(−u), u = r ln 2, as 1 − u + u²/2
+/// (|u| < 0.0109: truncation < 2.2e−7 relative), and 2^(−n) in the final rounding shift. Within
+/// 0.52 LSB of the exact value (tests/unit/test_fixed_point.cpp); 0 where the value is below
+/// half an LSB.
+template <int F>
+constexpr std::uint32_t rbf_kernel(std::uint64_t d) {
+  using fixed_detail::mul_s32;
+  using fixed_detail::mul_u32;
+  // z in Q.26: d · log₂e · 2^30 / 2^(2F+20), the product split at 32 bits (d·L needs 96).
+  constexpr std::uint32_t kLog2eQ30 = 1549082005;
+  const std::uint64_t hi = mul_u32(std::uint32_t(d >> 32), kLog2eQ30);
+  const std::uint64_t lo = mul_u32(std::uint32_t(d), kLog2eQ30) >> 32;
+  const std::uint64_t z = (hi + lo) >> (2 * F - 12);
+  const std::uint32_t n = std::uint32_t(z >> 26);
+  if (n > std::uint32_t(F)) return 0;  // e^(−d) ≤ 2^(−F−1): rounds to 0
+  const std::uint32_t f = std::uint32_t(z) & 0x3FFFFFFu;
+  const std::int32_t r = std::int32_t(f & 0x1FFFFFu) - (std::int32_t(1) << 20);  // Q.26, |r| ≤ 1/64
+  const std::int32_t u = std::int32_t((mul_s32(r, std::int32_t(fixed_detail::kLn2Q30)) + (std::int64_t(1) << 25)) >> 26);
+  const std::uint32_t p = std::uint32_t(fixed_detail::kOneQ30 - u + std::int32_t(mul_s32(u, u) >> 31));  // e^(−u), Q.30
+  const int shift = 61 - F + int(n);  // Q.31 · Q.30 → Q.F, and 2^(−n)
+  const std::uint64_t k = mul_u32(fixed_detail::kExp2NegMidQ31[f >> 21], p);
+  return std::uint32_t((k + (std::uint64_t(1) << (shift - 1))) >> shift);
+}
+
+/// rbf_sum for fixed point (math.hpp): each distance in 64 bits from √γ·x − √γ·s (products of
+/// the raw values, exact: no saturation of x − s), the terms c_i · e^(−d_i) summed in 64 bits
+/// and rounded once at the end (saturated and counted then, as a sum of saturating additions
+/// would be). A point with some |√γ (x − s)_j| ≥ 5 adds nothing (e^(−25) is below half an LSB).
+/// The term-by-term form rounded four times per term.
+template <typename Storage, int FracBits, int D>
+struct RbfSumImpl<Fixed<Storage, FracBits>, D> {
+  using T = Fixed<Storage, FracBits>;
+  ROAM_FIXED_OUT_OF_LINE static T run(T bias, T root_gamma, const Vector<T, D>& x, const T* points,
+                                      const T* coefficients, std::uint32_t count) {
+    if constexpr (FracBits < 12 || FracBits > 20) {
+      T sum = bias;
+      for (std::uint32_t i = 0; i < count; ++i) {
+        const Eigen::Map<const Vector<T, D>> s(points + static_cast<std::ptrdiff_t>(i) * D);
+        sum += coefficients[i] * exp(-(root_gamma * (x - s)).squaredNorm());
+      }
+      return sum;
+    } else {
+      using fixed_detail::mul_s32;
+      const std::int32_t g = root_gamma.raw();
+      std::int64_t gx[D];
+      for (int j = 0; j < D; ++j) gx[j] = mul_s32(g, x[j].raw());
+      constexpr std::int64_t far = std::int64_t(5) << (2 * FracBits);  // |√γ (x − s)_j| ≥ 5
+      constexpr std::int64_t half = std::int64_t(1) << (FracBits - 9);
+      constexpr std::int64_t cap = std::int64_t(1) << 61;
+      std::int64_t sum = fixed_detail::scale_up(bias.raw(), FracBits);  // Q.2F
+      // Terms are below 2^(31+F) ≤ 2^51: capping at 2^61 every 2^11 terms keeps |sum| < 2^63.
+      for (std::uint32_t begin = 0; begin < count;) {
+        const std::uint32_t end = count - begin > 2048u ? begin + 2048u : count;
+        for (std::uint32_t i = begin; i < end; ++i) {
+          const T* s = points + static_cast<std::ptrdiff_t>(i) * D;
+          std::uint64_t d2 = 0;  // Q.(2F+16)
+          bool near = true;
+          for (int j = 0; j < D; ++j) {
+            const std::int64_t t = gx[j] - mul_s32(g, s[j].raw());  // √γ (x − s)_j in Q.2F
+            if (t >= far || t <= -far) {
+              near = false;
+              break;
+            }
+            const std::int32_t a = std::int32_t((t + half) >> (FracBits - 8));  // Q.(F+8), < 5 · 2^(F+8)
+            d2 += std::uint64_t(mul_s32(a, a));
+          }
+          if (near) sum += std::int64_t(coefficients[i].raw()) * std::int64_t(rbf_kernel<FracBits>(d2));
+        }
+        sum = sum > cap ? cap : (sum < -cap ? -cap : sum);
+        begin = end;
+      }
+      return T::saturate(fixed_detail::round_shift(sum, FracBits));
+    }
   }
 };
 }  // namespace detail

@@ -92,15 +92,10 @@ inline Vector<S, D> row(const S* table, int i) {
 template <typename S, int D>
 inline S svr_value(const LearnedModel<S, D>& m, int k, int o, const Vector<S, D>& xn) {
   const int idx = k * D + o;
-  // γ‖x̂ − s‖² as ‖√γ (x̂ − s)‖²: in fixed point the squares then carry γ inside, and the
-  // exponent's rounding error does not grow with γ (for float/double it is the same number).
-  const S root_gamma = math::sqrt(m.svr_gamma[idx]);
-  S sum = m.svr_bias[idx];
-  for (std::uint32_t i = m.sv_begin[idx]; i < m.sv_begin[idx + 1]; ++i) {
-    const S d2 = (root_gamma * (xn - row<S, D>(m.support_vectors, int(i)))).squaredNorm();
-    sum += m.sv_coefficients[i] * math::kernel_exp(-d2);
-  }
-  return sum;
+  const std::uint32_t first = m.sv_begin[idx];
+  return math::rbf_sum<S, D>(m.svr_bias[idx], math::sqrt(m.svr_gamma[idx]), xn,
+                             m.support_vectors + static_cast<std::ptrdiff_t>(first) * D,
+                             m.sv_coefficients + first, m.sv_begin[idx + 1] - first);
 }
 
 /// The cell of cluster k as an inverted obstacle at xn (parent face transparent).

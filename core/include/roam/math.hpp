@@ -170,6 +170,34 @@ inline typename Derived::Scalar norm(const Eigen::MatrixBase<Derived>& v) {
 }
 
 namespace detail {
+template <typename S, int D>
+struct RbfSumImpl {
+  static S run(S bias, S root_gamma, const Vector<S, D>& x, const S* points, const S* coefficients,
+               std::uint32_t count) {
+    S sum = bias;
+    for (std::uint32_t i = 0; i < count; ++i) {
+      const Eigen::Map<const Vector<S, D>> s(points + static_cast<std::ptrdiff_t>(i) * D);
+      const S d2 = (root_gamma * (x - s)).squaredNorm();
+      sum += coefficients[i] * kernel_exp(-d2);
+    }
+    return sum;
+  }
+};
+}  // namespace detail
+
+/// An RBF regression's value, b + Σ_i c_i e^(−‖√γ (x − s_i)‖²) over `count` points s_i (rows of
+/// D scalars at `points`, coefficients c_i at `coefficients`), given √γ. (γ goes inside the
+/// squares so that in fixed point their rounding error does not grow with γ.) For float and
+/// double exactly that expression, term by term; a scalar type may specialize
+/// `math::detail::RbfSumImpl` — fixed point does (roam/fixed_point.hpp): it sums in 64 bits
+/// with one rounding at the end and a kernel exponential of its own.
+template <typename S, int D>
+inline S rbf_sum(S bias, S root_gamma, const Vector<S, D>& x, const S* points, const S* coefficients,
+                 std::uint32_t count) {
+  return detail::RbfSumImpl<S, D>::run(bias, root_gamma, x, points, coefficients, count);
+}
+
+namespace detail {
 /// True when v ≠ 0 and every coefficient lies strictly inside (−h, h). (Compares instead of
 /// taking abs, which saturates — and counts — at a fixed-point type's lowest().)
 template <typename S, int D>
