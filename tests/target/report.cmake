@@ -52,15 +52,19 @@ limit("M4F float learned model alone instructions" ${m4f_learned} 2500 2500)
 limit("M4F float arm cycle instructions" ${m4f_arm} 8000 11200)
 
 # Q16.16 against the M4F float, per workload: M3 ≤ 3×, M0 ≤ 5× (hundredths).
-set(hold_m3_ellipse_roam 587)  # 5.75x measured
-set(hold_m3_learned 448)  # 4.39x (5.40x before the fixed-point RBF sum)
-set(hold_m3_learned_two_obstacles 475)  # 4.65x
-set(hold_m3_arm_step 643)  # 6.30x
-set(hold_m0_ellipse_roam 2260)  # 22.10x (21.38x before the continuous learned field changed
-                                 # GCC's inlining in the M0 image's one translation unit)
-set(hold_m0_learned 1732)  # 16.98x
-set(hold_m0_learned_two_obstacles 1711)  # 16.77x
-set(hold_m0_arm_step 2469)  # 24.20x
+# Held about 2% above the measured ratio (M3 / M0, hundredths of the M4F's count). Since the
+# fixed-point RBF sum, the table-and-polynomial atan2 and math::divide (this order): M3 learned
+# 5.40x -> 4.39x -> 4.11x -> 4.12x, with two obstacles 5.15x -> 4.65x -> 4.11x -> 4.14x; the M0's
+# atan2 costs twice the CORDIC's (two divisions without a divide instruction), the shared
+# reciprocal of math::divide wins part of it back.
+set(hold_m3_ellipse_roam 546)  # 5.35x
+set(hold_m3_learned 422)  # 4.12x
+set(hold_m3_learned_two_obstacles 423)  # 4.14x
+set(hold_m3_arm_step 618)  # 6.05x
+set(hold_m0_ellipse_roam 2295)  # 22.49x
+set(hold_m0_learned 1746)  # 17.11x
+set(hold_m0_learned_two_obstacles 1777)  # 17.42x
+set(hold_m0_arm_step 2506)  # 24.56x
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   set(hold_m3_os_${w} 100000)  # reported only
   set(hold_m0_os_${w} 100000)
@@ -98,11 +102,11 @@ set(text_target_m4f_float_os 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
 set(text_hold_m4f_float 54500)  # 53,456 B measured
-set(text_hold_m4f_float_os 36100)  # 35,428 B (newlib's float libm is ~7 KiB of it)
-set(text_hold_m3_q16 58100)  # 56,964 B
-set(text_hold_m0_q16 63600)  # 62,384 B
-set(text_hold_m3_q16_os 32768)  # met: 31,272 B
-set(text_hold_m0_q16_os 32768)  # met: 31,872 B
+set(text_hold_m4f_float_os 36100)  # 35,416 B (newlib's float libm is ~7 KiB of it)
+set(text_hold_m3_q16 58300)  # 57,196 B
+set(text_hold_m0_q16 63800)  # 62,528 B
+set(text_hold_m3_q16_os 32768)  # met: 31,108 B
+set(text_hold_m0_q16_os 32768)  # met: 31,960 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
   limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})

@@ -464,7 +464,7 @@ TEST_CASE("fixed point: math functions against double") {
   CHECK(e.exp <= 0.51);
   CHECK(e.sin <= 0.51);
   CHECK(e.cos <= 0.51);
-  CHECK(e.atan2 <= 0.51);  // 7.7e−6 rad (CORDIC, 30 iterations in Q2.29)
+  CHECK(e.atan2 <= 0.51);  // 7.7e−6 rad (a table of atan(i/16) and degree 5, in Q.30)
   CHECK(e.pow <= 0.51);
   CHECK(e.exp_rel <= 1e-8);
   CHECK(e.pow_rel <= 2e-8);
@@ -534,12 +534,17 @@ TEST_CASE("fixed point: the generated constant tables are correctly rounded") {
     CHECK(std::abs(r - std::ldexp(1.0 / (1.0 + (i + 0.5) / 32.0), 30)) <= 0.5);
     CHECK(std::abs(roam::fixed_detail::kLogNegLn[i] - std::ldexp(-std::log(std::ldexp(r, -30)), 30)) <= 0.51);
   }
-  for (int i = 0; i < 30; ++i) {
-    CHECK(std::abs(roam::fixed_detail::kAtanQ29[i] - std::ldexp(std::atan(std::ldexp(1.0, -i)), 29)) <= 0.51);
+  for (int i = 0; i <= 16; ++i) {
+    CHECK(std::abs(roam::fixed_detail::kAtanSixteenthsQ30[i] - std::ldexp(std::atan(i / 16.0), 30)) <= 0.51);
   }
+  for (int i = 0; i < 32; ++i) {
+    CHECK(std::abs(double(roam::fixed_detail::kExp2NegMidQ31[i]) - std::ldexp(std::exp2(-(i + 0.5) / 32), 31)) <= 0.51);
+  }
+  CHECK(std::abs(double(roam::fixed_detail::kHalfPiQ30) - std::ldexp(kPi / 2, 30)) <= 0.5);
+  CHECK(std::abs(double(roam::fixed_detail::kPiQ30) - std::ldexp(kPi, 30)) <= 0.5);
+  CHECK(std::abs(double(roam::fixed_detail::kLn2Q30) - std::ldexp(std::log(2.0), 30)) <= 0.5);
   CHECK(std::abs(double(roam::fixed_detail::kInvLn2Q30) - std::ldexp(1 / std::log(2.0), 30)) <= 0.5);
   CHECK(std::abs(double(roam::fixed_detail::kTwoOverPiQ30) - std::ldexp(2 / kPi, 30)) <= 0.5);
-  CHECK(std::abs(double(roam::fixed_detail::kHalfPiQ29) - std::ldexp(kPi / 2, 29)) <= 0.5);
   CHECK(std::abs(std::ldexp(double(roam::fixed_detail::kLn2Q58), -58) - std::log(2.0)) <= 1e-16);
   CHECK(std::abs(std::ldexp(double(roam::fixed_detail::kHalfPiQ62), -62) - kPi / 2) <= 1e-16);
 }
@@ -1017,4 +1022,43 @@ TEST_CASE("fixed point: the RBF sum and its kernel exponential against double") 
         std::numeric_limits<Q>::max());
   CHECK(roam::fixed_point_overflows() == 1);
   roam::reset_fixed_point_overflows();
+}
+
+TEST_CASE("fixed point: math::divide gives ÷'s quotients, saturations and counts") {
+  std::uint64_t state = 0x5DEECE66Du;
+  auto next = [&state] {  // splitmix64: deterministic
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15u);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9u;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBu;
+    return z ^ (z >> 31);
+  };
+  const std::int32_t lo = std::numeric_limits<std::int32_t>::min(), hi = std::numeric_limits<std::int32_t>::max();
+  const std::int32_t special[] = {0, 1, -1, 2, 65535, 65536, -65536, 65537, hi, lo, lo + 1, 1 << 30, -(1 << 30)};
+  auto pick = [&](int i) {
+    // Specials, short values (a few LSB), and random bit patterns at random scales.
+    if (i % 4 == 0) return special[next() % (sizeof special / sizeof special[0])];
+    if (i % 4 == 1) return std::int32_t(next() % 64) - 32;
+    return std::int32_t(std::uint32_t(next()) >> (next() % 31));
+  };
+  int mismatches = 0;
+  for (int i = 0; i < 400000; ++i) {
+    auto negated = [](std::int32_t r) { return r == std::numeric_limits<std::int32_t>::min() ? r : -r; };
+    const roam::Vector<Q, 3> v(raw(pick(i)), raw(pick(i + 1)), raw(negated(pick(i + 2))));
+    const Q b = raw((next() & 1) ? pick(i + 3) : negated(pick(i + 3)));
+    roam::reset_fixed_point_overflows();
+    const roam::Vector<Q, 3> want = v / b;
+    const std::uint32_t want_count = roam::fixed_point_overflows();
+    roam::reset_fixed_point_overflows();
+    const roam::Vector<Q, 3> got = roam::math::divide(v, b);
+    if (got != want || roam::fixed_point_overflows() != want_count) {
+      if (mismatches++ < 3) {
+        MESSAGE("v " << v[0].raw() << " " << v[1].raw() << " " << v[2].raw() << " / " << b.raw() << ": got "
+                     << got[0].raw() << " " << got[1].raw() << " " << got[2].raw() << ", want " << want[0].raw()
+                     << " " << want[1].raw() << " " << want[2].raw() << " (counts " << roam::fixed_point_overflows()
+                     << " vs " << want_count << ")");
+      }
+    }
+  }
+  roam::reset_fixed_point_overflows();
+  CHECK(mismatches == 0);
 }

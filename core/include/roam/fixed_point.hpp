@@ -42,8 +42,8 @@
 // evaluate them at compile time), and tests/unit/fixed_point_integer_only.cpp builds a full
 // evaluation with GCC's -mgeneral-regs-only, which rejects any floating-point instruction.
 // Accuracy in Q16.16 (measured by tests/unit/test_fixed_point.cpp): every function within
-// 0.5 LSB, i.e. correctly rounded from an internal result good to ~1e−9 (Q2.30 or finer: CORDIC
-// with 30 iterations for atan2, Taylor polynomials of degree 10–11 for sin/cos, a 13-entry table
+// 0.5 LSB, i.e. correctly rounded from an internal result good to ~1e−9 (Q2.30 or finer: for
+// atan2 a 17-entry table of atan(i/16) and degree 5 on the rest, Taylor polynomials of degree 10–11 for sin/cos, a 13-entry table
 // and degree 4 for exp — 0.50006 LSB at every input, 2.2e−9 relative above 1 — a 32-entry table
 // and degree 5 for log), plus, for results above 1, 2.2e−9 (exp) and 5e−9 (pow, |b| ≤ 4) relative.
 // ÷ and sqrt are exact (the correctly rounded quotient and root, bit for bit those of 64-bit
@@ -65,13 +65,15 @@
 // step). M3/M4 multiply 32×32→64 in one instruction (SMULL/UMULL); ARMv6-M
 // (Cortex-M0) has no such product, and every one here is formed from four 16×16 MULS instead of
 // the generic 64×64 library multiply. Instructions per call on the firmware images (QEMU,
-// `bench primitive`), Cortex-M3 / M0: × 14 / 75, ÷ 68 / 383, sqrt 127 / 549, exp 99 / 443,
-// log 105 / 476, sin 146 / 627, atan2 409 / 526 (CORDIC), pow 285 / 1308. The math helpers are
+// `bench primitive`, through a function pointer), Cortex-M3 / M0: × 16 / 71, ÷ 72 / 413,
+// sqrt 131 / 556, exp 105 / 462, log 110 / 490, sin 155 / 664, atan2 178 / 1036, pow 290 / 1320.
+// A learned model's RBF sums (math::rbf_sum) and vector quotients (math::divide) have forms of
+// their own here (below), with the same or better accuracy for fewer instructions. The math helpers are
 // out of line (one copy per image). Tables should still hold reciprocals (multiply by 1/scale
 // instead of dividing by scale) wherever the value is known in advance.
 //
-// Rounding of internal right shifts uses only non-negative operands; the CORDIC loop relies on
-// arithmetic right shift of negative integers (implementation-defined before C++20, arithmetic
+// Rounding right shifts use only non-negative operands; atan2's polynomial and the RBF sum's
+// distances rely on arithmetic right shift of negative integers (implementation-defined before C++20, arithmetic
 // on every compiler roam supports; a static_assert checks it).
 //
 // Formulas: docs/algorithm.md §8.
@@ -164,7 +166,6 @@ constexpr std::int64_t kLn2Q58 = 199786072581291495;       // ln 2 · 2^58
 constexpr std::int64_t kInvLn2Q30 = 1549082005;            // 1/ln 2 · 2^30
 constexpr std::int64_t kHalfPiQ62 = 7244019458077122842;   // π/2 · 2^62
 constexpr std::int64_t kTwoOverPiQ30 = 683565276;          // 2/π · 2^30
-constexpr std::int32_t kHalfPiQ29 = 843314857;             // π/2 · 2^29
 constexpr std::int32_t kOneQ30 = std::int32_t(1) << 30;
 
 // log: for m in [1 + i/32, 1 + (i+1)/32), kLogRecip[i] ≈ 1/(1 + (i + 1/2)/32) · 2^30 and
@@ -186,12 +187,14 @@ inline constexpr std::int32_t kExpSixteenthsQ30[13] = {
     737971244,  785566300,  836230973,  890163238,  947573834,  1008687096, 1073741824,
     1142992222, 1216708887, 1295179868, 1378711793, 1467631064, 1562285135};
 
-// CORDIC: atan(2^−i) · 2^29, i = 0 … 29.
-constexpr std::int32_t kAtanQ29[30] = {
-    421657428, 248918915, 131521918, 66762579, 33510843, 16771758, 8387925, 4194219,
-    2097141,   1048575,   524288,    262144,   131072,   65536,    32768,   16384,
-    8192,      4096,      2048,      1024,     512,      256,      128,     64,
-    32,        16,        8,         4,        2,        1};
+// atan2: atan(i/16) · 2^30, i = 0 … 16, and constants, correctly rounded.
+inline constexpr std::int32_t kAtanSixteenthsQ30[17] = {
+    0,         67021687,  133525159, 199015846, 263043837, 325220151, 385227074, 442822340, 497837829,
+    550173994, 599791448, 646701114, 690954054, 732631822, 771837835, 808690030, 843314857};
+constexpr std::int64_t kHalfPiQ30 = 1686629713;  // π/2 · 2^30
+constexpr std::int64_t kPiQ30 = 3373259426;      // π · 2^30
+constexpr std::int32_t kThirdQ30 = 357913941;    // 1/3 · 2^30
+constexpr std::int32_t kFifthQ31 = 429496730;    // 1/5 · 2^31
 
 // The RBF kernel's exponential: 2^(−(i + 1/2)/32) · 2^31, i = 0 … 31, correctly rounded.
 inline constexpr std::uint32_t kExp2NegMidQ31[32] = {
@@ -281,12 +284,11 @@ constexpr std::uint32_t reciprocal_q31(std::uint32_t dn) {
 
 /// floor(num / d) for d ≥ 1 when the quotient is below 2^32, else 2^32 (the caller saturates):
 /// a quotient from the reciprocal, then corrected exactly by the remainder — the result of a
-/// 64-by-32-bit division, without one (software on every Cortex-M). num < 2^60. For cores
-/// without a divide instruction (Cortex-M0) and the host.
-ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t divide_u64_u32_reciprocal(std::uint64_t num, std::uint32_t d) {
+/// 64-by-32-bit division, without one (software on every Cortex-M). num < 2^60.
+/// divide_by_reciprocal: the quotient given d's leading zeros s and y = reciprocal_q31(d << s): one reciprocal serves
+/// every division by the same d (math::divide).
+constexpr std::uint64_t divide_by_reciprocal(std::uint64_t num, std::uint32_t d, int s, std::uint32_t y) {
   if ((num >> 32) >= d) return std::uint64_t(1) << 32;
-  const int s = clz32(d);
-  const std::uint32_t y = reciprocal_q31(d << s);
   // q ≈ num · 2^s / dn = num · y · 2^(s − 63), num in 32-bit words (num >> 32 < d < 2^32).
   const std::uint64_t t = (mul_u32(std::uint32_t(num >> 32), y) << 1) + (mul_u32(std::uint32_t(num), y) >> 31);
   const std::uint64_t qe = t >> (32 - s);
@@ -302,6 +304,14 @@ ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t divide_u64_u32_reciprocal(std::ui
     r -= d;
   }
   return q;
+}
+
+/// divide_u64_u32_reciprocal: the same with its own reciprocal, for cores without a divide
+/// instruction (Cortex-M0) and the host.
+ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t divide_u64_u32_reciprocal(std::uint64_t num, std::uint32_t d) {
+  if ((num >> 32) >= d) return std::uint64_t(1) << 32;
+  const int s = clz32(d);
+  return divide_by_reciprocal(num, d, s, reciprocal_q31(d << s));
 }
 
 /// The same quotient from two 32-by-16-bit digit divisions (Knuth's algorithm D with base 2^16:
@@ -721,52 +731,34 @@ class Fixed {
   }
 
   ROAM_FIXED_OUT_OF_LINE static constexpr Storage atan2_raw(Storage ya, Storage xa) {
+    using fixed_detail::divide_u64_u32;
     if (ya == 0 && xa == 0) return 0;
-    std::int64_t x = xa;
-    std::int64_t y = ya;
-    std::int32_t z = 0;  // Q.29
-    // Into the right half-plane (CORDIC converges for |angle| < 1.74).
-    if (x < 0) {
-      const std::int64_t t = x;
-      if (y >= 0) {  // turn by −π/2
-        x = y;
-        y = -t;
-        z = fixed_detail::kHalfPiQ29;
-      } else {  // turn by +π/2
-        x = -y;
-        y = t;
-        z = -fixed_detail::kHalfPiQ29;
-      }
+    // The first octant: t = lo/hi ∈ [0, 1] in Q.29, then atan t = atan(i/16) + atan δ with
+    // i = round(16 t), δ = (t − i/16) / (1 + t·i/16), |δ| ≤ 1/32 (tan of the difference), and
+    // atan δ = δ − δ³/3 + δ⁵/5 (truncation < 4e−12). Then the octant and the quadrant.
+    std::uint32_t ax = std::uint32_t(fixed_detail::magnitude(xa));
+    std::uint32_t ay = std::uint32_t(fixed_detail::magnitude(ya));
+    if (ax >= (1u << 30) || ay >= (1u << 30)) {  // keeps lo · 2^29 below 2^59
+      ax = (ax + 1) >> 1;
+      ay = (ay + 1) >> 1;
     }
-    // Scale so that max(|x|, |y|) < 2^29: with the CORDIC gain 1.647 and a factor √2 the
-    // iterates stay below 2^31.
-    const std::uint64_t m = fixed_detail::magnitude(x) > fixed_detail::magnitude(y)
-                                ? fixed_detail::magnitude(x)
-                                : fixed_detail::magnitude(y);
-    const int shift = fixed_detail::bit_length(m) - 29;
-    if (shift > 0) {
-      x = fixed_detail::round_shift(x, shift);
-      y = fixed_detail::round_shift(y, shift);
-    } else {
-      x = fixed_detail::scale_up(x, -shift);
-      y = fixed_detail::scale_up(y, -shift);
-    }
-    std::int32_t xi = std::int32_t(x);
-    std::int32_t yi = std::int32_t(y);
-    for (int i = 0; i < 30; ++i) {
-      const std::int32_t xs = xi >> i;
-      const std::int32_t ys = yi >> i;
-      if (yi > 0) {
-        xi += ys;
-        yi -= xs;
-        z += fixed_detail::kAtanQ29[i];
-      } else {
-        xi -= ys;
-        yi += xs;
-        z -= fixed_detail::kAtanQ29[i];
-      }
-    }
-    return Storage(fixed_detail::round_shift(z, 29 - FracBits));
+    const bool swap = ay > ax;
+    const std::uint32_t lo = swap ? ax : ay, hi = swap ? ay : ax;  // hi ≥ 1
+    const std::uint32_t t = std::uint32_t(divide_u64_u32((std::uint64_t(lo) << 29) + hi / 2, hi));  // ≤ 2^29
+    const std::uint32_t i = (t + (1u << 24)) >> 25;
+    const std::int32_t num = std::int32_t(t) - std::int32_t(i << 25);                   // Q.29, |num| ≤ 2^24
+    const std::uint32_t den = (1u << 29) + std::uint32_t((std::uint64_t(t) * i) >> 4);  // Q.29, ≤ 2^30
+    const std::int32_t dm = std::int32_t(divide_u64_u32((fixed_detail::magnitude(num) << 30) + den / 2, den));
+    const std::int32_t d = num < 0 ? -dm : dm;  // δ in Q.30, |δ| ≤ 2^25
+    using fixed_detail::mul_s32;
+    const std::int32_t d2 = std::int32_t(mul_s32(d, d) >> 30);                                   // ≤ 2^20
+    const std::int32_t q = std::int32_t(fixed_detail::kThirdQ30 - (mul_s32(d2, fixed_detail::kFifthQ31) >> 31));  // 1/3 − δ²/5
+    const std::int32_t c = std::int32_t(mul_s32(d, std::int32_t(mul_s32(d2, q) >> 30)) >> 30);  // δ³/3 − δ⁵/5
+    std::int64_t z = std::int64_t(fixed_detail::kAtanSixteenthsQ30[i]) + d - c;
+    if (swap) z = fixed_detail::kHalfPiQ30 - z;
+    if (xa < 0) z = fixed_detail::kPiQ30 - z;
+    if (ya < 0) z = -z;
+    return Storage(fixed_detail::round_shift(z, 30 - FracBits));
   }
 
   Storage raw_ = 0;
@@ -874,6 +866,35 @@ struct RbfSumImpl<Fixed<Storage, FracBits>, D> {
       return T::saturate(fixed_detail::round_shift(sum, FracBits));
     }
   }
+};
+
+/// math::divide for fixed point: every coefficient's quotient exactly as Fixed's ÷ gives it
+/// (correctly rounded, saturated and counted alike), from one reciprocal of the divisor shared
+/// by all of them — a multiply and an exact correction each instead of a division each. Not
+/// where the CPU divides (Cortex-M3/M4: UDIV), whose ÷ is already cheaper than the shared
+/// reciprocal's Newton steps for two or three coefficients (measured: 427 → 481 instructions
+/// for a 2D unit vector on the M3, 1,975 → 1,807 on the M0); the quotients are the same.
+template <typename Storage, int FracBits, int D>
+struct QuotientImpl<Fixed<Storage, FracBits>, D> {
+  using T = Fixed<Storage, FracBits>;
+#if defined(__ARM_FEATURE_IDIV) && defined(__arm__)
+  static Vector<T, D> run(const Vector<T, D>& v, T b) { return v / b; }
+#else
+  ROAM_FIXED_OUT_OF_LINE static Vector<T, D> run(const Vector<T, D>& v, T b) {
+    if (b.raw() == 0) return v / b;  // ÷ 0: each coefficient's own saturation
+    const std::uint32_t d = std::uint32_t(fixed_detail::magnitude(b.raw()));
+    const int s = fixed_detail::clz32(d);
+    const std::uint32_t y = fixed_detail::reciprocal_q31(d << s);
+    Vector<T, D> q;
+    for (int i = 0; i < D; ++i) {
+      const std::int32_t a = v[i].raw();
+      const std::uint64_t n = fixed_detail::magnitude(a) << FracBits;
+      const std::int64_t m = std::int64_t(fixed_detail::divide_by_reciprocal(n + d / 2, d, s, y));
+      q[i] = T::saturate((a < 0) != (b.raw() < 0) ? -m : m);
+    }
+    return q;
+  }
+#endif
 };
 }  // namespace detail
 }  // namespace math

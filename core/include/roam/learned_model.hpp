@@ -117,7 +117,7 @@ inline Surface<S, D> cell_surface(const LearnedModel<S, D>& m, int k, const Vect
     s.reference_direction = Vector<S, D>::Unit(0);
     return s;
   }
-  const Vector<S, D> u = rel / rho;
+  const Vector<S, D> u = math::divide(rel, rho);
   // The ray meets the mid-plane toward c_j at t = ½‖c_j − c‖² / (u·(c_j − c)). The nearest
   // face is found by cross-multiplying (no division, no overflow as u·(c_j − c) → 0), then
   // divided once.
@@ -146,13 +146,13 @@ inline Surface<S, D> cell_surface(const LearnedModel<S, D>& m, int k, const Vect
     const Vector<S, D> to_j = row<S, D>(m.centers, j) - c;
     const S dist = math::norm(to_j);
     if (!(dist > S(0))) continue;
-    const Vector<S, D> n_j = to_j / dist;
+    const Vector<S, D> n_j = math::divide(to_j, dist);
     const S beyond = projected * u.dot(n_j) - S(0.5) * dist;  // signed distance of x̌ to the plane
     if (!(beyond > S(0))) continue;
     tangent += beyond * log_map(u, n_j);
     total += beyond;
   }
-  const Vector<S, D> outward = total > S(0) ? exp_map(u, Vector<S, D>(tangent / total)) : u;
+  const Vector<S, D> outward = total > S(0) ? exp_map(u, math::divide(tangent, total)) : u;
   s.normal = -outward;  // into the free interior of the cell
   return s;
 }
@@ -161,7 +161,7 @@ template <typename S, int D>
 inline Vector<S, D> to_physical_direction(const LearnedModel<S, D>& m, const Vector<S, D>& d) {
   const Vector<S, D> v = d.cwiseProduct(Eigen::Map<const Vector<S, D>>(m.position_scale));
   const S n = math::norm(v);
-  return n > S(0) ? Vector<S, D>(v / n) : Vector<S, D>::Zero();
+  return n > S(0) ? math::divide(v, n) : Vector<S, D>::Zero();
 }
 
 /// Depth of the transition at a face, as a fraction of half the distance between the two
@@ -410,7 +410,7 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
     // Outside the regions: from the border's direction toward the center, over the shell —
     // but not near a child face, where both sides must agree on g_c.
     out.status |= kInfoOutsideRegions;
-    const Vector<S, D> inward = (detail::row<S, D>(m.centers, k) - xn) / rho;
+    const Vector<S, D> inward = math::divide(Vector<S, D>(detail::row<S, D>(m.centers, k) - xn), rho);
     S blend = math::min(S(1), (rho - m.region_radius) / m.shell_width);
     if (total > S(0)) blend *= (total - fb.child) / total;
     dir = exp_map(conv, blend * log_map(conv, inward));

@@ -198,6 +198,21 @@ inline S rbf_sum(S bias, S root_gamma, const Vector<S, D>& x, const S* points, c
 }
 
 namespace detail {
+template <typename S, int D>
+struct QuotientImpl {
+  static Vector<S, D> run(const Vector<S, D>& v, S b) { return v / b; }
+};
+}  // namespace detail
+
+/// v / b, coefficient by coefficient: exactly that for float and double. Fixed point
+/// specializes `math::detail::QuotientImpl` (roam/fixed_point.hpp) to give the same quotients
+/// from one shared reciprocal of b (on a Cortex-M3 a third of the instructions of D divisions).
+template <typename S, int D>
+inline Vector<S, D> divide(const Vector<S, D>& v, S b) {
+  return detail::QuotientImpl<S, D>::run(v, b);
+}
+
+namespace detail {
 /// True when v ≠ 0 and every coefficient lies strictly inside (−h, h). (Compares instead of
 /// taking abs, which saturates — and counts — at a fixed-point type's lowest().)
 template <typename S, int D>
@@ -233,8 +248,8 @@ inline Vector<S, D> unit(const Vector<S, D>& v, S n) {
     return v / n;
   } else {
     const Vector<S, D> u = detail::doubled_up_to(v, S(0.5));
-    if (u == v) return v / n;  // long enough already: the caller's norm is as good (no second norm)
-    return u / norm(u);
+    if (u == v) return divide(v, n);  // long enough already: the caller's norm is as good (no second norm)
+    return divide(u, norm(u));
   }
 }
 
