@@ -61,6 +61,17 @@ static_assert(!roam::is_fixed_point_v<float> && !roam::is_fixed_point_v<double> 
 
 double err_lsb(Q got, double want) { return std::abs(double(got) - want) / kLsb; }
 
+/// splitmix64: deterministic pseudo-random 64-bit values from a seed.
+struct SplitMix64 {
+  std::uint64_t state;
+  std::uint64_t operator()() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15u);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9u;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBu;
+    return z ^ (z >> 31);
+  }
+};
+
 }  // namespace
 
 TEST_CASE("fixed point: construction, conversion and rounding") {
@@ -348,13 +359,7 @@ TEST_CASE("fixed point: division and square root equal the exact integer results
     const std::uint64_t a = roam::fixed_detail::divide_u64_u32_reciprocal(n, d);
     return a == roam::fixed_detail::divide_u64_u32_digits(n, d) ? a : ~std::uint64_t(0);
   };
-  std::uint64_t state = 0x9E3779B97F4A7C15u;
-  auto next = [&state] {  // splitmix64: deterministic
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15u);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9u;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBu;
-    return z ^ (z >> 31);
-  };
+  SplitMix64 next{0x9E3779B97F4A7C15u};
   auto want_div = [](std::uint64_t n, std::uint64_t d) {
     const std::uint64_t q = n / d;
     return q >= (std::uint64_t(1) << 32) ? std::uint64_t(1) << 32 : q;
@@ -950,13 +955,7 @@ TEST_CASE("fixed point: ROAM deep inside a huge ellipse keeps the speed and matc
 }
 
 TEST_CASE("fixed point: the RBF sum and its kernel exponential against double") {
-  std::uint64_t state = 0x2545F4914F6CDD1Du;
-  auto next = [&state] {  // splitmix64: deterministic
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15u);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9u;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBu;
-    return z ^ (z >> 31);
-  };
+  SplitMix64 next{0x2545F4914F6CDD1Du};
   // The kernel e^(−d / 2^48) · 2^16 at every Q16.16 exponent in [0, 24) (d = raw · 2^32) and at
   // two million random d up to 80 (three coordinates of 5), against double.
   double worst = 0;
@@ -1025,13 +1024,7 @@ TEST_CASE("fixed point: the RBF sum and its kernel exponential against double") 
 }
 
 TEST_CASE("fixed point: math::divide gives ÷'s quotients, saturations and counts") {
-  std::uint64_t state = 0x5DEECE66Du;
-  auto next = [&state] {  // splitmix64: deterministic
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15u);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9u;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBu;
-    return z ^ (z >> 31);
-  };
+  SplitMix64 next{0x5DEECE66Du};
   const std::int32_t lo = std::numeric_limits<std::int32_t>::min(), hi = std::numeric_limits<std::int32_t>::max();
   const std::int32_t special[] = {0, 1, -1, 2, 65535, 65536, -65536, 65537, hi, lo, lo + 1, 1 << 30, -(1 << 30)};
   auto pick = [&](int i) {
