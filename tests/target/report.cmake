@@ -104,7 +104,7 @@ set(text_target_m0_q16 32768)
 set(text_hold_m4f_float 54500)  # 53,456 B measured
 set(text_hold_m4f_float_os 36100)  # 35,416 B (newlib's float libm is ~7 KiB of it)
 set(text_hold_m3_q16 58300)  # 57,196 B
-set(text_hold_m0_q16 63800)  # 62,528 B
+set(text_hold_m0_q16 63800)  # 62,512 B
 set(text_hold_m3_q16_os 32768)  # met: 31,108 B
 set(text_hold_m0_q16_os 32768)  # met: 31,960 B
 foreach(image IN LISTS IMAGES)

@@ -43,9 +43,9 @@
 // evaluation with GCC's -mgeneral-regs-only, which rejects any floating-point instruction.
 // Accuracy in Q16.16 (measured by tests/unit/test_fixed_point.cpp): every function within
 // 0.5 LSB, i.e. correctly rounded from an internal result good to ~1e−9 (Q2.30 or finer: for
-// atan2 a 17-entry table of atan(i/16) and degree 5 on the rest, Taylor polynomials of degree 10–11 for sin/cos, a 13-entry table
-// and degree 4 for exp — 0.50006 LSB at every input, 2.2e−9 relative above 1 — a 32-entry table
-// and degree 5 for log), plus, for results above 1, 2.2e−9 (exp) and 5e−9 (pow, |b| ≤ 4) relative.
+// atan2 a 17-entry table of atan(i/16) and degree 5 on the rest, Taylor polynomials of degree
+// 10–11 for sin/cos, a 13-entry table and degree 4 for exp — 0.50006 LSB at every input, 2.2e−9
+// relative above 1 — a 32-entry table and degree 5 for log), plus, for results above 1, 2.2e−9 (exp) and 5e−9 (pow, |b| ≤ 4) relative.
 // ÷ and sqrt are exact (the correctly rounded quotient and root, bit for bit those of 64-bit
 // integer division and a digit-by-digit root: tested at every divisor near a power of two,
 // every divisor below 2^16, every radicand below 2^22 and millions of random operands).
@@ -68,13 +68,13 @@
 // `bench primitive`, through a function pointer), Cortex-M3 / M0: × 16 / 71, ÷ 72 / 413,
 // sqrt 131 / 556, exp 105 / 462, log 110 / 490, sin 155 / 664, atan2 178 / 1036, pow 290 / 1320.
 // A learned model's RBF sums (math::rbf_sum) and vector quotients (math::divide) have forms of
-// their own here (below), with the same or better accuracy for fewer instructions. The math helpers are
-// out of line (one copy per image). Tables should still hold reciprocals (multiply by 1/scale
+// their own here (below), as accurate or more for fewer instructions. The math helpers are out
+// of line (one copy per image). Tables should still hold reciprocals (multiply by 1/scale
 // instead of dividing by scale) wherever the value is known in advance.
 //
 // Rounding right shifts use only non-negative operands; atan2's polynomial and the RBF sum's
-// distances rely on arithmetic right shift of negative integers (implementation-defined before C++20, arithmetic
-// on every compiler roam supports; a static_assert checks it).
+// distances rely on arithmetic right shift of negative integers (implementation-defined before
+// C++20, arithmetic on every compiler roam supports; a static_assert checks it).
 //
 // Formulas: docs/algorithm.md §8.
 #ifndef ROAM_FIXED_POINT_HPP_INCLUDED
@@ -285,8 +285,8 @@ constexpr std::uint32_t reciprocal_q31(std::uint32_t dn) {
 /// floor(num / d) for d ≥ 1 when the quotient is below 2^32, else 2^32 (the caller saturates):
 /// a quotient from the reciprocal, then corrected exactly by the remainder — the result of a
 /// 64-by-32-bit division, without one (software on every Cortex-M). num < 2^60.
-/// divide_by_reciprocal: the quotient given d's leading zeros s and y = reciprocal_q31(d << s): one reciprocal serves
-/// every division by the same d (math::divide).
+/// divide_by_reciprocal: the quotient given d's leading zeros s and y = reciprocal_q31(d << s),
+/// so that one reciprocal serves every division by the same d (math::divide).
 constexpr std::uint64_t divide_by_reciprocal(std::uint64_t num, std::uint32_t d, int s, std::uint32_t y) {
   if ((num >> 32) >= d) return std::uint64_t(1) << 32;
   // q ≈ num · 2^s / dn = num · y · 2^(s − 63), num in 32-bit words (num >> 32 < d < 2^32).
@@ -751,8 +751,8 @@ class Fixed {
     const std::int32_t dm = std::int32_t(divide_u64_u32((fixed_detail::magnitude(num) << 30) + den / 2, den));
     const std::int32_t d = num < 0 ? -dm : dm;  // δ in Q.30, |δ| ≤ 2^25
     using fixed_detail::mul_s32;
-    const std::int32_t d2 = std::int32_t(mul_s32(d, d) >> 30);                                   // ≤ 2^20
-    const std::int32_t q = std::int32_t(fixed_detail::kThirdQ30 - (mul_s32(d2, fixed_detail::kFifthQ31) >> 31));  // 1/3 − δ²/5
+    const std::int32_t d2 = std::int32_t(mul_s32(d, d) >> 30);  // δ², ≤ 2^20
+    const std::int32_t q = fixed_detail::kThirdQ30 - std::int32_t(mul_s32(d2, fixed_detail::kFifthQ31) >> 31);  // 1/3 − δ²/5
     const std::int32_t c = std::int32_t(mul_s32(d, std::int32_t(mul_s32(d2, q) >> 30)) >> 30);  // δ³/3 − δ⁵/5
     std::int64_t z = std::int64_t(fixed_detail::kAtanSixteenthsQ30[i]) + d - c;
     if (swap) z = fixed_detail::kHalfPiQ30 - z;
@@ -820,7 +820,7 @@ constexpr std::uint32_t rbf_kernel(std::uint64_t d) {
 /// the raw values, exact: no saturation of x − s), the terms c_i · e^(−d_i) summed in 64 bits
 /// and rounded once at the end (saturated and counted then, as a sum of saturating additions
 /// would be). A point with some |√γ (x − s)_j| ≥ 5 adds nothing (e^(−25) is below half an LSB).
-/// The term-by-term form rounded four times per term.
+/// (Term by term, each term would be rounded four times.)
 template <typename Storage, int FracBits, int D>
 struct RbfSumImpl<Fixed<Storage, FracBits>, D> {
   using T = Fixed<Storage, FracBits>;
