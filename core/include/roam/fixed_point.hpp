@@ -309,7 +309,6 @@ constexpr std::uint64_t divide_by_reciprocal(std::uint64_t num, std::uint32_t d,
 /// divide_u64_u32_reciprocal: the same with its own reciprocal, for cores without a divide
 /// instruction (Cortex-M0) and the host.
 ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t divide_u64_u32_reciprocal(std::uint64_t num, std::uint32_t d) {
-  if ((num >> 32) >= d) return std::uint64_t(1) << 32;
   const int s = clz32(d);
   return divide_by_reciprocal(num, d, s, reciprocal_q31(d << s));
 }
@@ -827,12 +826,7 @@ struct RbfSumImpl<Fixed<Storage, FracBits>, D> {
   ROAM_FIXED_OUT_OF_LINE static T run(T bias, T root_gamma, const Vector<T, D>& x, const T* points,
                                       const T* coefficients, std::uint32_t count) {
     if constexpr (FracBits < 12 || FracBits > 20) {
-      T sum = bias;
-      for (std::uint32_t i = 0; i < count; ++i) {
-        const Eigen::Map<const Vector<T, D>> s(points + static_cast<std::ptrdiff_t>(i) * D);
-        sum += coefficients[i] * exp(-(root_gamma * (x - s)).squaredNorm());
-      }
-      return sum;
+      return rbf_sum_term_by_term(bias, root_gamma, x, points, coefficients, count);
     } else {
       using fixed_detail::mul_s32;
       const std::int32_t g = root_gamma.raw();
@@ -873,13 +867,12 @@ struct RbfSumImpl<Fixed<Storage, FracBits>, D> {
 /// by all of them — a multiply and an exact correction each instead of a division each. Not
 /// where the CPU divides (Cortex-M3/M4: UDIV), whose ÷ is already cheaper than the shared
 /// reciprocal's Newton steps for two or three coefficients (measured: 427 → 481 instructions
-/// for a 2D unit vector on the M3, 1,975 → 1,807 on the M0); the quotients are the same.
+/// for a 2D unit vector on the M3, 1,975 → 1,807 on the M0): there the generic v / b stays. The
+/// quotients are the same either way.
+#if !(defined(__ARM_FEATURE_IDIV) && defined(__arm__))
 template <typename Storage, int FracBits, int D>
 struct QuotientImpl<Fixed<Storage, FracBits>, D> {
   using T = Fixed<Storage, FracBits>;
-#if defined(__ARM_FEATURE_IDIV) && defined(__arm__)
-  static Vector<T, D> run(const Vector<T, D>& v, T b) { return v / b; }
-#else
   ROAM_FIXED_OUT_OF_LINE static Vector<T, D> run(const Vector<T, D>& v, T b) {
     if (b.raw() == 0) return v / b;  // ÷ 0: each coefficient's own saturation
     const std::uint32_t d = std::uint32_t(fixed_detail::magnitude(b.raw()));
@@ -894,8 +887,8 @@ struct QuotientImpl<Fixed<Storage, FracBits>, D> {
     }
     return q;
   }
-#endif
 };
+#endif
 }  // namespace detail
 }  // namespace math
 

@@ -170,17 +170,24 @@ inline typename Derived::Scalar norm(const Eigen::MatrixBase<Derived>& v) {
 }
 
 namespace detail {
+/// rbf_sum term by term in the scalar's own arithmetic (the generic form).
+template <typename S, int D>
+inline S rbf_sum_term_by_term(S bias, S root_gamma, const Vector<S, D>& x, const S* points,
+                              const S* coefficients, std::uint32_t count) {
+  S sum = bias;
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const Eigen::Map<const Vector<S, D>> s(points + static_cast<std::ptrdiff_t>(i) * D);
+    const S d2 = (root_gamma * (x - s)).squaredNorm();
+    sum += coefficients[i] * kernel_exp(-d2);
+  }
+  return sum;
+}
+
 template <typename S, int D>
 struct RbfSumImpl {
   static S run(S bias, S root_gamma, const Vector<S, D>& x, const S* points, const S* coefficients,
                std::uint32_t count) {
-    S sum = bias;
-    for (std::uint32_t i = 0; i < count; ++i) {
-      const Eigen::Map<const Vector<S, D>> s(points + static_cast<std::ptrdiff_t>(i) * D);
-      const S d2 = (root_gamma * (x - s)).squaredNorm();
-      sum += coefficients[i] * kernel_exp(-d2);
-    }
-    return sum;
+    return rbf_sum_term_by_term(bias, root_gamma, x, points, coefficients, count);
   }
 };
 }  // namespace detail
