@@ -61,10 +61,10 @@ set(hold_m3_ellipse_roam 546)  # 5.35x
 set(hold_m3_learned 422)  # 4.12x
 set(hold_m3_learned_two_obstacles 423)  # 4.14x
 set(hold_m3_arm_step 618)  # 6.05x
-set(hold_m0_ellipse_roam 2295)  # 22.49x
-set(hold_m0_learned 1746)  # 17.11x
-set(hold_m0_learned_two_obstacles 1777)  # 17.42x
-set(hold_m0_arm_step 2506)  # 24.56x
+set(hold_m0_ellipse_roam 2251)  # 22.07x
+set(hold_m0_learned 1731)  # 16.97x
+set(hold_m0_learned_two_obstacles 1752)  # 17.18x
+set(hold_m0_arm_step 2461)  # 24.13x
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   set(hold_m3_os_${w} 100000)  # reported only
   set(hold_m0_os_${w} 100000)
@@ -104,9 +104,9 @@ set(text_target_m0_q16 32768)
 set(text_hold_m4f_float 54500)  # 53,456 B measured
 set(text_hold_m4f_float_os 36100)  # 35,416 B (newlib's float libm is ~7 KiB of it)
 set(text_hold_m3_q16 58300)  # 57,196 B
-set(text_hold_m0_q16 63800)  # 62,512 B
+set(text_hold_m0_q16 63600)  # 62,376 B
 set(text_hold_m3_q16_os 32768)  # met: 31,108 B
-set(text_hold_m0_q16_os 32768)  # met: 31,960 B
+set(text_hold_m0_q16_os 32768)  # met: 31,952 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
   limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})

@@ -65,8 +65,8 @@
 // step). M3/M4 multiply 32×32→64 in one instruction (SMULL/UMULL); ARMv6-M
 // (Cortex-M0) has no such product, and every one here is formed from four 16×16 MULS instead of
 // the generic 64×64 library multiply. Instructions per call on the firmware images (QEMU,
-// `bench primitive`, through a function pointer), Cortex-M3 / M0: × 16 / 71, ÷ 72 / 413,
-// sqrt 131 / 556, exp 105 / 462, log 110 / 490, sin 155 / 664, atan2 178 / 1036, pow 290 / 1320.
+// `bench primitive`, through a function pointer), Cortex-M3 / M0: × 16 / 70, ÷ 72 / 386,
+// sqrt 131 / 555, exp 105 / 462, log 110 / 488, sin 155 / 663, atan2 178 / 981, pow 290 / 1320.
 // A learned model's RBF sums (math::rbf_sum) and vector quotients (math::divide) have forms of
 // their own here (below), as accurate or more for fewer instructions. The math helpers are out
 // of line (one copy per image). Tables should still hold reciprocals (multiply by 1/scale
