@@ -237,7 +237,7 @@ int firmware_main() {
   bench("learned_obstacles", lo, hi, control_step);
 
   const bool arm_reached = arm_bench::run(g_obstacles);
-  if constexpr (kFixed) bench_primitives();  // float's are libm's (and would link more of it)
+  if constexpr (kFixed) bench_primitives();  // float's: a few FPU instructions each (not worth the M4F's text)
 
   const int status = reached && arm_reached ? 0 : 1;
   line.text("done status=").integer(status).text(" fixed_point_overflows=").integer(roam::fixed_point_overflows());

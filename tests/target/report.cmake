@@ -40,31 +40,35 @@ endforeach()
 # and 2,000 — the 4,648 is 4,392 + what the one-scale Angle model costs: 4 clusters of ~26
 # support vectors instead of 6 of ~22, the model and not the code changed), the learned model
 # alone ≤ 2,500 (met: 2,147), and the arm cycle's 8,000, missed (10,580). The continuous learned
-# field (face bands and the blended speed, docs/algorithm.md §6.10) costs ~5%: learned + two
-# obstacles 4,648 → 4,906, now a miss held at 5,000; the learned model alone 2,147 → 2,403.
+# field (face bands and the blended speed, docs/algorithm.md §6.10) cost ~5%: learned + two
+# obstacles 4,648 → 4,906, the learned model alone 2,147 → 2,403. roam's own float sin, cos,
+# atan2, exp, log, pow (roam/float_math.hpp) instead of newlib's won more back: learned + two
+# obstacles 4,904 → 4,335 (met again), one ellipse 1,050 → 882, arm cycle 10,814 → 9,237.
 string(JSON m4f_obstacles GET "${report}" images m4f_float evaluation learned_two_obstacles instructions_mean)
 string(JSON m4f_ellipse GET "${report}" images m4f_float evaluation ellipse_roam instructions_mean)
 string(JSON m4f_arm GET "${report}" images m4f_float evaluation arm_step instructions_mean)
-limit("M4F float learned + two obstacles instructions" ${m4f_obstacles} 4750 5000)
+limit("M4F float learned + two obstacles instructions" ${m4f_obstacles} 4750 4750)
 limit("M4F float one ellipse instructions" ${m4f_ellipse} 1100 1100)
 string(JSON m4f_learned GET "${report}" images m4f_float evaluation learned instructions_mean)
 limit("M4F float learned model alone instructions" ${m4f_learned} 2500 2500)
-limit("M4F float arm cycle instructions" ${m4f_arm} 8000 11200)
+limit("M4F float arm cycle instructions" ${m4f_arm} 8000 9400)
 
 # Q16.16 against the M4F float, per workload: M3 ≤ 3×, M0 ≤ 5× (hundredths).
 # Held about 2% above the measured ratio (M3 / M0, hundredths of the M4F's count). Since the
 # fixed-point RBF sum, the table-and-polynomial atan2 and math::divide (this order): M3 learned
 # 5.40x -> 4.39x -> 4.11x -> 4.12x, with two obstacles 5.15x -> 4.65x -> 4.11x -> 4.14x; the M0's
 # atan2 costs twice the CORDIC's (two divisions without a divide instruction), the shared
-# reciprocal of math::divide wins part of it back.
-set(hold_m3_ellipse_roam 546)  # 5.35x
-set(hold_m3_learned 422)  # 4.12x
-set(hold_m3_learned_two_obstacles 423)  # 4.14x
-set(hold_m3_arm_step 618)  # 6.05x
-set(hold_m0_ellipse_roam 2251)  # 22.07x
-set(hold_m0_learned 1731)  # 16.97x
-set(hold_m0_learned_two_obstacles 1752)  # 17.18x
-set(hold_m0_arm_step 2461)  # 24.13x
+# reciprocal of math::divide wins part of it back. Then the M4F got faster (its own float math,
+# above) with the Q16.16 counts unchanged: M3 4.14x -> 4.67x with two obstacles, 5.35x -> 6.37x
+# one ellipse, 6.05x -> 7.08x the arm cycle.
+set(hold_m3_ellipse_roam 650)  # 6.37x
+set(hold_m3_learned 425)  # 4.16x
+set(hold_m3_learned_two_obstacles 477)  # 4.67x
+set(hold_m3_arm_step 722)  # 7.08x
+set(hold_m0_ellipse_roam 2680)  # 26.27x
+set(hold_m0_learned 1750)  # 17.15x
+set(hold_m0_learned_two_obstacles 1982)  # 19.43x
+set(hold_m0_arm_step 2882)  # 28.25x
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   set(hold_m3_os_${w} 100000)  # reported only
   set(hold_m0_os_${w} 100000)
@@ -94,15 +98,16 @@ endforeach()
 
 # Image text: M3 and M0 ≤ 32 KiB, M4F ≤ 28 KiB (the whole image: core, model, two scenes, the
 # arm and the measuring harness, which divides 64-bit numbers by shift and subtract instead of
-# linking the C library's __aeabi_uldivmod: board/divide.hpp). Met at -Os on the M3 and the M0.
+# linking the C library's __aeabi_uldivmod: board/divide.hpp). Met at -Os on all three (the
+# M4F's since core stopped linking newlib's float libm, ~8.8 KiB of it).
 set(text_target_m3_q16_os 32768)
 set(text_target_m0_q16_os 32768)
 set(text_target_m4f_float 28672)
 set(text_target_m4f_float_os 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
-set(text_hold_m4f_float 54500)  # 53,456 B measured
-set(text_hold_m4f_float_os 36100)  # 35,416 B (newlib's float libm is ~7 KiB of it)
+set(text_hold_m4f_float 55200)  # 54,096 B measured
+set(text_hold_m4f_float_os 28672)  # met: 28,568 B
 set(text_hold_m3_q16 58300)  # 57,196 B
 set(text_hold_m0_q16 63600)  # 62,376 B
 set(text_hold_m3_q16_os 32768)  # met: 31,108 B

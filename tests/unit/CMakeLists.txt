@@ -10,6 +10,7 @@ add_executable(roam-core-tests
   test_edge_cases.cpp
   test_learned_model.cpp
   test_fixed_point.cpp
+  test_float_math.cpp
   test_kinematics.cpp)
 target_link_libraries(roam-core-tests PRIVATE roam::core roam_example_scenes doctest::doctest roam_warnings)
 target_compile_definitions(roam-core-tests PRIVATE ROAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -664,24 +664,3 @@ TEST_CASE("learned field with an extra obstacle: rollouts avoid the ellipse and 
     CHECK(reached);
   }
 }
-
-// The RBF kernel's float exponential against double over its whole domain: every x = −k/4096
-// above −87 (356,352 points) and the edges; relative error within the header's 3e-7.
-TEST_CASE("kernel_exp: float within 3e-7 relative of double over [-87, 0], edges exact") {
-  double worst = 0;
-  for (int k = 0; k < 87 * 4096; ++k) {
-    const float x = -float(k) / 4096.0f;
-    const double want = std::exp(double(x));
-    const double got = double(roam::math::kernel_exp(x));
-    worst = std::max(worst, std::abs(got - want) / want);
-  }
-  CHECK(worst < 3e-7);
-  CHECK(worst > 0);  // it is an approximation, not std::exp in disguise
-  CHECK(roam::math::kernel_exp(0.0f) == 1.0f);
-  CHECK(roam::math::kernel_exp(-87.0f) == 0.0f);
-  CHECK(roam::math::kernel_exp(-1e30f) == 0.0f);
-  CHECK(roam::math::kernel_exp(-std::numeric_limits<float>::infinity()) == 0.0f);
-  CHECK(std::isnan(roam::math::kernel_exp(std::numeric_limits<float>::quiet_NaN())));
-  CHECK(roam::math::kernel_exp(2.0f) == 1.0f);  // x > 0 is outside the kernel's range: as 0
-  CHECK(roam::math::kernel_exp(-1.5) == std::exp(-1.5));  // double: libm's
-}

@@ -1,18 +1,20 @@
 // roam/math.hpp — the scalar functions and fixed-size types the core is written against.
 //
 // Every core function is a template on the scalar `S` and the dimension `D`. The functions
-// below are the only way core code reaches a transcendental function: each one calls the
-// unqualified name after `using std::…`, so a user scalar (fixed point, for example) takes part
-// through argument-dependent lookup without core knowing it. No function here allocates,
-// throws or touches errno-dependent state beyond what <cmath> does.
+// below are the only way core code reaches a transcendental function: for float they are
+// roam's own (roam/float_math.hpp), for every other scalar the unqualified name after
+// `using std::…`, so that a user scalar (fixed point, for example) takes part through
+// argument-dependent lookup without core knowing it. No function here allocates, throws or
+// touches errno-dependent state beyond what <cmath> does for double.
 #ifndef ROAM_MATH_HPP_INCLUDED
 #define ROAM_MATH_HPP_INCLUDED
+
+#include "roam/float_math.hpp"
 
 #include <Eigen/Core>
 
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <type_traits>
 
@@ -57,22 +59,42 @@ constexpr S pi() {
   return S(3.14159265358979323846264338327950288);
 }
 
-// sqrt, abs, sin, cos, exp, log (S → S), atan2(y, x) and pow(x, y) (S, S → S): each calls the
-// unqualified name after `using std::name`.
+// sqrt and abs (S → S): each calls the unqualified name after `using std::name`, so that a
+// user scalar takes part through argument-dependent lookup.
 #define ROAM_MATH_FORWARD_1(name) \
   template <typename S>           \
   inline S name(S x) {            \
     using std::name;              \
     return name(x);               \
   }
-#define ROAM_MATH_FORWARD_2(name) \
-  template <typename S>           \
-  inline S name(S a, S b) {       \
-    using std::name;              \
-    return name(a, b);            \
-  }
 ROAM_MATH_FORWARD_1(sqrt)
 ROAM_MATH_FORWARD_1(abs)
+#undef ROAM_MATH_FORWARD_1
+
+// sin, cos, exp, log (S → S), atan2(y, x) and pow(x, y) (S, S → S): float takes roam's own
+// (roam/float_math.hpp: no libm in a float firmware, the same code on host and target);
+// every other scalar the unqualified name after `using std::name` (double: <cmath>, the
+// reference; fixed point: its own, by argument-dependent lookup).
+#define ROAM_MATH_FORWARD_1(name)                                 \
+  template <typename S>                                           \
+  inline S name(S x) {                                            \
+    if constexpr (std::is_same_v<S, float>) {                     \
+      return float_math::name(x);                                 \
+    } else {                                                      \
+      using std::name;                                            \
+      return name(x);                                             \
+    }                                                             \
+  }
+#define ROAM_MATH_FORWARD_2(name)                                 \
+  template <typename S>                                           \
+  inline S name(S a, S b) {                                       \
+    if constexpr (std::is_same_v<S, float>) {                     \
+      return float_math::name(a, b);                              \
+    } else {                                                      \
+      using std::name;                                            \
+      return name(a, b);                                          \
+    }                                                             \
+  }
 ROAM_MATH_FORWARD_1(sin)
 ROAM_MATH_FORWARD_1(cos)
 ROAM_MATH_FORWARD_1(exp)
@@ -87,34 +109,23 @@ ROAM_MATH_FORWARD_2(pow)
 template <typename S>
 inline S pow_capped(S x, S y) {
   if constexpr (!is_fixed_point_v<S>) {
-    const S r = std::pow(x, y);
+    const S r = pow(x, y);
     return r > std::numeric_limits<S>::max() ? std::numeric_limits<S>::max() : r;  // NaN stays NaN
   } else {
     return capped_pow(x, y);  // the scalar's own, found by argument-dependent lookup
   }
 }
 /// e^x for x ≤ 0, the RBF kernel's exponential (a learned model's evaluation is mostly these).
-/// float: 2^n · p(r) with x = n ln2 + r, |r| ≤ ln2/2, p a degree-6 Taylor polynomial: relative
-/// error < 3e-7 (2.4e-7 measured; tests/unit/test_learned_model.cpp sweeps it against double)
-/// at a fraction of libm's expf cost on an MCU whose FPU is single precision. 0 at and below
-/// −87 (e^x leaves float's normal range), NaN stays NaN, x > 0 counts as 0. double and fixed
-/// point: their own exp.
+/// float: roam/float_math.hpp's exp without its range checks (within 1.2 ulp; tests sweep it
+/// against double): 0 at and below −87 (e^x leaves float's normal range), NaN stays NaN, x > 0
+/// counts as 0. double and fixed point: their own exp.
 template <typename S>
 inline S kernel_exp(S x) {
   if constexpr (std::is_same_v<S, float>) {
     if (x != x) return x;
     if (!(x > -87.0f)) return 0.0f;
     if (x > 0.0f) x = 0.0f;
-    const int n = static_cast<int>(x * 1.44269504f - 0.5f);  // round(x / ln2), x ≤ 0
-    // Cody–Waite: ln2 in two parts so that x − n ln2 keeps float precision.
-    const float r = (x - float(n) * 0.693145752f) - float(n) * 1.42860677e-6f;
-    const float p =
-        1.0f + r * (1.0f + r * (0.5f + r * (1.0f / 6 + r * (1.0f / 24 + r * (1.0f / 120 + r * (1.0f / 720))))));
-    const std::uint32_t bits = std::uint32_t(n + 127) << 23;  // 2^n, n ∈ [−126, 0]
-    float scale;
-    static_assert(sizeof scale == sizeof bits, "float is IEEE binary32");
-    std::memcpy(&scale, &bits, sizeof scale);
-    return p * scale;
+    return float_math::detail::exp_in_range(x);
   } else {
     return exp(x);
   }
