@@ -29,7 +29,9 @@ namespace {
 
 extern "C" {
 
-[[noreturn]] void Reset_Handler() {
+// The copy and clear loops stay loops: GCC would make them memcpy and memset calls, and
+// memcpy (308 B, used nowhere else) would be linked for a dozen bytes of .data.
+[[noreturn]] __attribute__((optimize("no-tree-loop-distribute-patterns"))) void Reset_Handler() {
 #if defined(__ARM_FP)
   // CPACR: full access to CP10 and CP11 (the FPU); the barriers make it take effect now.
   *reinterpret_cast<volatile std::uint32_t*>(0xE000ED88u) |= 0xFu << 20;
