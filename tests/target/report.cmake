@@ -43,7 +43,8 @@ endforeach()
 # field (face bands and the blended speed, docs/algorithm.md §6.10) cost ~5%: learned + two
 # obstacles 4,648 → 4,906, the learned model alone 2,147 → 2,403. roam's own float sin, cos,
 # atan2, exp, log, pow (roam/float_math.hpp) instead of newlib's won more back: learned + two
-# obstacles 4,904 → 4,335 (met again), one ellipse 1,050 → 882, arm cycle 10,814 → 9,237.
+# obstacles 4,904 → 4,335 (met again), one ellipse 1,050 → 882, arm cycle 10,814 → 9,237; the
+# fuzz finding's guard against denormal normals (math::normalizing_unit) 4,384, 904, 9,283.
 string(JSON m4f_obstacles GET "${report}" images m4f_float evaluation learned_two_obstacles instructions_mean)
 string(JSON m4f_ellipse GET "${report}" images m4f_float evaluation ellipse_roam instructions_mean)
 string(JSON m4f_arm GET "${report}" images m4f_float evaluation arm_step instructions_mean)
@@ -106,12 +107,12 @@ set(text_target_m4f_float 28672)
 set(text_target_m4f_float_os 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
-set(text_hold_m4f_float 55200)  # 54,096 B measured
-set(text_hold_m4f_float_os 28672)  # met: 28,568 B
-set(text_hold_m3_q16 58300)  # 57,196 B
-set(text_hold_m0_q16 63600)  # 62,376 B
-set(text_hold_m3_q16_os 32768)  # met: 31,108 B
-set(text_hold_m0_q16_os 32768)  # met: 31,952 B
+set(text_hold_m4f_float 55200)  # 54,244 B measured
+set(text_hold_m4f_float_os 28672)  # met: 28,380 B
+set(text_hold_m3_q16 58300)  # 57,076 B
+set(text_hold_m0_q16 63600)  # 62,452 B
+set(text_hold_m3_q16_os 32768)  # met: 30,856 B
+set(text_hold_m0_q16_os 32768)  # met: 31,924 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
   limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})

@@ -110,3 +110,30 @@ TEST_CASE("Γ exactly 1 and just inside an obstacle are finite, and flagged insi
   CHECK(r.ok());
   CHECK((r.status & roam::kInfoInsideObstacle) != 0);
 }
+
+// Found by tests/fuzz/core_eval: at 1e-38 from the centre of a 1e6 ellipse (float), the normal
+// x_o ⊘ a is denormal, its norm keeps a few bits, and v / ‖v‖ came out 3.6% long — ROAM's
+// speed with it. math::normalizing_unit rescales such vectors first.
+TEST_CASE("denormal vectors still give unit vectors, and ROAM's speed stays within |f|") {
+  const float tiny = std::numeric_limits<float>::min();
+  const float den = std::numeric_limits<float>::denorm_min();
+  for (const Vector<float, 2>& v : {Vector<float, 2>(3 * den, 4 * den), Vector<float, 2>(13 * den, -den),
+                                   Vector<float, 2>(tiny / 64, tiny / 3)}) {
+    CAPTURE(v.transpose());
+    const Vector<float, 2> u = roam::math::normalizing_unit(v, roam::math::normalizing_norm(v));
+    CHECK(std::abs(double(u.norm()) - 1.0) < 1e-6);
+  }
+  const Vector<double, 2> vd(7 * std::numeric_limits<double>::denorm_min(), 3 * std::numeric_limits<double>::denorm_min());
+  CHECK(std::abs(roam::math::normalizing_unit(vd, roam::math::normalizing_norm(vd)).norm() - 1.0) < 1e-12);
+
+  roam::ObstacleSet<float, 2, 1> obstacles;
+  roam::Obstacle<float, 2> e;
+  e.semi_axes = Vector<float, 2>(1e6f, 1e6f);
+  e.rotation = roam::rotation_2d(0.5f);
+  obstacles.push_back(e);
+  roam::RoamParams<float> p;
+  const Vector<float, 2> x(tiny, tiny), f(71.27734375f, tiny), c(tiny, tiny);
+  const roam::Result<float, 2> r = roam::rotational_avoid(x, f, c, obstacles, p);
+  REQUIRE(r.ok());
+  CHECK(double(r.velocity.norm()) <= double(f.norm()) * (1 + 1e-6));
+}

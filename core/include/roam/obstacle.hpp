@@ -107,7 +107,7 @@ inline void ellipse_gamma_normal(const Vector<S, D>& xo, Vector<S, D> a, S* gamm
     }
   }
   const S nn = math::normalizing_norm(n);
-  *normal_o = nn > S(0) ? math::unit(n, nn) : Vector<S, D>(Vector<S, D>::Unit(0));
+  *normal_o = nn > S(0) ? math::normalizing_unit(n, nn) : Vector<S, D>(Vector<S, D>::Unit(0));
 }
 
 // Box Γ alone in the obstacle frame: box_gamma_normal's Γ, without the normal.
@@ -153,7 +153,7 @@ inline void box_gamma_normal(const Vector<S, D>& xo, const Vector<S, D>& a, S ma
     const S dist = math::normalizing_norm(out);
     // Gradient of the distance to the core box: face or corner direction, with signs.
     for (int i = 0; i < D; ++i) out[i] = xo[i] < S(0) ? -out[i] : out[i];
-    *normal_o = math::unit(out, dist);
+    *normal_o = math::normalizing_unit(out, dist);
     if (dist > margin) {
       *gamma = S(1) + (dist - margin);
       return;
@@ -203,7 +203,7 @@ inline Surface<S, D> surface_at(const Obstacle<S, D>& obs, const Vector<S, D>& x
 
   const Vector<S, D> to_ref = obs.center + obs.rotation * obs.reference_point - x;
   const S rn = math::normalizing_norm(to_ref);
-  out.reference_direction = rn > S(0) ? math::unit(to_ref, rn)
+  out.reference_direction = rn > S(0) ? math::normalizing_unit(to_ref, rn)
                                       : Vector<S, D>(Vector<S, D>::Constant(
                                             S(1) / math::sqrt(S(D))));
   return out;
