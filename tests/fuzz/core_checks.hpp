@@ -128,6 +128,8 @@ void check_bounded(roam::Method method, const roam::Vector<S, D>& f, long double
 template <typename S, int D>
 bool is_rotation(const roam::Matrix<S, D>& r) {
   const roam::Matrix<long double, D> m = r.template cast<long double>();
+  // Finite first: Eigen's maxCoeff skips NaN entries, and (1, 1; 0, ∞) passed as a rotation.
+  if (!m.allFinite()) return false;
   const long double tol = std::is_same<S, float>::value ? 1e-6L : 1e-14L;
   return ((m.transpose() * m - roam::Matrix<long double, D>::Identity()).cwiseAbs().maxCoeff() <=
           tol) &&
