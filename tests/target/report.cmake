@@ -44,7 +44,8 @@ endforeach()
 # obstacles 4,648 → 4,906, the learned model alone 2,147 → 2,403. roam's own float sin, cos,
 # atan2, exp, log, pow (roam/float_math.hpp) instead of newlib's won more back: learned + two
 # obstacles 4,904 → 4,335 (met again), one ellipse 1,050 → 882, arm cycle 10,814 → 9,237; the
-# fuzz finding's guard against denormal normals (math::normalizing_unit) 4,384, 904, 9,283.
+# fuzz finding's guard against denormal normals (math::normalizing_unit) 4,384, 904, 9,283; the
+# link check's cached bounds, out of line, arm cycle 9,022.
 string(JSON m4f_obstacles GET "${report}" images m4f_float evaluation learned_two_obstacles instructions_mean)
 string(JSON m4f_ellipse GET "${report}" images m4f_float evaluation ellipse_roam instructions_mean)
 string(JSON m4f_arm GET "${report}" images m4f_float evaluation arm_step instructions_mean)
@@ -52,7 +53,7 @@ limit("M4F float learned + two obstacles instructions" ${m4f_obstacles} 4750 475
 limit("M4F float one ellipse instructions" ${m4f_ellipse} 1100 1100)
 string(JSON m4f_learned GET "${report}" images m4f_float evaluation learned instructions_mean)
 limit("M4F float learned model alone instructions" ${m4f_learned} 2500 2500)
-limit("M4F float arm cycle instructions" ${m4f_arm} 8000 9400)
+limit("M4F float arm cycle instructions" ${m4f_arm} 8000 9200)
 
 # Q16.16 against the M4F float, per workload: M3 ≤ 3×, M0 ≤ 5× (hundredths).
 # Held about 2% above the measured ratio (M3 / M0, hundredths of the M4F's count). Since the
@@ -61,15 +62,16 @@ limit("M4F float arm cycle instructions" ${m4f_arm} 8000 9400)
 # atan2 costs twice the CORDIC's (two divisions without a divide instruction), the shared
 # reciprocal of math::divide wins part of it back. Then the M4F got faster (its own float math,
 # above) with the Q16.16 counts unchanged: M3 4.14x -> 4.67x with two obstacles, 5.35x -> 6.37x
-# one ellipse, 6.05x -> 7.08x the arm cycle.
+# one ellipse, 6.05x -> 7.08x the arm cycle; the link check's cached bounds took the arm cycle
+# to 6.31x (M3) and 25.3x (M0).
 set(hold_m3_ellipse_roam 650)  # 6.37x
 set(hold_m3_learned 425)  # 4.16x
 set(hold_m3_learned_two_obstacles 477)  # 4.67x
-set(hold_m3_arm_step 722)  # 7.08x
+set(hold_m3_arm_step 644)  # 6.31x
 set(hold_m0_ellipse_roam 2680)  # 26.27x
 set(hold_m0_learned 1750)  # 17.15x
 set(hold_m0_learned_two_obstacles 1982)  # 19.43x
-set(hold_m0_arm_step 2882)  # 28.25x
+set(hold_m0_arm_step 2580)  # 25.30x
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   set(hold_m3_os_${w} 100000)  # reported only
   set(hold_m0_os_${w} 100000)
@@ -107,12 +109,12 @@ set(text_target_m4f_float 28672)
 set(text_target_m4f_float_os 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
-set(text_hold_m4f_float 55200)  # 54,244 B measured
-set(text_hold_m4f_float_os 28672)  # met: 28,380 B
-set(text_hold_m3_q16 58300)  # 57,076 B
-set(text_hold_m0_q16 63600)  # 62,452 B
-set(text_hold_m3_q16_os 32768)  # met: 30,856 B
-set(text_hold_m0_q16_os 32768)  # met: 31,924 B
+set(text_hold_m4f_float 49900)  # 48,856 B measured
+set(text_hold_m4f_float_os 28672)  # met: 28,460 B
+set(text_hold_m3_q16 58300)  # 57,288 B
+set(text_hold_m0_q16 64200)  # 62,952 B
+set(text_hold_m3_q16_os 32768)  # met: 30,940 B
+set(text_hold_m0_q16_os 32768)  # met: 32,008 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
   limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})

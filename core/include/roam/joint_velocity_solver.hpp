@@ -308,8 +308,9 @@ inline S link_samples(const Vector<S, D>& a, const Vector<S, D>& b, const Obstac
 /// The same value as sampling every link against every obstacle, for less: a (link, obstacle)
 /// pair is sampled only when a lower bound from the obstacle's bounding ball does not already
 /// show it cannot hold the least clearance; the pair with the lowest bound goes first.
+// Out of line: arm_step checks the links twice (now and ahead).
 template <typename Chain>
-inline typename Chain::Scalar link_clearance(const Chain& chain,
+ROAM_DETAIL_OUT_OF_LINE typename Chain::Scalar link_clearance(const Chain& chain,
                                              const Vector<typename Chain::Scalar, Chain::kJoints>& q,
                                              ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles) {
   using S = typename Chain::Scalar;
@@ -321,12 +322,18 @@ inline typename Chain::Scalar link_clearance(const Chain& chain,
     half_spacing[k] = math::norm(Vector<S, D>((origins[k + 1] - origins[k]) / S(kLinkSamples - 1))) / S(2);
   }
   // The pair with the lowest bound first (NaN bounds count as lowest: they must be sampled).
+  // The first kCachedPairs bounds are kept for the second pass (a bound is a segment distance
+  // and a bounding radius, two or three norms and a division: without an FPU, hundreds of
+  // instructions); pairs beyond that are bounded again.
+  constexpr int kCachedPairs = 4 * (Chain::kOrigins - 1);
+  S bounds[kCachedPairs] = {};
   int first_k = -1, first_i = -1;
   S first_bound = std::numeric_limits<S>::max();
-  for (int k = 0; k + 1 < n; ++k) {
-    for (int i = 0; i < obstacles.size(); ++i) {
+  for (int k = 0, pair = 0; k + 1 < n; ++k) {
+    for (int i = 0; i < obstacles.size(); ++i, ++pair) {
       if (obstacles[i].boundary) continue;
       const S b = detail::link_bound(origins[k], origins[k + 1], obstacles[i], link_radius(chain, k), half_spacing[k]);
+      if (pair < kCachedPairs) bounds[pair] = b;
       if (first_k < 0 || !(b >= first_bound)) {
         first_k = k;
         first_i = i;
@@ -338,11 +345,14 @@ inline typename Chain::Scalar link_clearance(const Chain& chain,
   S least = detail::link_samples(origins[first_k], origins[first_k + 1], obstacles[first_i], link_radius(chain, first_k),
                                  half_spacing[first_k]);
   if (!math::isfinite(least)) return least;
-  for (int k = 0; k + 1 < n; ++k) {
-    for (int i = 0; i < obstacles.size(); ++i) {
+  for (int k = 0, pair = 0; k + 1 < n; ++k) {
+    for (int i = 0; i < obstacles.size(); ++i, ++pair) {
       if (obstacles[i].boundary || (k == first_k && i == first_i)) continue;
       const S radius = link_radius(chain, k);
-      if (detail::link_bound(origins[k], origins[k + 1], obstacles[i], radius, half_spacing[k]) >= least) continue;
+      const S bound = pair < kCachedPairs
+                          ? bounds[pair]
+                          : detail::link_bound(origins[k], origins[k + 1], obstacles[i], radius, half_spacing[k]);
+      if (bound >= least) continue;
       const S c = detail::link_samples(origins[k], origins[k + 1], obstacles[i], radius, half_spacing[k]);
       if (!math::isfinite(c)) return c;
       least = math::min(least, c);

@@ -206,11 +206,6 @@ inline Vector<S, D> unit_or(const Vector<S, D>& v, const Vector<S, D>& fallback)
 /// attractor itself, from its center toward its parent's; zero at the global attractor).
 // Out of line: called for the cell, each child near its face and the parent (one copy of the
 // code instead of three on a microcontroller).
-#if defined(__GNUC__)
-#define ROAM_DETAIL_OUT_OF_LINE __attribute__((noinline))
-#else
-#define ROAM_DETAIL_OUT_OF_LINE
-#endif
 template <typename S, int D>
 ROAM_DETAIL_OUT_OF_LINE Vector<S, D> reference_direction(const LearnedModel<S, D>& m, int j,
                                                          const Vector<S, D>& xn) {

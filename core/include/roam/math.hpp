@@ -18,6 +18,14 @@
 #include <limits>
 #include <type_traits>
 
+// A core function called from several places of one evaluation and big enough that inlining
+// each call would multiply its code (on a microcontroller, kilobytes): one copy.
+#if defined(__GNUC__) || defined(__clang__)
+#define ROAM_DETAIL_OUT_OF_LINE __attribute__((noinline))
+#else
+#define ROAM_DETAIL_OUT_OF_LINE
+#endif
+
 namespace roam {
 
 template <typename S, int D>
