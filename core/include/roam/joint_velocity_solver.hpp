@@ -310,9 +310,9 @@ inline S link_samples(const Vector<S, D>& a, const Vector<S, D>& b, const Obstac
 /// show it cannot hold the least clearance; the pair with the lowest bound goes first.
 // Out of line: arm_step checks the links twice (now and ahead).
 template <typename Chain>
-ROAM_DETAIL_OUT_OF_LINE typename Chain::Scalar link_clearance(const Chain& chain,
-                                             const Vector<typename Chain::Scalar, Chain::kJoints>& q,
-                                             ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles) {
+ROAM_DETAIL_OUT_OF_LINE typename Chain::Scalar link_clearance(
+    const Chain& chain, const Vector<typename Chain::Scalar, Chain::kJoints>& q,
+    ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles) {
   using S = typename Chain::Scalar;
   constexpr int D = Chain::kTaskDim;
   Vector<S, D> origins[Chain::kOrigins];

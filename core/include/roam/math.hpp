@@ -278,8 +278,9 @@ inline Vector<S, D> doubled_up_to(Vector<S, D> v, S h) {
 }  // namespace detail
 
 /// The unit vector of v ≠ 0, given the norm n > 0 the caller computed for it: for float and
-/// double exactly v / n (for a v that may be tiny, see normalizing_unit). In fixed point ‖v‖ is a whole number of LSB, so dividing a vector a
-/// few LSB long by its (correctly rounded) norm misses unit length by up to 0.5/‖v‖_LSB —
+/// double exactly v / n (for a v that may be tiny, see normalizing_unit). In fixed point ‖v‖
+/// is a whole number of LSB, so dividing a vector a few LSB long by its (correctly rounded)
+/// norm misses unit length by up to 0.5/‖v‖_LSB —
 /// ‖(2, 1) LSB‖ = √5 rounds to 2, and (1, 0.5) is 11.8% long (found by tests/fuzz/fixed_point:
 /// the normal deep inside a huge ellipse made ROAM 11% faster than f). There v is doubled
 /// first (exactly) until a coefficient reaches 1/2, and divided by its own norm, ≥ 2^(F−1) LSB:
@@ -288,10 +289,6 @@ inline Vector<S, D> doubled_up_to(Vector<S, D> v, S h) {
 template <typename S, int D>
 inline Vector<S, D> unit(const Vector<S, D>& v, S n) {
   if constexpr (!is_fixed_point_v<S>) {
-    // Below min/ε the norm itself lies on the denormal grid, with a few significant bits, and
-    // v / n misses unit length by as much (3.6% for a normal at 1e-38 from the centre of a
-    // 1e6 ellipse in float: tests/fuzz/core_eval). There v is scaled by its largest
-    // coefficient first (exact ratios), and the result's length is 1 to rounding.
     return v / n;
   } else {
     const Vector<S, D> u = detail::doubled_up_to(v, S(0.5));
