@@ -249,6 +249,12 @@ constexpr int kLinkSamples = 9;
 
 namespace detail {
 
+// 1/(kLinkSamples − 1), a power of two, so that a step along a link is a multiplication exactly
+// equal to the division (no division in fixed point).
+static_assert(((kLinkSamples - 1) & (kLinkSamples - 2)) == 0, "kLinkSamples − 1 must be a power of two");
+template <typename S>
+constexpr S kLinkSpacing = S(1.0 / (kLinkSamples - 1));
+
 // Radius of the ball about the obstacle's center that holds all of it, margin included.
 template <typename S, int D>
 inline S bounding_radius(const Obstacle<S, D>& o) {
@@ -280,14 +286,17 @@ inline S link_bound(const Vector<S, D>& a, const Vector<S, D>& b, const Obstacle
   const S d = segment_distance(a, b, obs.center);
   const S r = bounding_radius(obs);
   if (!(d >= r)) return std::numeric_limits<S>::lowest();
-  return (d - r) - radius - half_spacing - (d + r) / S(1024);
+  // × 2^−10 is exact: the same to the bit as ÷ 1024, without a division in fixed point.
+  constexpr S kRoundingShare = S(1.0 / 1024);
+  static_assert(kRoundingShare > S(0), "the scalar must resolve 2^-10");
+  return (d - r) - radius - half_spacing - (d + r) * kRoundingShare;
 }
 
 // The least clearance over the kLinkSamples samples of link a → b from `obs`.
 template <typename S, int D>
 inline S link_samples(const Vector<S, D>& a, const Vector<S, D>& b, const Obstacle<S, D>& obs, S radius,
                       S half_spacing) {
-  const Vector<S, D> step = (b - a) / S(kLinkSamples - 1);
+  const Vector<S, D> step = (b - a) * kLinkSpacing<S>;  // exact: ÷ (kLinkSamples − 1) to the bit
   S least = std::numeric_limits<S>::max();
   for (int s = 0; s < kLinkSamples; ++s) {
     const S c = gamma_at(obs, Vector<S, D>(a + S(s) * step)) - S(1) - radius - half_spacing;
@@ -319,7 +328,7 @@ ROAM_DETAIL_OUT_OF_LINE typename Chain::Scalar link_clearance(
   const int n = joint_origins(chain, q, origins);
   S half_spacing[Chain::kOrigins];  // of link k's samples (as link_samples steps: same rounding)
   for (int k = 0; k + 1 < n; ++k) {
-    half_spacing[k] = math::norm(Vector<S, D>((origins[k + 1] - origins[k]) / S(kLinkSamples - 1))) / S(2);
+    half_spacing[k] = math::norm(Vector<S, D>((origins[k + 1] - origins[k]) * detail::kLinkSpacing<S>)) * S(0.5);
   }
   // The pair with the lowest bound first (NaN bounds count as lowest: they must be sampled).
   // The first kCachedPairs bounds are kept for the second pass (a bound is a segment distance

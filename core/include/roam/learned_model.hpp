@@ -134,11 +134,12 @@ inline Surface<S, D> cell_surface(const LearnedModel<S, D>& m, int k, const Vect
     }
   }
   const S reach = reach_num / reach_den;
-  s.gamma = math::pow_capped(reach / rho, m.gamma_power);  // capped near the center: far from every wall
+  const S reach_ratio = reach / rho;  // once (a fixed-point division is not folded twice)
+  s.gamma = math::pow_capped(reach_ratio, m.gamma_power);  // capped near the center: far from every wall
   s.reference_direction = -u;
 
   // Normal: faces beyond which the projected point lies, weighted by how far beyond.
-  const S projected = reach * (reach / rho);  // ‖x̌ − c‖
+  const S projected = reach * reach_ratio;  // ‖x̌ − c‖
   Vector<S, D> tangent = Vector<S, D>::Zero();
   S total = math::max(projected - m.region_radius, S(0));  // the ball, normal u (log = 0)
   for (int j = 0; j < m.cluster_count; ++j) {
@@ -356,7 +357,7 @@ inline bool model_is_valid(const LearnedModel<S, D>& m) {
     return false;
   }
   return m.region_radius > S(0) && m.shell_width > S(0) && m.gamma_power > S(0) &&
-         m.max_deviation > S(0) && m.max_deviation < math::pi<S>() / S(2) &&
+         m.max_deviation > S(0) && m.max_deviation < math::half_pi<S>() &&
          m.min_speed > S(0) && m.max_speed >= m.min_speed && m.fade_radius > S(0);
 }
 

@@ -67,6 +67,13 @@ constexpr S pi() {
   return S(3.14159265358979323846264338327950288);
 }
 
+/// π/2 in the scalar's precision (a constant: in fixed point `pi<S>() / S(2)` is a division at
+/// run time).
+template <typename S>
+constexpr S half_pi() {
+  return S(1.57079632679489661923132169163975144);
+}
+
 // sqrt and abs (S → S): each calls the unqualified name after `using std::name`, so that a
 // user scalar takes part through argument-dependent lookup.
 #define ROAM_MATH_FORWARD_1(name) \

@@ -37,7 +37,7 @@ template <typename S>
 struct RoamParams {
   /// R: how far (in directional space, rad) the convergence direction is pulled around an
   /// obstacle; π/2 gives tangents.
-  S convergence_radius = math::pi<S>() / S(2);
+  S convergence_radius = math::half_pi<S>();
   /// c_s > 0: smoothness of the weight behind an obstacle (toward the saddle line).
   S smoothness = S(0.3);
   /// Slow down to zero where the output still points into an obstacle at its surface.
@@ -54,7 +54,7 @@ inline S rotation_weight(S gamma, S conv_norm, S ref_norm, S conv_ref_distance,
   if (gamma <= S(1)) return S(1);
   const S w0 = S(1) / gamma;
   if (conv_norm >= p.convergence_radius) return w0;
-  const S radius = math::min(p.convergence_radius - ref_norm, math::pi<S>() / S(2));
+  const S radius = math::min(p.convergence_radius - ref_norm, math::half_pi<S>());
   // A reference direction outside the convergence ball (possible only for a reference point
   // placed near the surface) leaves no room for the smoothing: use the plain distance weight.
   if (!(radius > S(0))) return w0;
@@ -99,7 +99,7 @@ template <typename S>
 inline Vector<S, 2> rotated_direction_2d(const Vector<S, 2>& f_hat, const Vector<S, 2>& c_hat,
                                          const Vector<S, 2>& b0, const Vector<S, 2>& r, S gamma,
                                          const RoamParams<S>& p, bool f_is_c = false) {
-  const S half_pi = math::pi<S>() / S(2);
+  const S half_pi = math::half_pi<S>();
   const S th_c = signed_angle(b0, c_hat);
   const S th_r = signed_angle(b0, r);
   const S w = rotation_weight(gamma, math::abs(th_c), math::abs(th_r), math::abs(th_c - th_r), p);
@@ -130,8 +130,8 @@ inline Vector<S, D> rotated_direction_nd(const Vector<S, D>& f_hat, const Vector
   Vector<S, D> th_t = th_c;           // t = ĉ unless the tangent construction applies
   if (conv_angle < p.convergence_radius) far_intersection(th_r, th_c, p.convergence_radius, &th_t);
   Vector<S, D> th_i;
-  const bool intermediate = p.convergence_radius > math::pi<S>() / S(2) &&
-                            far_intersection(th_r, th_c, math::pi<S>() / S(2), &th_i);
+  const bool intermediate = p.convergence_radius > math::half_pi<S>() &&
+                            far_intersection(th_r, th_c, math::half_pi<S>(), &th_i);
   // The chain b0 → (intermediate) → t, each edge turned by the weight w.
   Vector<S, D> chain;
   if (intermediate) {
@@ -177,7 +177,7 @@ inline S safe_speed_factor(const Vector<S, D>& out_hat, const Vector<S, D>& mean
   const S nn = mean_normal.norm();
   if (dot > S(0) || !(nn > S(0))) return S(1);
   if (min_gamma <= S(1)) return dot < S(-1e-3) ? S(0) : S(1);
-  const S power = math::pow(nn / (min_gamma - S(1)), S(1) / S(3));
+  const S power = math::pow(nn / (min_gamma - S(1)), S(1.0 / 3.0));
   return math::pow(S(1) + S(0.8) * dot, power);
 }
 
