@@ -5,6 +5,7 @@
 //  * no undefined behaviour (UBSan: shifts, signed overflow, conversions);
 //  * saturation instead of wrap-around, and the overflow counter counts exactly the saturations,
 //    divisions by zero and domain errors (by one per operation);
+//  * the Cortex-M3/M4 division and root (from UDIV) equal the host's, bit for bit;
 //  * the documented accuracy: +, −, ×, ÷ and conversions exact (round to nearest, ties away from
 //    zero); sqrt, exp, log, sin, cos, atan2 within 1 LSB (plus 1e-9 relative for exp); pow
 //    within 1 LSB plus the error of ln a in Q.30 carried through |b| (2e-9·|b| relative).
@@ -116,6 +117,11 @@ void scalar_ops(roam_fuzz::ByteReader& in) {
           const std::int64_t n = (a < 0 ? -a : a) << 16, d = b < 0 ? -b : b;
           const std::int64_t q = (n + d / 2) / d;  // the magnitude rounded to nearest, ties up
           expect_exact("/", a, b, (a < 0) != (b < 0) ? -q : q, got);
+          // The Cortex-M3/M4 way (16-bit digits from UDIV) gives the host's quotient.
+          using namespace roam::fixed_detail;
+          const std::uint64_t un = std::uint64_t(n + d / 2);
+          ROAM_FUZZ_CHECK(divide_u64_u32_digits(un, std::uint32_t(d)) == divide_u64_u32_reciprocal(un, std::uint32_t(d)),
+                          "divide_u64_u32_digits(" + std::to_string(un) + ", " + std::to_string(d) + ") differs");
         }
         break;
       }
@@ -129,6 +135,12 @@ void scalar_ops(roam_fuzz::ByteReader& in) {
         } else {
           expect_close("sqrt", a, 0, std::sqrt(static_cast<long double>(a) * kOne), 0.5L + 1e-6L,
                        counted([&] { return sqrt(qa); }));
+          // The Cortex-M3/M4 root (two UDIVs) gives the host's, here and on a full 64-bit input.
+          using namespace roam::fixed_detail;
+          for (const std::uint64_t v : {std::uint64_t(a) << 16, (std::uint64_t(a) << 32) | std::uint64_t(std::uint32_t(b))}) {
+            ROAM_FUZZ_CHECK(isqrt_rounded_digits(v) == isqrt_rounded_reciprocal(v),
+                            "isqrt_rounded_digits(" + std::to_string(v) + ") differs");
+          }
         }
         break;
       case 6:

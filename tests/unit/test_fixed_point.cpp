@@ -338,7 +338,8 @@ void print(const char* name, const MathErrors& e) {
 }  // namespace
 
 // Division and square root avoid 64-bit division and the bit-by-bit root (a reciprocal or
-// reciprocal square root from a seed table and Newton steps, then an exact correction): their
+// reciprocal square root from a seed table and Newton steps, or 16-bit digits from 32-bit
+// divides, then an exact correction): their
 // results must be those of the exact integer operations, bit for bit — every divisor near each
 // power of two and a dense pseudo-random sweep, every squared integer and its neighbours.
 namespace {
@@ -352,7 +353,12 @@ std::uint64_t exact_isqrt_rounded(std::uint64_t n) {
 }  // namespace
 
 TEST_CASE("fixed point: division and square root equal the exact integer results; exp at every input") {
-  using roam::fixed_detail::isqrt_rounded;
+  // Both ways of taking the root: without a divide (Cortex-M0, the host) and from two 32-bit
+  // divides (Cortex-M3/M4); a mismatch of either counts.
+  auto isqrt_rounded = [](std::uint64_t n) {
+    const std::uint64_t a = roam::fixed_detail::isqrt_rounded_reciprocal(n);
+    return a == roam::fixed_detail::isqrt_rounded_digits(n) ? a : ~std::uint64_t(0);
+  };
   // Both ways of dividing: by the reciprocal (Cortex-M0, the host) and by 16-bit digits with a
   // 32-bit divide (Cortex-M3/M4); a mismatch of either counts.
   auto divide_u64_u32 = [](std::uint64_t n, std::uint32_t d) {
@@ -383,6 +389,9 @@ TEST_CASE("fixed point: division and square root equal the exact integer results
   for (std::uint64_t d = 1; d < 65536; ++d) {
     const std::uint64_t n = next() >> 7;
     if (divide_u64_u32(n, std::uint32_t(d)) != want_div(n, d)) ++mismatches;
+    // and at numerators whose quotient fits (the digits' short cut for small divisors)
+    const std::uint64_t fits = next() % (d << 32);
+    if (divide_u64_u32(fits, std::uint32_t(d)) != want_div(fits, d)) ++mismatches;
   }
   for (int i = 0; i < 2000000; ++i) {
     const std::uint64_t a = next();

@@ -59,14 +59,17 @@
 // in 64 bits and take a correctly rounded integer square root.
 //
 // Cost on Cortex-M. No function makes a 64-bit division: ÷ takes a reciprocal from a 128-entry
-// seed table and two Newton steps (Cortex-M0, host) or two 16-bit quotient digits from the
-// 32-bit UDIV (M3/M4), sqrt a reciprocal square root from a 96-entry table, two Newton steps
-// and one correction step, and all then correct the result exactly (a few compares, rarely a
-// step). M3/M4 multiply 32×32→64 in one instruction (SMULL/UMULL); ARMv6-M
-// (Cortex-M0) has no such product, and every one here is formed from four 16×16 MULS instead of
-// the generic 64×64 library multiply. Instructions per call on the firmware images (QEMU,
-// `bench primitive`, through a function pointer), Cortex-M3 / M0: × 16 / 70, ÷ 72 / 386,
-// sqrt 131 / 555, exp 105 / 462, log 110 / 488, sin 155 / 663, atan2 178 / 981, pow 290 / 1320.
+// seed table and two Newton steps (Cortex-M0, host) or 16-bit quotient digits from the 32-bit
+// UDIV (M3/M4; one or two UDIVs when the numerator or the divisor is short), sqrt a reciprocal
+// square root from a 96-entry table, two Newton steps and one correction step (M0, host) or the
+// top word's root from UDIV Newton steps and one digit more (M3/M4), and all then correct the
+// result exactly (a few compares, rarely a step) — every core computes the same bits. + and −
+// are the 32-bit operation and its overflow flag. M3/M4 multiply 32×32→64 in one instruction
+// (SMULL/UMULL); ARMv6-M (Cortex-M0) has no such product, and every one here is formed from
+// four 16×16 MULS instead of the generic 64×64 library multiply. Instructions per call on the
+// firmware images (QEMU, `bench primitive`, through a function pointer), Cortex-M3 / M0:
+// × 16 / 71, ÷ 44 / 362, sqrt 84 / 552, exp 106 / 453, log 111 / 481, sin 155 / 647,
+// atan2 188 / 928, pow 290 / 1313.
 // A learned model's RBF sums (math::rbf_sum) and vector quotients (math::divide) have forms of
 // their own here (below), as accurate or more for fewer instructions. The math helpers are out
 // of line (one copy per image). Tables should still hold reciprocals (multiply by 1/scale
@@ -316,12 +319,20 @@ ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t divide_u64_u32_reciprocal(std::ui
 /// The same quotient from two 32-by-16-bit digit divisions (Knuth's algorithm D with base 2^16:
 /// the divisor normalized, each digit estimated by a 32-bit divide and corrected at most
 /// twice), for cores with a 32-bit divide instruction (Cortex-M3/M4: UDIV).
+/// Two short cuts first, exact too: a numerator below 2^32 is one 32-bit divide; a divisor
+/// below 2^16 needs no normalization and no correction (each digit's dividend fits 32 bits).
 ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t divide_u64_u32_digits(std::uint64_t num, std::uint32_t d) {
-  if ((num >> 32) >= d) return std::uint64_t(1) << 32;
+  const std::uint32_t u1 = std::uint32_t(num >> 32), u0 = std::uint32_t(num);
+  if (u1 >= d) return std::uint64_t(1) << 32;
+  if (u1 == 0) return u0 / d;
   constexpr std::uint32_t b = 65536;
+  if (d < b) {  // u1 < d < 2^16: (u1 · 2^16 + u0's upper half) < 2^32, its remainder < 2^16
+    const std::uint32_t t1 = (u1 << 16) | (u0 >> 16), q1 = t1 / d;
+    const std::uint32_t t0 = ((t1 - q1 * d) << 16) | (u0 & 0xFFFFu);
+    return (std::uint64_t(q1) << 16) + t0 / d;
+  }
   const int s = clz32(d);
   const std::uint32_t v = d << s, vn1 = v >> 16, vn0 = v & 0xFFFFu;
-  const std::uint32_t u1 = std::uint32_t(num >> 32), u0 = std::uint32_t(num);
   const std::uint32_t un32 = s == 0 ? u1 : (u1 << s) | (u0 >> (32 - s));  // < v
   const std::uint32_t un10 = u0 << s, un1 = un10 >> 16, un0 = un10 & 0xFFFFu;
   std::uint32_t q1 = un32 / vn1, rhat = un32 - q1 * vn1;
@@ -369,11 +380,20 @@ struct RsqrtSeeds {
 };
 inline constexpr RsqrtSeeds kRsqrtSeeds{};
 
+/// √n rounded to nearest from an estimate r within a few units of √n: floor(√n) by
+/// f² ≤ n < (f + 1)², then up when √n ≥ f + 1/2, i.e. n − f² > f.
+constexpr std::uint64_t isqrt_round_from(std::uint64_t n, std::uint64_t r) {
+  std::uint32_t f = r > 0xFFFFFFFFu ? 0xFFFFFFFFu : std::uint32_t(r);
+  while (mul_u32(f, f) > n) --f;
+  while (f < 0xFFFFFFFFu && mul_u32(f + 1, f + 1) <= n) ++f;
+  return n - mul_u32(f, f) > f ? std::uint64_t(f) + 1 : f;
+}
+
 /// √n rounded to nearest (n < 2^64; at most 2^32). n normalized to m = n · 4^j in [2^62, 2^64);
 /// 1/√ of its top word by the seed and two Newton steps y ← y(3 − My²)/2 (2^−7 → 2^−13 → 2^−25);
 /// √n ≈ M·y, then one step r ← r + (n − r²)/(2r) (error below 2^−17 units), then exact: floor(√n)
 /// by r² ≤ n < (r + 1)², and up when √n ≥ r + 1/2, i.e. n − r² > r. No division.
-ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t isqrt_rounded(std::uint64_t n) {
+ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t isqrt_rounded_reciprocal(std::uint64_t n) {
   if (n == 0) return 0;
   const int half_k = (64 - bit_length(n)) / 2;
   const std::uint32_t mh = std::uint32_t((n << (2 * half_k)) >> 32);  // M · 2^32, M in [1/4, 1)
@@ -392,10 +412,41 @@ ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t isqrt_rounded(std::uint64_t n) {
   const std::uint64_t dm = magnitude(d) >> 12;
   const std::uint64_t step = mul_u32(dm < 0xFFFFFFFFu ? std::uint32_t(dm) : 0xFFFFFFFFu, y) >> (51 - half_k);
   r = d >= 0 ? r + step : (step < r ? r - step : 0);
+  return isqrt_round_from(n, r);
+}
+
+/// The same root from two 32-bit divides (for cores with UDIV: Cortex-M3/M4), n normalized as
+/// above: s = floor(√mh) of the top word by the seed (as √M = M/√M) and two Newton steps
+/// s ← (s + mh/s)/2 (2^−7 → 2^−15 → 2^−31, from above), less one where s² > mh; then one
+/// digit more, √m ≈ s · 2^16 + (mh − s²) · 2^32 / (2^17 s) (−2 … +1 units), made floor(√m)
+/// exactly; √n = √m / 2^half_k rounds from that floor alone when half_k ≥ 1.
+ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t isqrt_rounded_digits(std::uint64_t n) {
+  if (n == 0) return 0;
+  const int half_k = (64 - bit_length(n)) / 2;
+  const std::uint64_t m = n << (2 * half_k);
+  const std::uint32_t mh = std::uint32_t(m >> 32), ml = std::uint32_t(m);  // mh in [2^30, 2^32)
+  std::uint32_t s = ((mh >> 16) * kRsqrtSeeds.v[(mh >> 25) - 32]) >> 15;  // √mh, 2^−7, < 2^16
+  s = (s + mh / s) >> 1;
+  s = (s + mh / s) >> 1;  // floor(√mh) or one above, ≤ 2^16
+  if (mul_u32(s, s) > mh) --s;
+  const std::uint32_t rem = mh - s * s;  // ≤ 2s < 2^17
+  const std::uint64_t r = (std::uint64_t(s) << 16) + ((rem << 15) | (ml >> 17)) / s;
   std::uint32_t f = r > 0xFFFFFFFFu ? 0xFFFFFFFFu : std::uint32_t(r);
-  while (mul_u32(f, f) > n) --f;
-  while (f < 0xFFFFFFFFu && mul_u32(f + 1, f + 1) <= n) ++f;
-  return n - mul_u32(f, f) > f ? std::uint64_t(f) + 1 : f;
+  while (mul_u32(f, f) > m) --f;
+  while (f < 0xFFFFFFFFu && mul_u32(f + 1, f + 1) <= m) ++f;  // f = floor(√m)
+  if (half_k == 0) return m - mul_u32(f, f) > f ? std::uint64_t(f) + 1 : f;
+  // floor(√m / 2^h + 1/2) = floor((floor(√m) + 2^(h−1)) / 2^h): f's bit h − 1 rounds.
+  return (f >> half_k) + ((f >> (half_k - 1)) & 1u);
+}
+
+/// √n rounded to nearest (n < 2^64; at most 2^32), exactly: from two divides where the core
+/// has a divide instruction, else without one.
+inline constexpr std::uint64_t isqrt_rounded(std::uint64_t n) {
+#if defined(__ARM_FEATURE_IDIV) && defined(__arm__)
+  return isqrt_rounded_digits(n);
+#else
+  return isqrt_rounded_reciprocal(n);
+#endif
 }
 
 /// a · b / 2^30 rounded, for Q2.30 values (|a|, |b| < 2).
@@ -471,6 +522,12 @@ class Fixed {
     return I(t);
   }
 
+  /// The end of the range on the side given, counting an overflow (+ and −'s rare path).
+  ROAM_FIXED_OUT_OF_LINE static Fixed overflowed(bool positive) {
+    fixed_detail::note_overflow();
+    return from_raw(positive ? raw_max : raw_min);
+  }
+
   /// The nearest representable value of v, counting an overflow when it is out of range.
   static constexpr Fixed saturate(std::int64_t v) {
     if (v > raw_max) {
@@ -494,11 +551,23 @@ class Fixed {
     }
     return from_raw(Storage(-a.raw_));
   }
+  // + and −: a 32-bit operation and its overflow flag (two instructions on a Cortex-M) instead
+  // of a 64-bit one and two compares; the rare overflow is one out-of-line call.
   friend constexpr Fixed operator+(Fixed a, Fixed b) {
+#if defined(__GNUC__) || defined(__clang__)
+    Storage r = 0;
+    return __builtin_add_overflow(a.raw_, b.raw_, &r) ? overflowed(b.raw_ > 0) : from_raw(r);
+#else
     return saturate(std::int64_t(a.raw_) + b.raw_);
+#endif
   }
   friend constexpr Fixed operator-(Fixed a, Fixed b) {
+#if defined(__GNUC__) || defined(__clang__)
+    Storage r = 0;
+    return __builtin_sub_overflow(a.raw_, b.raw_, &r) ? overflowed(b.raw_ < 0) : from_raw(r);
+#else
     return saturate(std::int64_t(a.raw_) - b.raw_);
+#endif
   }
   friend constexpr Fixed operator*(Fixed a, Fixed b) {
     return saturate(fixed_detail::round_shift(fixed_detail::mul_s32(a.raw_, b.raw_), FracBits));
