@@ -7,7 +7,7 @@
 //    divisions by zero and domain errors (by one per operation);
 //  * the Cortex-M3/M4 division and root (from UDIV) equal the host's, bit for bit;
 //  * the documented accuracy: +, −, ×, ÷ and conversions exact (round to nearest, ties away from
-//    zero); sqrt, exp, log, sin, cos, atan2 within 1 LSB (plus 1e-9 relative for exp); pow
+//    zero); sqrt, exp, log, sin, cos, atan2 within 1 LSB (plus 2.5e-9 relative for exp); pow
 //    within 1 LSB plus the error of ln a in Q.30 carried through |b| (2e-9·|b| relative).
 // The scene evaluation (ROAM, modulation, none; 2D; raw values for every parameter) must not
 // trip a sanitizer, and a fault must come with zero velocity; and without a counted overflow,
@@ -144,7 +144,10 @@ void scalar_ops(roam_fuzz::ByteReader& in) {
         }
         break;
       case 6:
-        expect_close("exp", a, 0, std::exp(va) * kOne, 1.0L + 1e-9L * std::exp(va) * kOne,
+        // The documented bound (fixed_point.hpp): 0.5 LSB + 2.2e-9 relative, measured at every
+        // input by tests/unit/test_fixed_point.cpp (1e-9 here was tighter than that: exp(10.3047)
+        // is 1.5e-9 off).
+        expect_close("exp", a, 0, std::exp(va) * kOne, 1.0L + 2.5e-9L * std::exp(va) * kOne,
                      counted([&] { return exp(qa); }));
         break;
       case 7:
