@@ -99,8 +99,8 @@ inline S signed_angle(const Vector<S, 2>& a, const Vector<S, 2>& b) {
 /// 2D: `v` rotated counter-clockwise by `angle`.
 template <typename S>
 inline Vector<S, 2> rotate_by(const Vector<S, 2>& v, S angle) {
-  const S c = math::cos(angle);
-  const S s = math::sin(angle);
+  const math::SinCos<S> t = math::sin_cos(angle);
+  const S c = t.cos, s = t.sin;
   return Vector<S, 2>(c * v[0] - s * v[1], s * v[0] + c * v[1]);
 }
 
@@ -127,7 +127,8 @@ template <typename S, int D>
 inline Vector<S, D> exp_map(const Vector<S, D>& b0, const VectorArg<S, D>& t) {
   const S a = math::norm(t);
   if (!(a > S(0))) return b0;
-  return math::cos(a) * b0 + (math::sin(a) / a) * t;
+  const math::SinCos<S> sc = math::sin_cos(a);
+  return sc.cos * b0 + (sc.sin / a) * t;
 }
 
 /// The unit vector orthogonal to unit `a` in the plane of `a` and unit `b`, pointing toward
@@ -148,8 +149,8 @@ inline Vector<S, D> rotate_in_plane(const Vector<S, D>& y, const VectorArg<S, D>
                                     const VectorArg<S, D>& e2, S phi) {
   const S y1 = y.dot(e1);
   const S y2 = y.dot(e2);
-  const S c = math::cos(phi);
-  const S s = math::sin(phi);
+  const math::SinCos<S> t = math::sin_cos(phi);
+  const S c = t.cos, s = t.sin;
   return y + ((c - S(1)) * y1 - s * y2) * e1 + (s * y1 + (c - S(1)) * y2) * e2;
 }
 

@@ -143,6 +143,12 @@ constexpr std::int64_t round_shift(std::int64_t v, int s) {
   return v >= 0 ? (v + half) >> s : -((-v + half) >> s);
 }
 
+/// round_shift for a 32-bit v (s in [1, 30]): the same value without 64-bit arithmetic.
+constexpr std::int32_t round_shift32(std::int32_t v, int s) {
+  const std::int32_t half = std::int32_t(1) << (s - 1);
+  return v >= 0 ? std::int32_t((v + half) >> s) : std::int32_t(-((half - v) >> s));
+}
+
 /// Number of significant bits of v (0 for 0).
 constexpr int bit_length(std::uint64_t v) {
 #if defined(__GNUC__) || defined(__clang__)
@@ -630,8 +636,13 @@ class Fixed {
     if (r == raw_max) fixed_detail::overflow_count = before;
     return from_raw(r);
   }
-  friend constexpr Fixed sin(Fixed a) { return from_raw(sin_cos_raw(a.raw_, false)); }
-  friend constexpr Fixed cos(Fixed a) { return from_raw(sin_cos_raw(a.raw_, true)); }
+  friend constexpr Fixed sin(Fixed a) { return from_raw(sin_cos_raw(a.raw_).sin); }
+  friend constexpr Fixed cos(Fixed a) { return from_raw(sin_cos_raw(a.raw_).cos); }
+  /// Both from one reduction (math::sin_cos): the same values as sin and cos.
+  friend constexpr math::SinCos<Fixed> sin_and_cos(Fixed a) {
+    const math::SinCos<Storage> r = sin_cos_raw(a.raw_);
+    return {from_raw(r.sin), from_raw(r.cos)};
+  }
   /// Angle of (x, y) in (−π, π]; atan2(0, 0) = 0, atan2(0, x < 0) = π.
   friend constexpr Fixed atan2(Fixed y, Fixed x) { return from_raw(atan2_raw(y.raw_, x.raw_)); }
 
@@ -770,7 +781,7 @@ class Fixed {
   // a · 2^(Q−F) < 2^62 and |k| π/2 · 2^Q < 2^62, with π/2 accurate to 2^−(Q+1).
   static constexpr int kTrigQ = (61 - FracBits) < (31 + FracBits) ? 61 - FracBits : 31 + FracBits;
 
-  ROAM_FIXED_OUT_OF_LINE static constexpr Storage sin_cos_raw(Storage a, bool cosine) {
+  ROAM_FIXED_OUT_OF_LINE static constexpr math::SinCos<Storage> sin_cos_raw(Storage a) {
     using fixed_detail::mul_q30;
     using fixed_detail::round_shift;
     constexpr std::int64_t half_pi = round_shift(fixed_detail::kHalfPiQ62, 62 - kTrigQ);
@@ -792,10 +803,14 @@ class Fixed {
     c = 44739243 + mul_q30(c, r2);        // 1/4!
     c = -536870912 + mul_q30(c, r2);      // −1/2!
     c = fixed_detail::kOneQ30 + mul_q30(c, r2);
-    int quadrant = int(((k % 4) + 4) % 4);
-    if (cosine) quadrant = (quadrant + 1) % 4;  // cos x = sin(x + π/2)
-    const std::int32_t v = quadrant == 0 ? s : quadrant == 1 ? c : quadrant == 2 ? -s : -c;
-    return Storage(round_shift(v, 30 - FracBits));
+    // |s|, |c| ≤ 2^30: rounded in 32 bits.
+    const Storage sr = fixed_detail::round_shift32(s, 30 - FracBits), cr = fixed_detail::round_shift32(c, 30 - FracBits);
+    switch (int(((k % 4) + 4) % 4)) {  // cos x = sin(x + π/2)
+      case 0: return {sr, cr};
+      case 1: return {cr, Storage(-sr)};
+      case 2: return {Storage(-sr), Storage(-cr)};
+      default: return {Storage(-cr), sr};
+    }
   }
 
   ROAM_FIXED_OUT_OF_LINE static constexpr Storage atan2_raw(Storage ya, Storage xa) {

@@ -101,8 +101,8 @@ template <typename S>
 inline void dh_step(const DhJoint<S>& j, S q, Matrix<S, 3>* rotation, Vector<S, 3>* position) {
   const S theta = j.type == JointType::revolute ? j.theta + q : j.theta;
   const S d = j.type == JointType::prismatic ? j.d + q : j.d;
-  const S ct = math::cos(theta), st = math::sin(theta);
-  const S ca = math::cos(j.alpha), sa = math::sin(j.alpha);
+  const math::SinCos<S> t = math::sin_cos(theta), al = math::sin_cos(j.alpha);
+  const S ct = t.cos, st = t.sin, ca = al.cos, sa = al.sin;
   Matrix<S, 3> a;
   a << ct, -st * ca, st * sa,
        st, ct * ca, -ct * sa,
@@ -167,7 +167,8 @@ inline Vector<S, 2> tool_position(const PlanarChain<S, N>& c, const VectorArg<S,
   S phi = c.base_angle;
   for (int k = 0; k < N; ++k) {
     phi += q[k];
-    p += c.lengths[k] * Vector<S, 2>(math::cos(phi), math::sin(phi));
+    const math::SinCos<S> t = math::sin_cos(phi);
+    p += c.lengths[k] * Vector<S, 2>(t.cos, t.sin);
   }
   return p;
 }
@@ -179,7 +180,8 @@ inline int joint_origins(const PlanarChain<S, N>& c, const VectorArg<S, N>& q, V
   S phi = c.base_angle;
   for (int k = 0; k < N; ++k) {
     phi += q[k];
-    origins[k + 1] = origins[k] + c.lengths[k] * Vector<S, 2>(math::cos(phi), math::sin(phi));
+    const math::SinCos<S> t = math::sin_cos(phi);
+    origins[k + 1] = origins[k] + c.lengths[k] * Vector<S, 2>(t.cos, t.sin);
   }
   return PlanarChain<S, N>::kOrigins;
 }

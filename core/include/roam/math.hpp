@@ -119,6 +119,35 @@ ROAM_MATH_FORWARD_2(pow)
 #undef ROAM_MATH_FORWARD_1
 #undef ROAM_MATH_FORWARD_2
 
+/// sin x and cos x.
+template <typename S>
+struct SinCos {
+  S sin;
+  S cos;
+};
+
+namespace detail {
+template <typename S, typename = void>
+struct has_sin_and_cos : std::false_type {};
+template <typename S>
+struct has_sin_and_cos<S, std::void_t<decltype(sin_and_cos(std::declval<S>()))>> : std::true_type {};
+}  // namespace detail
+
+/// sin x and cos x: from one call where the scalar type provides `sin_and_cos(x)`, found by
+/// argument-dependent lookup (fixed point does: its sin and cos are one out-of-line function
+/// that computes both), else sin(x) and cos(x) (float's are inline: the compiler shares their
+/// reduction already; as a pair they were inlined more widely, +12% M4F text at -O2 for 1.5%
+/// fewer instructions). The same values as math::sin and math::cos, to the bit.
+template <typename S>
+inline SinCos<S> sin_cos(S x) {
+  if constexpr (detail::has_sin_and_cos<S>::value) {
+    return sin_and_cos(x);
+  } else {
+    const S c = cos(x);
+    return {sin(x), c};
+  }
+}
+
 /// x^y capped at the scalar's largest value (for Γ, whose cap means "as far as it gets"):
 /// float and double cap an infinite power; fixed point caps without counting an overflow.
 template <typename S>

@@ -10,8 +10,8 @@ namespace roam {
 /// Counter-clockwise rotation by `angle_rad` (obstacle → world).
 template <typename S>
 inline Matrix<S, 2> rotation_2d(S angle_rad) {
-  const S c = math::cos(angle_rad);
-  const S s = math::sin(angle_rad);
+  const math::SinCos<S> t = math::sin_cos(angle_rad);
+  const S c = t.cos, s = t.sin;
   Matrix<S, 2> r;
   r << c, -s, s, c;
   return r;
