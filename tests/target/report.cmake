@@ -64,18 +64,18 @@ limit("M4F float arm cycle instructions" ${m4f_arm} 8000 9200)
 # above) with the Q16.16 counts unchanged: M3 4.14x -> 4.67x with two obstacles, 5.35x -> 6.37x
 # one ellipse, 6.05x -> 7.08x the arm cycle; the link check's cached bounds took the arm cycle
 # to 6.31x (M3) and 25.3x (M0). Then + and − by the overflow flag, the M3's root and
-# short-cut divisions from UDIV, and constants for π/2, 1/3, 1/1024 and 1/8 (no division at run
-# time): M3 6.21x -> 5.34x one ellipse, 4.16x -> 3.53x learned, 4.62x -> 3.98x with two
-# obstacles, 6.31x -> 4.67x the arm cycle; M0 25.6x / 17.1x / 19.2x / 25.3x -> 24.3x / 16.4x /
-# 18.3x / 23.0x.
-set(hold_m3_ellipse_roam 545)  # 5.34x
-set(hold_m3_learned 360)  # 3.53x
-set(hold_m3_learned_two_obstacles 406)  # 3.98x
-set(hold_m3_arm_step 476)  # 4.67x
-set(hold_m0_ellipse_roam 2478)  # 24.29x
-set(hold_m0_learned 1672)  # 16.39x
-set(hold_m0_learned_two_obstacles 1869)  # 18.32x
-set(hold_m0_arm_step 2344)  # 22.98x
+# short-cut divisions from UDIV, constants for π/2, 1/3, 1/1024 and 1/8 (no division at run
+# time) and sin and cos from one call: M3 6.21x -> 5.14x one ellipse, 4.16x -> 3.42x learned,
+# 4.62x -> 3.82x with two obstacles, 6.31x -> 4.38x the arm cycle; M0 25.6x / 17.1x / 19.2x /
+# 25.3x -> 23.4x / 15.9x / 17.6x / 21.6x.
+set(hold_m3_ellipse_roam 525)  # 5.14x
+set(hold_m3_learned 349)  # 3.42x
+set(hold_m3_learned_two_obstacles 390)  # 3.82x
+set(hold_m3_arm_step 447)  # 4.38x
+set(hold_m0_ellipse_roam 2390)  # 23.43x
+set(hold_m0_learned 1622)  # 15.90x
+set(hold_m0_learned_two_obstacles 1798)  # 17.63x
+set(hold_m0_arm_step 2207)  # 21.64x
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   set(hold_m3_os_${w} 100000)  # reported only
   set(hold_m0_os_${w} 100000)
@@ -113,12 +113,12 @@ set(text_target_m4f_float 28672)
 set(text_target_m4f_float_os 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
-set(text_hold_m4f_float 49900)  # 48,856 B measured
-set(text_hold_m4f_float_os 28672)  # met: 28,372 B
-set(text_hold_m3_q16 55300)  # 54,220 B
-set(text_hold_m0_q16 59500)  # 58,336 B
-set(text_hold_m3_q16_os 32768)  # met: 30,728 B
-set(text_hold_m0_q16_os 32768)  # met: 31,996 B
+set(text_hold_m4f_float 49300)  # 48,284 B measured
+set(text_hold_m4f_float_os 28672)  # met: 28,324 B
+set(text_hold_m3_q16 55200)  # 54,072 B
+set(text_hold_m0_q16 59600)  # 58,464 B
+set(text_hold_m3_q16_os 32768)  # met: 30,752 B
+set(text_hold_m0_q16_os 32768)  # met: 32,024 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
   limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})

@@ -68,7 +68,7 @@
 // (SMULL/UMULL); ARMv6-M (Cortex-M0) has no such product, and every one here is formed from
 // four 16×16 MULS instead of the generic 64×64 library multiply. Instructions per call on the
 // firmware images (QEMU, `bench primitive`, through a function pointer), Cortex-M3 / M0:
-// × 16 / 71, ÷ 44 / 362, sqrt 84 / 552, exp 106 / 453, log 111 / 481, sin 155 / 647,
+// × 16 / 71, ÷ 44 / 362, sqrt 84 / 552, exp 106 / 453, log 111 / 481, sin and cos 163 / 882,
 // atan2 188 / 928, pow 290 / 1313.
 // A learned model's RBF sums (math::rbf_sum) and vector quotients (math::divide) have forms of
 // their own here (below), as accurate or more for fewer instructions. The math helpers are out
