@@ -143,7 +143,8 @@ constexpr std::int64_t round_shift(std::int64_t v, int s) {
   return v >= 0 ? (v + half) >> s : -((-v + half) >> s);
 }
 
-/// round_shift for a 32-bit v (s in [1, 30]): the same value without 64-bit arithmetic.
+/// round_shift for a 32-bit v (s in [1, 30], |v| < 2^31 − 2^(s−1)): the same value without
+/// 64-bit arithmetic.
 constexpr std::int32_t round_shift32(std::int32_t v, int s) {
   const std::int32_t half = std::int32_t(1) << (s - 1);
   return v >= 0 ? std::int32_t((v + half) >> s) : std::int32_t(-((half - v) >> s));
