@@ -392,6 +392,14 @@ TEST_CASE("learned speed and direction come out in physical units") {
   CHECK(r.velocity.norm() == doctest::Approx(1.0).epsilon(1e-12));
   // The attractor (−0.5, 0) normalized is physical (9, −5).
   CHECK(roam::evaluate_learned(m, V2(9, -5)).velocity == V2::Zero());
+  // One scale for both axes (what the learner writes): the direction is the model frame's.
+  t.scale = {2, 2};
+  const auto one = t.view();
+  const auto r1 = roam::evaluate_learned(one, V2(15, -4.4));  // normalized (2.5, 0.3)
+  REQUIRE(r1.ok());
+  CHECK((unit(r1.velocity) - unit(c_hat)).norm() < 1e-12);
+  CHECK(r1.velocity.norm() == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(roam::evaluate_learned(one, V2(9, -5)).velocity == V2::Zero());
 }
 
 TEST_CASE("learned velocity outside the regions: flagged, continuous at the border, then inward") {

@@ -897,7 +897,12 @@ constexpr std::uint32_t rbf_kernel(std::uint64_t d) {
   const std::uint32_t p = std::uint32_t(fixed_detail::kOneQ30 - u + std::int32_t(mul_s32(u, u) >> 31));  // e^(−u), Q.30
   const int shift = 61 - F + int(n);  // Q.31 · Q.30 → Q.F, and 2^(−n)
   const std::uint64_t k = mul_u32(fixed_detail::kExp2NegMidQ31[f >> 21], p);
-  return std::uint32_t((k + (std::uint64_t(1) << (shift - 1))) >> shift);
+  // shift ≥ 33: the rounding bit lies in k's upper word, and rounding that word alone gives the
+  // same value (the lower word cannot carry across a multiple of 2^(shift − 32)) — 32-bit
+  // shifts instead of 64-bit ones.
+  static_assert(61 - F >= 33, "rbf_kernel rounds from the upper word");
+  const std::uint32_t k_hi = std::uint32_t(k >> 32);  // < 2^30
+  return (k_hi + (std::uint32_t(1) << (shift - 33))) >> (shift - 32);
 }
 
 /// rbf_sum for fixed point (math.hpp): each distance in 64 bits from √γ·x − √γ·s (products of

@@ -105,11 +105,11 @@ inline S svr_value(const LearnedModel<S, D>& m, int k, int o, const Vector<S, D>
 ///           (the ball included, the parent face not) weigh max(distance beyond, 0); their outward
 ///           normals are summed in directional space around u (= −r) and flipped into the cell.
 ///   r       toward the center (the cell's reference point).
+/// (rho = ‖xn − c_k‖, which the caller has already.)
 template <typename S, int D>
-inline Surface<S, D> cell_surface(const LearnedModel<S, D>& m, int k, const Vector<S, D>& xn) {
+inline Surface<S, D> cell_surface(const LearnedModel<S, D>& m, int k, const Vector<S, D>& xn, S rho) {
   const Vector<S, D> c = row<S, D>(m.centers, k);
   const Vector<S, D> rel = xn - c;
-  const S rho = math::norm(rel);
   Surface<S, D> s;
   if (!(rho > S(0))) {  // at the center: as far from every wall as it gets
     s.gamma = gamma_max<S>();
@@ -145,6 +145,9 @@ inline Surface<S, D> cell_surface(const LearnedModel<S, D>& m, int k, const Vect
   for (int j = 0; j < m.cluster_count; ++j) {
     if (j == k || j == m.parent[k]) continue;
     const Vector<S, D> to_j = row<S, D>(m.centers, j) - c;
+    // A face the ray from the center points away from (u · to_j ≤ 0) is never beyond x̌ (its
+    // signed distance below is ≤ −‖to_j‖/2): no root and no division for it.
+    if (!(u.dot(to_j) > S(0))) continue;
     const S dist = math::norm(to_j);
     if (!(dist > S(0))) continue;
     const Vector<S, D> n_j = math::divide(to_j, dist);
@@ -153,13 +156,41 @@ inline Surface<S, D> cell_surface(const LearnedModel<S, D>& m, int k, const Vect
     tangent += beyond * log_map(u, n_j);
     total += beyond;
   }
-  const Vector<S, D> outward = total > S(0) ? exp_map(u, math::divide(tangent, total)) : u;
+  Vector<S, D> outward = u;
+  if (total > S(0)) {
+    Vector<S, D> t = math::divide(tangent, total);
+    if constexpr (is_fixed_point_v<S>) {
+      // One face barely beyond x̌ (beyond a few LSB): its few-LSB sum over a few-LSB total is
+      // no longer tangent at u (measured: u·t = 0.02), and exp_map of it no unit vector (the
+      // normal 2% long, and the field's speed with it). Projected back onto the tangent plane.
+      t -= u.dot(t) * u;
+    }
+    outward = exp_map(u, t);
+  }
   s.normal = -outward;  // into the free interior of the cell
   return s;
 }
 
 template <typename S, int D>
+inline Surface<S, D> cell_surface(const LearnedModel<S, D>& m, int k, const Vector<S, D>& xn) {
+  return cell_surface(m, k, xn, math::norm(Vector<S, D>(xn - row<S, D>(m.centers, k))));
+}
+
+/// Whether every axis has the same position scale (what the learner writes: docs/algorithm.md
+/// §6.1): a direction is then the same in the model's frame and the world's.
+template <typename S, int D>
+inline bool one_scale(const LearnedModel<S, D>& m) {
+  for (int i = 1; i < D; ++i) {
+    if (!(m.position_scale[i] == m.position_scale[0])) return false;
+  }
+  return true;
+}
+
+/// The world direction of the model-frame unit direction d: d itself for one scale, else
+/// d ⊙ scale made unit again.
+template <typename S, int D>
 inline Vector<S, D> to_physical_direction(const LearnedModel<S, D>& m, const Vector<S, D>& d) {
+  if (one_scale(m)) return d;
   const Vector<S, D> v = d.cwiseProduct(Eigen::Map<const Vector<S, D>>(m.position_scale));
   const S n = math::norm(v);
   return n > S(0) ? math::divide(v, n) : Vector<S, D>::Zero();
@@ -369,8 +400,12 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
     out.status = kFaultNonFiniteInput;
     return out;
   }
-  const Vector<S, D> xn = (x - Eigen::Map<const Vector<S, D>>(m.position_mean))
-                              .cwiseQuotient(Eigen::Map<const Vector<S, D>>(m.position_scale));
+  const Vector<S, D> from_mean = x - Eigen::Map<const Vector<S, D>>(m.position_mean);
+  // One scale: the same quotients from math::divide (fixed point without a divide instruction:
+  // one reciprocal for all coefficients).
+  const Vector<S, D> xn = detail::one_scale(m)
+                              ? math::divide(from_mean, m.position_scale[0])
+                              : Vector<S, D>(from_mean.cwiseQuotient(Eigen::Map<const Vector<S, D>>(m.position_scale)));
   // Nearest center: the Voronoi cell.
   int k = 0;
   S best = (xn - detail::row<S, D>(m.centers, 0)).squaredNorm();
@@ -382,8 +417,7 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
     }
   }
   out.cluster = k;
-  const Vector<S, D> a = detail::row<S, D>(m.attractor, 0);
-  const S to_attractor = math::norm(Vector<S, D>(xn - a));
+  const Vector<S, D> from_attractor = xn - detail::row<S, D>(m.attractor, 0);
   const Vector<S, D> c_hat = detail::reference_direction(m, k, xn);
   if (c_hat.isZero(S(0))) return out;  // at the attractor: at rest
 
@@ -392,7 +426,16 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
   // at the parent face.
   const detail::FaceBlend<S, D> fb = detail::face_blend(m, k, xn, best, c_hat);
   S speed = fb.speed_sum / fb.speed_weight;
-  if (to_attractor < m.fade_radius) speed *= to_attractor / m.fade_radius;
+  // The fade to the attractor; ‖xn − a‖ only where no coordinate of xn − a is fade_radius or more
+  // (elsewhere it is at least that: no root for most positions).
+  bool near_attractor = true;
+  for (int i = 0; i < D; ++i) {
+    near_attractor = near_attractor && from_attractor[i] < m.fade_radius && -from_attractor[i] < m.fade_radius;
+  }
+  if (near_attractor) {
+    const S to_attractor = math::norm(from_attractor);
+    if (to_attractor < m.fade_radius) speed *= to_attractor / m.fade_radius;
+  }
   const S total = fb.total();
   Vector<S, D> conv = c_hat;
   if (fb.child > S(0)) {
@@ -401,7 +444,9 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
 
   Vector<S, D> dir, f_hat;
   bool have_f_hat = false;
-  const S rho = math::sqrt(best);
+  // ‖xn − c_k‖ (for float and double exactly √best; fixed point's exact norm): once, for the
+  // region's edge here and for the cell's surface below.
+  const S rho = math::norm(Vector<S, D>(xn - detail::row<S, D>(m.centers, k)));
   if (rho > m.region_radius) {
     // Outside the regions: from the border's direction toward the center, over the shell —
     // but not near a child face, where both sides must agree on g_c.
@@ -414,7 +459,7 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
     f_hat = detail::learned_direction(m, k, xn, c_hat);
     have_f_hat = true;
     RoamParams<S> cell;  // R = π/2: at every wall the output is the convergence direction
-    dir = detail::rotated_direction(f_hat, conv, detail::cell_surface(m, k, xn), true, cell,
+    dir = detail::rotated_direction(f_hat, conv, detail::cell_surface(m, k, xn, rho), true, cell,
                                     false);
   }
   Vector<S, D> conv_out = conv;
