@@ -67,15 +67,18 @@ limit("M4F float arm cycle instructions" ${m4f_arm} 8000 9200)
 # short-cut divisions from UDIV, constants for π/2, 1/3, 1/1024 and 1/8 (no division at run
 # time) and sin and cos from one call: M3 6.21x -> 5.14x one ellipse, 4.16x -> 3.42x learned,
 # 4.62x -> 3.82x with two obstacles, 6.31x -> 4.38x the arm cycle; M0 25.6x / 17.1x / 19.2x /
-# 25.3x -> 23.4x / 15.9x / 17.6x / 21.6x.
-set(hold_m3_ellipse_roam 525)  # 5.14x
-set(hold_m3_learned 349)  # 3.42x
-set(hold_m3_learned_two_obstacles 390)  # 3.82x
-set(hold_m3_arm_step 447)  # 4.38x
-set(hold_m0_ellipse_roam 2390)  # 23.43x
-set(hold_m0_learned 1622)  # 15.90x
-set(hold_m0_learned_two_obstacles 1798)  # 17.63x
-set(hold_m0_arm_step 2207)  # 21.64x
+# 25.3x -> 23.4x / 15.9x / 17.6x / 21.6x. Then the learned model's own evaluation (the RBF
+# kernel rounded from its upper word, one scale: no renormalized world direction, faces behind
+# the ray skipped, the fade's root only near the attractor): M3 learned 2.99x — the 3x target
+# met, asserted — with two obstacles 3.61x, the arm cycle 4.27x; M0 13.9x / 16.8x / 21.4x.
+set(hold_m3_ellipse_roam 527)  # 5.17x
+set(hold_m3_learned 300)  # met: 2.99x
+set(hold_m3_learned_two_obstacles 368)  # 3.61x
+set(hold_m3_arm_step 436)  # 4.27x
+set(hold_m0_ellipse_roam 2438)  # 23.90x
+set(hold_m0_learned 1417)  # 13.89x
+set(hold_m0_learned_two_obstacles 1712)  # 16.78x
+set(hold_m0_arm_step 2181)  # 21.38x
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   set(hold_m3_os_${w} 100000)  # reported only
   set(hold_m0_os_${w} 100000)
@@ -113,12 +116,12 @@ set(text_target_m4f_float 28672)
 set(text_target_m4f_float_os 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
-set(text_hold_m4f_float 49300)  # 48,284 B measured
-set(text_hold_m4f_float_os 28672)  # met: 28,324 B
-set(text_hold_m3_q16 55200)  # 54,072 B
-set(text_hold_m0_q16 59600)  # 58,464 B
-set(text_hold_m3_q16_os 32768)  # met: 30,752 B
-set(text_hold_m0_q16_os 32768)  # met: 32,024 B
+set(text_hold_m4f_float 49400)  # 48,476 B measured
+set(text_hold_m4f_float_os 28672)  # met: 28,576 B
+set(text_hold_m3_q16 55300)  # 54,192 B
+set(text_hold_m0_q16 60100)  # 58,900 B
+set(text_hold_m3_q16_os 32768)  # met: 30,932 B
+set(text_hold_m0_q16_os 32768)  # met: 32,260 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
   limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})
