@@ -427,10 +427,11 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
   const detail::FaceBlend<S, D> fb = detail::face_blend(m, k, xn, best, c_hat);
   S speed = fb.speed_sum / fb.speed_weight;
   // The fade to the attractor; ‖xn − a‖ only where no coordinate of xn − a is fade_radius or more
-  // (elsewhere it is at least that: no root for most positions).
+  // (elsewhere it is at least that: no root for most positions). Compared with −fade_radius
+  // rather than negated: a saturated coordinate's negation would count an overflow.
   bool near_attractor = true;
   for (int i = 0; i < D; ++i) {
-    near_attractor = near_attractor && from_attractor[i] < m.fade_radius && -from_attractor[i] < m.fade_radius;
+    near_attractor = near_attractor && from_attractor[i] < m.fade_radius && -m.fade_radius < from_attractor[i];
   }
   if (near_attractor) {
     const S to_attractor = math::norm(from_attractor);
