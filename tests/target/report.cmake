@@ -116,11 +116,11 @@ set(text_target_m4f_float 28672)
 set(text_target_m4f_float_os 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
-set(text_hold_m4f_float 49400)  # 48,476 B measured
-set(text_hold_m4f_float_os 28672)  # met: 28,576 B
-set(text_hold_m3_q16 55300)  # 54,192 B
-set(text_hold_m0_q16 60100)  # 58,900 B
-set(text_hold_m3_q16_os 32768)  # met: 30,932 B
+set(text_hold_m4f_float 49400)  # 48,472 B measured
+set(text_hold_m4f_float_os 28672)  # met: 28,572 B
+set(text_hold_m3_q16 55300)  # 54,148 B
+set(text_hold_m0_q16 60100)  # 58,868 B
+set(text_hold_m3_q16_os 32768)  # met: 30,936 B
 set(text_hold_m0_q16_os 32768)  # met: 32,260 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
