@@ -52,8 +52,11 @@ constexpr const char* kScalarName = kFixed ? "q16.16" : "float";
 using firmware::bits;
 using firmware::thousandths;
 
-roam::Scene<S, 2, 2> g_obstacles;  // loaded once at start-up: no heap, fixed capacity
-roam::Scene<S, 2, 1> g_ellipse;
+// Loaded once at start-up: no heap, fixed capacity. One capacity for both scenes, so that the
+// image holds one copy of each avoider (a second capacity is a second instance: 0.7 KiB of
+// M4F text for ROAM alone).
+roam::Scene<S, 2, 2> g_obstacles;
+roam::Scene<S, 2, 2> g_ellipse;
 
 /// The control step: learned velocity, then ROAM around the scene's obstacles.
 roam::Result<S, 2> control_step(const V& x) {

@@ -180,7 +180,7 @@ std::uint32_t to_bits(S v) {
 template <typename S, typename Model, typename Obstacles, typename Ellipse>
 struct HostTarget {
   roam::Scene<S, 2, 2> obstacles;
-  roam::Scene<S, 2, 1> ellipse;
+  roam::Scene<S, 2, 2> ellipse;  // the firmware's capacity
   arm_workload::Arm<S, 2> arm;
   HostTarget() {
     roam::load_scene(Obstacles::scene, &obstacles);
