@@ -760,11 +760,13 @@ TEST_CASE("learner: learned LASA fields are finite everywhere and point within �
 // The issue's protocol for jumps: dense horizontal lines over 1.5× the data's box, each
 // interval whose direction changes by more than 0.02 rad bisected 45 times toward its larger
 // half (to ~1e-13 of the box). A change that survives is a jump; it may lie only on a wall
-// between cells that are not parent and child — a separatrix, which the field leaves on both
-// sides — never on a transparent face, the region's edge or outside. Speed likewise.
+// between cells that are not parent and child whose wall direction is gated shut or partly
+// (the two cells' reference directions lead opposite ways along it, or nearly) — a separatrix,
+// which the field leaves on both sides — never on a wall whose gate is open, a transparent
+// face, the region's edge or outside. Speed likewise.
 struct JumpSurvey {
-  int lines = 0, candidates = 0, wall_jumps = 0, walls_not_separating = 0, other_jumps = 0,
-      speed_jumps = 0;
+  int lines = 0, candidates = 0, wall_jumps = 0, walls_not_separating = 0, walls_open = 0,
+      walls_shut = 0, other_jumps = 0, speed_jumps = 0;
   double worst_other = 0;
   Vec<2> other_at = Vec<2>::Zero();
 };
@@ -829,6 +831,13 @@ JumpSurvey survey_jumps(const ModelData& m, const DemonstrationSet& demos, int l
             // A separatrix: each side moves away from the wall, into its own cell.
             const Vec<2> n = center<2>(m, k2) - center<2>(m, k1);
             if (!(dl.dot(n) < 0 && dr.dot(n) > 0)) ++out.walls_not_separating;
+            // Only where the wall's direction is not taken in full.
+            const Vec<2> xn = to_normalized<2>(m, 0.5 * (l + r));
+            double gate = -1;
+            roam::detail::wall_direction(view, k1, k2, roam::detail::reference_direction(view, k1, xn),
+                                         roam::detail::reference_direction(view, k2, xn), &gate);
+            if (gate >= 1) ++out.walls_open;
+            if (gate <= 0) ++out.walls_shut;
           } else if (jump > 1e-3) {
             ++out.other_jumps;
             if (jump > out.worst_other) {
@@ -846,7 +855,7 @@ JumpSurvey survey_jumps(const ModelData& m, const DemonstrationSet& demos, int l
   return out;
 }
 
-TEST_CASE("learner: learned LASA fields are continuous except on the walls between unrelated cells") {
+TEST_CASE("learner: learned LASA fields are continuous except on separatrix walls") {
   std::ostringstream report;
   for (const char* name : {"Angle", "Sine", "heee", "Leaf_1", "Multi_Models_1", "Multi_Models_3"}) {
     const LearnedShape& s = lasa(name);
@@ -858,8 +867,9 @@ TEST_CASE("learner: learned LASA fields are continuous except on the walls betwe
     CHECK(j.other_jumps == 0);
     CHECK(j.speed_jumps == 0);
     CHECK(j.walls_not_separating == 0);
-    report << name << ": " << j.candidates << " steep intervals, " << j.wall_jumps
-           << " jumps on walls; ";
+    CHECK(j.walls_open == 0);
+    report << name << ": " << j.candidates << " steep intervals, " << j.wall_jumps << " jumps on walls ("
+           << j.walls_shut << " gated shut); ";
   }
   MESSAGE("continuity survey (40 lines × 1500 samples, bisected): " << report.str());
 }

@@ -620,6 +620,98 @@ TEST_CASE("learned rollouts leave a cell only through its parent face and reach 
   }
 }
 
+// Two siblings above and below the x axis, both children of the root at the origin: the wall
+// between them is y = 0 (for x beyond ~1.25), and both local attractors lie toward −x from it.
+Tables<double, 2> sibling_model() {
+  Tables<double, 2> t;
+  t.k = 3;
+  t.mean = {0, 0};
+  t.scale = {1, 1};
+  t.attractor = {-0.5, 0};
+  t.centers = {0, 0, 2, 1, 2, -1};
+  t.parent = {-1, 0, 0};
+  t.local = {-0.5, 0, 0.9, 0.45, 0.9, -0.45};  // 0.9 of the way to the parent-face midpoints
+  t.sv_begin.assign(7, 0u);
+  for (int c = 0; c < 3; ++c) {
+    t.bias.push_back(c == 0 ? 0.0 : (c == 1 ? 0.25 : -0.25));  // deviations of their own
+    t.bias.push_back(1.0);
+  }
+  t.gamma.assign(6, 1.0);
+  return t;
+}
+
+TEST_CASE("learned wall direction: tangent to the wall, the same from both sides, gated") {
+  const auto t = sibling_model();
+  const auto m = t.view();
+  const auto wall = [&](int k, int j, const V2& ck, const V2& cj, double* gate) {
+    return V2(roam::detail::wall_direction(m, k, j, V2(unit(ck)), V2(unit(cj)), gate));
+  };
+  double g12 = -1, g21 = -1;
+  // Both lead toward −x along the wall: w = (−1, 0), taken in full.
+  const V2 w12 = wall(1, 2, V2(-2.1, 0.45), V2(-2.1, -0.45), &g12);
+  const V2 w21 = wall(2, 1, V2(-2.1, -0.45), V2(-2.1, 0.45), &g21);
+  CHECK((w12 - V2(-1, 0)).norm() < 1e-15);
+  CHECK((w12 - w21).norm() < 1e-15);
+  CHECK(g12 == 1.0);
+  CHECK(g21 == 1.0);
+  // Not mirror images: still tangent (the normal part of ĉ_1 + ĉ_2 removed), still symmetric.
+  const V2 a = wall(1, 2, V2(-1, 0.3), V2(-0.5, -1), &g12), b = wall(2, 1, V2(-0.5, -1), V2(-1, 0.3), &g21);
+  CHECK(std::abs(a[1]) < 1e-15);
+  CHECK((a - b).norm() < 1e-15);
+  CHECK(g12 == g21);
+  CHECK(g12 == 1.0);  // w · ĉ_2 = 0.5/√1.25 ≈ 0.447 ≥ 1/4
+  // Nearly perpendicular to one of them (w · ĉ_2 = 0.2/√1.04 ≈ 0.196 < 1/4): partly.
+  wall(1, 2, V2(-1, 0.3), V2(-0.2, -1), &g12);
+  const double s = 0.2 / std::sqrt(1.04) * 4;
+  CHECK(g12 == doctest::Approx(s * s * (3 - 2 * s)));
+  // Opposite ways along the wall: no tangent leads toward both, the gate is shut.
+  wall(1, 2, V2(-1, 0.1), V2(0.5, -0.9), &g12);
+  CHECK(g12 == 0.0);
+  wall(1, 2, V2(0, 1), V2(0, -1), &g12);  // straight off the wall on both sides: no tangent at all
+  CHECK(g12 == 0.0);
+}
+
+TEST_CASE("learned velocity across a wall between siblings: continuous, along the wall on it") {
+  const auto t = sibling_model();
+  const auto m = t.view();
+  REQUIRE(roam::model_is_valid(m));
+  for (const double x : {1.6, 2.0, 3.0, 3.8}) {
+    const V2 below = unit(roam::evaluate_learned(m, V2(x, -1e-12)).velocity);
+    const V2 above = unit(roam::evaluate_learned(m, V2(x, 1e-12)).velocity);
+    CAPTURE(x);
+    CHECK(roam::evaluate_learned(m, V2(x, 1e-12)).cluster == 1);
+    CHECK(roam::evaluate_learned(m, V2(x, -1e-12)).cluster == 2);
+    CHECK((below - above).norm() < 1e-6);
+    CHECK(std::abs(above[1]) < 1e-6);  // along the wall
+    CHECK(above[0] < 0);               // toward the parent
+    // Off the wall each side stays within π/2 of its reference direction, and in the band
+    // (y < 0.08) moves away from the wall into its own cell (beyond it, the deviations of
+    // ±0.25 rad turn both sides toward the wall).
+    for (const double y : {0.02, 0.05, 0.1, 0.3}) {
+      const V2 up = roam::evaluate_learned(m, V2(x, y)).velocity;
+      const V2 down = roam::evaluate_learned(m, V2(x, -y)).velocity;
+      CAPTURE(y);
+      if (y < 0.08) {
+        CHECK(up[1] > 0);
+        CHECK(down[1] < 0);
+      }
+      CHECK(up.dot(toward_local(t, 1, V2(x, y))) > 0);
+      CHECK(down.dot(toward_local(t, 2, V2(x, -y))) > 0);
+    }
+  }
+  // Before the wall direction, the two sides were ĉ_1 and ĉ_2 there: 0.42 rad apart at x = 3.
+  // A rollout started on the wall slides along it into the root and reaches the attractor.
+  V2 x(3, 0);
+  bool reached = false;
+  for (int step = 0; step < 3000 && !reached; ++step) {
+    const auto r = roam::evaluate_learned(m, x);
+    REQUIRE(r.ok());
+    x += 0.01 * r.velocity;
+    reached = (x - V2(-0.5, 0)).norm() < 0.01;
+  }
+  CHECK(reached);
+}
+
 TEST_CASE("learned field with an extra obstacle: rollouts avoid the ellipse and reach the attractor") {
   const auto t = line_model(0.2, 1.0);
   const auto m = t.view();

@@ -17,8 +17,11 @@
 //      the face): the parent's convergence direction turns to g toward the face, the child's
 //      output turns to g toward it, over C¹ bands. g crosses from c into p, so the
 //      field is continuous there and the motion crosses only that way. At a wall (a face
-//      between cells that are not parent and child) the output is ĉ, into the cell on each
-//      side: a separatrix, where the direction jumps (docs/algorithm.md §6.12: what else).
+//      between cells that are not parent and child) ROAM's output is ĉ, into the cell on each
+//      side; both sides turn to w = the wall-parallel part of ĉ_k + ĉ_j, made unit — tangent
+//      to the wall, the same from both sides — wherever w leads toward both local attractors
+//      (gated C¹; where the two lead opposite ways along the wall a continuous field would
+//      need a zero, and the wall stays a separatrix: docs/algorithm.md §6.12).
 //   5. speed               the RBF SVRs of the demonstrated speed of the cells near x̂, blended
 //      (continuous everywhere), clamped to [min, max] and faded to zero within fade_radius of
 //      the attractor.
@@ -292,17 +295,58 @@ inline Vector<S, D> face_direction(const LearnedModel<S, D>& m, int c,
   return unit_or(Vector<S, D>(b + math::max(kappa, S(0)) * f_hat_child), c_hat_child);
 }
 
+/// Share of a wall's direction w that a cell takes: 1 where w · ĉ ≥ 1/4 for both cells' ĉ,
+/// falling C¹ to 0 where w is perpendicular to one of them (docs/algorithm.md §6.10). A power of
+/// two: the ramp is an exact multiplication. (With 1/8 the steeper ramp took Q16.16's rounding
+/// of ĉ to 2.1e-3 rad against double on the Angle model; 1/4: 6.3e-4.)
+template <typename S>
+constexpr S wall_gate_margin() {
+  return S(0.25);
+}
+
+/// The direction both sides of the wall between cells k and j (not parent and child) head for:
+/// w = unit(b − (b·n) n), b = ĉ_k + ĉ_j, n the wall's normal — symmetric in k and j, and
+/// tangent to the wall, so that the wall is still never crossed. `gate` is how much of it the
+/// cells take: w · ĉ_k and w · ĉ_j both ≥ wall_gate_margin: 1 (w leads toward both local
+/// attractors, so blending it keeps the output within π/2 of ĉ); either ≤ 0: 0 (the two lead
+/// opposite ways along the wall; the wall stays a separatrix); C¹ between.
+// Out of line: called for each wall near xn (one copy of the code on a microcontroller).
+template <typename S, int D>
+ROAM_DETAIL_OUT_OF_LINE Vector<S, D> wall_direction(const LearnedModel<S, D>& m, int k, int j,
+                                                    const Vector<S, D>& c_hat_k,
+                                                    const Vector<S, D>& c_hat_j, S* gate) {
+  *gate = S(0);
+  const Vector<S, D> between = row<S, D>(m.centers, j) - row<S, D>(m.centers, k);
+  const S dist_sq = between.squaredNorm();
+  if (!(dist_sq > S(0))) return c_hat_k;
+  const Vector<S, D> b = c_hat_k + c_hat_j;
+  // (b·n) n with n = between/‖between‖, by one division and no root.
+  const Vector<S, D> along = b - (b.dot(between) / dist_sq) * between;
+  const S len = math::norm(along);
+  if (!(len > S(0))) return c_hat_k;
+  const Vector<S, D> w = math::unit(along, len);
+  const S least = math::min(w.dot(c_hat_k), w.dot(c_hat_j));
+  if (!(least > S(0))) return w;
+  const S t = math::min(S(1), least * (S(1) / wall_gate_margin<S>()));
+  *gate = t * t * (S(3) - S(2) * t);
+  return w;
+}
+
 /// How the faces of the cell around xn share out the direction near them (docs/algorithm.md
 /// §6.10): every face j has a proximity a_j (1 on it, 0 beyond the band); the
 /// weight of "near face j only" is a_j Π_{u≠j} (1 − a_u), of "near no face" Π (1 − a_u).
 /// Toward a child c the direction goes to g_c = face_direction(c), toward the parent to
-/// g_p = face_direction(k) — the same value from both sides of the face — and at a wall to ĉ_k.
+/// g_p = face_direction(k) — the same value from both sides of the face — and at a wall to
+/// w = wall_direction(k, j) as far as its gate allows (the rest of the wall's share stays with
+/// the cell's own direction, ĉ_k on the wall).
 template <typename S, int D>
 struct FaceBlend {
   S none = S(1);     // near no face
   S child = S(0);    // near one child face
   S parent = S(0);   // near the parent face
   S wall = S(0);     // near one wall
+  S wall_turned = S(0);                           // the part of `wall` that turns to w (gate ·)
+  Vector<S, D> wall_sum = Vector<S, D>::Zero();   // Σ weight · gate · w
   Vector<S, D> child_sum = Vector<S, D>::Zero();  // Σ weight · g_c
   S speed_sum = S(0), speed_weight = S(1);        // the blended speed's Σ a_j s_j and Σ a_j
   S total() const { return none + child + parent + wall; }
@@ -336,6 +380,8 @@ inline FaceBlend<S, D> face_blend(const LearnedModel<S, D>& m, int k, const Vect
     b.child *= keep;
     b.parent *= keep;
     b.wall *= keep;
+    b.wall_turned *= keep;
+    b.wall_sum *= keep;
     b.child_sum *= keep;
     if (is_parent) {
       b.parent += fresh;
@@ -346,6 +392,13 @@ inline FaceBlend<S, D> face_blend(const LearnedModel<S, D>& m, int k, const Vect
                                             learned_direction(m, j, xn, c_child));
     } else {
       b.wall += fresh;
+      S gate;
+      const Vector<S, D> w = wall_direction(m, k, j, c_hat, reference_direction(m, j, xn), &gate);
+      if (gate > S(0)) {
+        const S turned = fresh * gate;
+        b.wall_turned += turned;
+        b.wall_sum += turned * w;
+      }
     }
     b.none *= keep;
   }
@@ -463,14 +516,19 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
     dir = detail::rotated_direction(f_hat, conv, detail::cell_surface(m, k, xn, rho), true, cell,
                                     false);
   }
+  // Near the parent face the output turns to g_p, near a wall to w: each the same value as
+  // from the cell on the other side (then total ≥ fb.parent + fb.wall_turned > 0).
   Vector<S, D> conv_out = conv;
-  if (fb.parent > S(0)) {  // (then total ≥ fb.parent > 0)
-    if (!have_f_hat) f_hat = detail::learned_direction(m, k, xn, c_hat);
-    const Vector<S, D> g =
-        detail::face_direction(m, k, c_hat, detail::reference_direction(m, m.parent[k], xn), f_hat);
-    const S rest = total - fb.parent;
-    dir = detail::unit_or(Vector<S, D>(fb.parent * g + rest * dir), dir);
-    conv_out = detail::unit_or(Vector<S, D>(fb.parent * g + rest * conv), conv);
+  if (fb.parent > S(0) || fb.wall_turned > S(0)) {
+    Vector<S, D> toward = fb.wall_sum;
+    if (fb.parent > S(0)) {
+      if (!have_f_hat) f_hat = detail::learned_direction(m, k, xn, c_hat);
+      toward += fb.parent * detail::face_direction(
+                                m, k, c_hat, detail::reference_direction(m, m.parent[k], xn), f_hat);
+    }
+    const S rest = math::max(total - fb.parent - fb.wall_turned, S(0));
+    dir = detail::unit_or(Vector<S, D>(toward + rest * dir), dir);
+    conv_out = detail::unit_or(Vector<S, D>(toward + rest * conv), conv);
   }
   out.velocity = speed * detail::to_physical_direction(m, dir);
   out.convergence = speed * detail::to_physical_direction(m, conv_out);
