@@ -76,14 +76,14 @@ limit("M4F float arm cycle instructions" ${m4f_arm} 8000 9200)
 # most for: M0 with two obstacles 16.8x -> 17.2x, the arm cycle 21.4x -> 21.8x (held there);
 # and one capacity for both of the firmware's scenes (one avoider instance, 0.9-1.4 KiB less
 # text), which takes the M4F's one ellipse from 912 to 942 instructions (the capacity-2 loops).
-set(hold_m3_ellipse_roam 527)  # 5.17x
+set(hold_m3_ellipse_roam 518)  # 5.07x
 set(hold_m3_learned 300)  # met: 2.99x
 set(hold_m3_learned_two_obstacles 368)  # 3.61x
 set(hold_m3_arm_step 436)  # 4.27x
 set(hold_m0_ellipse_roam 2438)  # 23.90x
 set(hold_m0_learned 1417)  # 13.89x
-set(hold_m0_learned_two_obstacles 1754)  # 17.19x (16.78x before the wall direction)
-set(hold_m0_arm_step 2226)  # 21.82x (21.38x before the wall direction)
+set(hold_m0_learned_two_obstacles 1754)  # 17.21x (16.78x before the wall direction)
+set(hold_m0_arm_step 2226)  # 21.83x (21.38x before the wall direction)
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   set(hold_m3_os_${w} 100000)  # reported only
   set(hold_m0_os_${w} 100000)
@@ -121,12 +121,12 @@ set(text_target_m4f_float 28672)
 set(text_target_m4f_float_os 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
-set(text_hold_m4f_float 48400)  # 47,432 B measured
-set(text_hold_m4f_float_os 28672)  # met: 27,660 B
-set(text_hold_m3_q16 53000)  # 51,972 B
-set(text_hold_m0_q16 58600)  # 57,436 B
-set(text_hold_m3_q16_os 32768)  # met: 30,152 B
-set(text_hold_m0_q16_os 32768)  # met: 31,436 B
+set(text_hold_m4f_float 48400)  # 47,424 B measured
+set(text_hold_m4f_float_os 28672)  # met: 27,644 B
+set(text_hold_m3_q16 52900)  # 51,868 B
+set(text_hold_m0_q16 57900)  # 56,704 B
+set(text_hold_m3_q16_os 32768)  # met: 30,136 B
+set(text_hold_m0_q16_os 32768)  # met: 31,416 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
   limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})

@@ -387,12 +387,16 @@ struct RsqrtSeeds {
 };
 inline constexpr RsqrtSeeds kRsqrtSeeds{};
 
-/// √n rounded to nearest from an estimate r within a few units of √n: floor(√n) by
-/// f² ≤ n < (f + 1)², then up when √n ≥ f + 1/2, i.e. n − f² > f.
-constexpr std::uint64_t isqrt_round_from(std::uint64_t n, std::uint64_t r) {
+/// floor(√n) from an estimate r within a few units of √n: the f with f² ≤ n < (f + 1)².
+constexpr std::uint32_t isqrt_floor_from(std::uint64_t n, std::uint64_t r) {
   std::uint32_t f = r > 0xFFFFFFFFu ? 0xFFFFFFFFu : std::uint32_t(r);
   while (mul_u32(f, f) > n) --f;
   while (f < 0xFFFFFFFFu && mul_u32(f + 1, f + 1) <= n) ++f;
+  return f;
+}
+
+/// √n rounded to nearest from f = floor(√n): up when √n ≥ f + 1/2, i.e. n − f² > f.
+constexpr std::uint64_t isqrt_round_floor(std::uint64_t n, std::uint32_t f) {
   return n - mul_u32(f, f) > f ? std::uint64_t(f) + 1 : f;
 }
 
@@ -419,7 +423,7 @@ ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t isqrt_rounded_reciprocal(std::uin
   const std::uint64_t dm = magnitude(d) >> 12;
   const std::uint64_t step = mul_u32(dm < 0xFFFFFFFFu ? std::uint32_t(dm) : 0xFFFFFFFFu, y) >> (51 - half_k);
   r = d >= 0 ? r + step : (step < r ? r - step : 0);
-  return isqrt_round_from(n, r);
+  return isqrt_round_floor(n, isqrt_floor_from(n, r));
 }
 
 /// The same root from two 32-bit divides (for cores with UDIV: Cortex-M3/M4), n normalized as
@@ -438,10 +442,8 @@ ROAM_FIXED_OUT_OF_LINE constexpr std::uint64_t isqrt_rounded_digits(std::uint64_
   if (mul_u32(s, s) > mh) --s;
   const std::uint32_t rem = mh - s * s;  // ≤ 2s < 2^17
   const std::uint64_t r = (std::uint64_t(s) << 16) + ((rem << 15) | (ml >> 17)) / s;
-  std::uint32_t f = r > 0xFFFFFFFFu ? 0xFFFFFFFFu : std::uint32_t(r);
-  while (mul_u32(f, f) > m) --f;
-  while (f < 0xFFFFFFFFu && mul_u32(f + 1, f + 1) <= m) ++f;  // f = floor(√m)
-  if (half_k == 0) return m - mul_u32(f, f) > f ? std::uint64_t(f) + 1 : f;
+  const std::uint32_t f = isqrt_floor_from(m, r);  // floor(√m)
+  if (half_k == 0) return isqrt_round_floor(m, f);
   // floor(√m / 2^h + 1/2) = floor((floor(√m) + 2^(h−1)) / 2^h): f's bit h − 1 rounds.
   return (f >> half_k) + ((f >> (half_k - 1)) & 1u);
 }

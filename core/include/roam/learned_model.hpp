@@ -189,11 +189,11 @@ inline bool one_scale(const LearnedModel<S, D>& m) {
   return true;
 }
 
-/// The world direction of the model-frame unit direction d: d itself for one scale, else
-/// d ⊙ scale made unit again.
+/// The world direction of the model-frame unit direction d: d itself for one scale
+/// (`one` = one_scale(m)), else d ⊙ scale made unit again.
 template <typename S, int D>
-inline Vector<S, D> to_physical_direction(const LearnedModel<S, D>& m, const Vector<S, D>& d) {
-  if (one_scale(m)) return d;
+inline Vector<S, D> to_physical_direction(const LearnedModel<S, D>& m, const Vector<S, D>& d, bool one) {
+  if (one) return d;
   const Vector<S, D> v = d.cwiseProduct(Eigen::Map<const Vector<S, D>>(m.position_scale));
   const S n = math::norm(v);
   return n > S(0) ? math::divide(v, n) : Vector<S, D>::Zero();
@@ -455,8 +455,9 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
   }
   const Vector<S, D> from_mean = x - Eigen::Map<const Vector<S, D>>(m.position_mean);
   // One scale: the same quotients from math::divide (fixed point without a divide instruction:
-  // one reciprocal for all coefficients).
-  const Vector<S, D> xn = detail::one_scale(m)
+  // one reciprocal for all coefficients), and the world direction is the model frame's.
+  const bool one_scale = detail::one_scale(m);
+  const Vector<S, D> xn = one_scale
                               ? math::divide(from_mean, m.position_scale[0])
                               : Vector<S, D>(from_mean.cwiseQuotient(Eigen::Map<const Vector<S, D>>(m.position_scale)));
   // Nearest center: the Voronoi cell.
@@ -480,13 +481,8 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
   const detail::FaceBlend<S, D> fb = detail::face_blend(m, k, xn, best, c_hat);
   S speed = fb.speed_sum / fb.speed_weight;
   // The fade to the attractor; ‖xn − a‖ only where no coordinate of xn − a is fade_radius or more
-  // (elsewhere it is at least that: no root for most positions). Compared with −fade_radius
-  // rather than negated: a saturated coordinate's negation would count an overflow.
-  bool near_attractor = true;
-  for (int i = 0; i < D; ++i) {
-    near_attractor = near_attractor && from_attractor[i] < m.fade_radius && -m.fade_radius < from_attractor[i];
-  }
-  if (near_attractor) {
+  // (elsewhere it is at least that: no root for most positions).
+  if (math::detail::inside_open_box(from_attractor, m.fade_radius)) {
     const S to_attractor = math::norm(from_attractor);
     if (to_attractor < m.fade_radius) speed *= to_attractor / m.fade_radius;
   }
@@ -530,8 +526,8 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
     dir = detail::unit_or(Vector<S, D>(toward + rest * dir), dir);
     conv_out = detail::unit_or(Vector<S, D>(toward + rest * conv), conv);
   }
-  out.velocity = speed * detail::to_physical_direction(m, dir);
-  out.convergence = speed * detail::to_physical_direction(m, conv_out);
+  out.velocity = speed * detail::to_physical_direction(m, dir, one_scale);
+  out.convergence = speed * detail::to_physical_direction(m, conv_out, one_scale);
   if (!math::all_finite(out.velocity) || !math::all_finite(out.convergence)) {
     LearnedSample<S, D> bad;
     bad.status = kFaultNonFiniteResult;

@@ -275,16 +275,24 @@ inline Vector<S, D> divide(const Vector<S, D>& v, S b) {
 }
 
 namespace detail {
-/// True when v ≠ 0 and every coefficient lies strictly inside (−h, h). (Compares instead of
-/// taking abs, which saturates — and counts — at a fixed-point type's lowest().)
+/// True when every coefficient of v lies strictly inside (−h, h). (Compares instead of taking
+/// abs, which saturates — and counts — at a fixed-point type's lowest().)
 template <typename S, int D>
-inline bool nonzero_below(const Vector<S, D>& v, S h) {
-  bool nonzero = false;
+inline bool inside_open_box(const Vector<S, D>& v, S h) {
   for (int i = 0; i < D; ++i) {
     if (!(v[i] < h) || !(-h < v[i])) return false;
-    if (v[i] != S(0)) nonzero = true;
   }
-  return nonzero;
+  return true;
+}
+
+/// True when v ≠ 0 and every coefficient lies strictly inside (−h, h).
+template <typename S, int D>
+inline bool nonzero_below(const Vector<S, D>& v, S h) {
+  if (!inside_open_box(v, h)) return false;
+  for (int i = 0; i < D; ++i) {
+    if (v[i] != S(0)) return true;
+  }
+  return false;
 }
 
 // Out of line and cold: normalizing_unit's rare path (below), a compare at each call.
