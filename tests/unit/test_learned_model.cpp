@@ -9,6 +9,7 @@
 // No support vectors unless a test adds some: deviation = its bias, speed = its bias.
 #include <doctest/doctest.h>
 
+#include <roam/fixed_point.hpp>
 #include <roam/roam.hpp>
 
 #include <algorithm>
@@ -710,6 +711,62 @@ TEST_CASE("learned velocity across a wall between siblings: continuous, along th
     reached = (x - V2(-0.5, 0)).norm() < 0.01;
   }
   CHECK(reached);
+}
+
+TEST_CASE("learned velocity across a wall between siblings in 3D and in Q16.16: continuous") {
+  // The sibling model lifted into 3D (z = 0 for every center), each sibling with a tangent
+  // deviation of its own: the wall is the plane y = 0 beyond x ≈ 1.25.
+  Tables<double, 3> t;
+  t.k = 3;
+  t.mean = {0, 0, 0};
+  t.scale = {1, 1, 1};
+  t.attractor = {-0.5, 0, 0};
+  t.centers = {0, 0, 0, 2, 1, 0, 2, -1, 0};
+  t.parent = {-1, 0, 0};
+  t.local = {-0.5, 0, 0, 0.9, 0.45, 0, 0.9, -0.45, 0};
+  t.sv_begin.assign(10, 0u);
+  t.bias = {0, 0, 1, 0.2, 0.1, 1, -0.15, 0.05, 1};
+  t.gamma.assign(9, 1.0);
+  const auto m = t.view();
+  REQUIRE(roam::model_is_valid(m));
+  for (const V3& on : {V3(2, 0, 0.3), V3(3, 0, -0.4), V3(3.5, 0, 0.1)}) {
+    const auto a = roam::evaluate_learned(m, V3(on + V3(0, 1e-12, 0)));
+    const auto b = roam::evaluate_learned(m, V3(on - V3(0, 1e-12, 0)));
+    CAPTURE(on.transpose());
+    CHECK(a.cluster == 1);
+    CHECK(b.cluster == 2);
+    CHECK((a.velocity.normalized() - b.velocity.normalized()).norm() < 1e-6);
+    CHECK(std::abs(a.velocity.normalized()[1]) < 1e-6);  // in the wall's plane
+    CHECK(a.velocity[0] < 0);
+  }
+  // Q16.16 tables of the 2D sibling model: the two sides of the wall one LSB apart give
+  // directions a few LSB apart (before the wall direction: 0.42 rad at x = 3).
+  using Q = roam::q16_16;
+  const auto d = sibling_model();
+  Tables<Q, 2> q;
+  q.k = d.k;
+  for (double v : d.mean) q.mean.push_back(Q(v));
+  for (double v : d.scale) q.scale.push_back(Q(v));
+  for (double v : d.attractor) q.attractor.push_back(Q(v));
+  for (double v : d.centers) q.centers.push_back(Q(v));
+  for (double v : d.local) q.local.push_back(Q(v));
+  for (double v : d.bias) q.bias.push_back(Q(v));
+  for (double v : d.gamma) q.gamma.push_back(Q(v));
+  q.parent = d.parent;
+  q.sv_begin = d.sv_begin;
+  const auto mq = q.view();
+  REQUIRE(roam::model_is_valid(mq));
+  for (const double x : {1.6, 2.0, 3.0, 3.8}) {
+    const roam::Vector<Q, 2> above(Q(x), Q::from_raw(1)), below(Q(x), Q::from_raw(-1));
+    const auto a = roam::evaluate_learned(mq, above), b = roam::evaluate_learned(mq, below);
+    CAPTURE(x);
+    REQUIRE(a.ok());
+    REQUIRE(b.ok());
+    CHECK(a.cluster == 1);
+    CHECK(b.cluster == 2);
+    const V2 va(double(a.velocity[0]), double(a.velocity[1])), vb(double(b.velocity[0]), double(b.velocity[1]));
+    CHECK(std::abs(signed_angle(va, vb)) < 1e-3);
+  }
 }
 
 TEST_CASE("learned field with an extra obstacle: rollouts avoid the ellipse and reach the attractor") {
