@@ -32,7 +32,15 @@ class InstructionCounter {
     syst_cvr() = 0;
     syst_csr() = 0x5u;  // ENABLE, CLKSOURCE = processor clock, no TICKINT
   }
-  static std::uint32_t now() { return syst_cvr(); }
+  /// The counter now. The memory clobbers keep loads and stores on their side of the read: GCC
+  /// at -Os once moved the stack meter's scan (~29,000 instructions, plain loads) above the
+  /// closing read of a measurement, into the measured window.
+  static std::uint32_t now() {
+    __asm volatile("" ::: "memory");
+    const std::uint32_t v = syst_cvr();
+    __asm volatile("" ::: "memory");
+    return v;
+  }
   /// Ticks from `begin` to `end` (SysTick counts down; one wrap of 2^24 ticks at most).
   static std::uint32_t ticks(std::uint32_t begin, std::uint32_t end) { return (begin - end) & 0x00FFFFFFu; }
 
