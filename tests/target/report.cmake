@@ -76,14 +76,18 @@ limit("M4F float arm cycle instructions" ${m4f_arm} 8000 9200)
 # most for: M0 with two obstacles 16.8x -> 17.2x, the arm cycle 21.4x -> 21.8x (held there);
 # and one capacity for both of the firmware's scenes (one avoider instance, 0.9-1.4 KiB less
 # text), which takes the M4F's one ellipse from 912 to 942 instructions (the capacity-2 loops).
-set(hold_m3_ellipse_roam 518)  # 5.07x
+# Then one forward kinematics per arm cycle instead of three (chain_frames): the arm cycle M4F
+# 8,956 -> 8,612, M3 38,510 -> 37,250, M0 195,500 -> 189,231; as ratios M3 4.30x -> 4.33x and M0
+# 21.8x -> 22.0x, because the M4F saved a larger share. The M3's -O2 text grew by 1 KiB (its
+# harness inlines the frames' copies differently); every -Os image stayed within 60 B.
+set(hold_m3_ellipse_roam 515)  # 5.05x
 set(hold_m3_learned 300)  # met: 2.99x
 set(hold_m3_learned_two_obstacles 368)  # 3.61x
-set(hold_m3_arm_step 436)  # 4.27x
+set(hold_m3_arm_step 436)  # 4.27x; 4.32x since the shared frames (the M4F gained more)
 set(hold_m0_ellipse_roam 2438)  # 23.90x
 set(hold_m0_learned 1417)  # 13.89x
 set(hold_m0_learned_two_obstacles 1754)  # 17.21x (16.78x before the wall direction)
-set(hold_m0_arm_step 2226)  # 21.83x (21.38x before the wall direction)
+set(hold_m0_arm_step 2226)  # 21.83x after the wall direction (21.38x before), 21.97x since the shared frames
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   set(hold_m3_os_${w} 100000)  # reported only
   set(hold_m0_os_${w} 100000)
@@ -121,12 +125,12 @@ set(text_target_m4f_float 28672)
 set(text_target_m4f_float_os 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
-set(text_hold_m4f_float 48400)  # 47,424 B measured
-set(text_hold_m4f_float_os 28672)  # met: 27,644 B
-set(text_hold_m3_q16 52900)  # 51,868 B
-set(text_hold_m0_q16 57900)  # 56,704 B
-set(text_hold_m3_q16_os 32768)  # met: 30,136 B
-set(text_hold_m0_q16_os 32768)  # met: 31,416 B
+set(text_hold_m4f_float 46400)  # 45,416 B measured
+set(text_hold_m4f_float_os 28672)  # met: 27,700 B
+set(text_hold_m3_q16 53900)  # 52,860 B (51,868 before the shared frames)
+set(text_hold_m0_q16 58700)  # 57,552 B
+set(text_hold_m3_q16_os 32768)  # met: 30,168 B
+set(text_hold_m0_q16_os 32768)  # met: 31,448 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
   limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})

@@ -183,6 +183,41 @@ TEST_CASE("kinematics: Jacobians agree with central finite differences") {
   CHECK(worst < 1e-8);
 }
 
+// arm_step computes the frames once and hands them to the tool point, the link check and the
+// joint velocities; each must give what its q-overload gives, to the bit, in every scalar.
+template <typename S, typename Chain>
+void check_frames_equal_q_overloads(const Chain& c, int seed) {
+  std::mt19937 rng(static_cast<unsigned>(seed));
+  std::uniform_real_distribution<double> u(-2.5, 2.5);
+  roam::ObstacleSet<S, Chain::kTaskDim, 1> obstacles;
+  roam::Obstacle<S, Chain::kTaskDim> o;
+  o.center = roam::Vector<S, Chain::kTaskDim>::Constant(S(0.3));
+  o.semi_axes = roam::Vector<S, Chain::kTaskDim>::Constant(S(0.1));
+  obstacles.push_back(o);
+  roam::DlsConfig<S> cfg;
+  for (int i = 0; i < 200; ++i) {
+    roam::Vector<S, Chain::kJoints> q;
+    for (int k = 0; k < Chain::kJoints; ++k) q[k] = S(u(rng));
+    const auto frames = roam::chain_frames(c, q);
+    CHECK((roam::tool_position(frames) == roam::tool_position(c, q)));
+    CHECK((roam::link_clearance(c, frames, obstacles.view()) == roam::link_clearance(c, q, obstacles.view())));
+    const roam::Vector<S, Chain::kTaskDim> v = roam::Vector<S, Chain::kTaskDim>::Constant(S(0.1));
+    roam::Vector<S, Chain::kJoints> a, b;
+    const auto da = roam::joint_velocities(c, q, frames, v, cfg, &a);
+    const auto db = roam::joint_velocities(c, q, v, cfg, &b);
+    CHECK((a == b));
+    CHECK(da.status == db.status);
+  }
+}
+
+TEST_CASE("kinematics: the shared frames give what the q-overloads give, to the bit") {
+  check_frames_equal_q_overloads<double>(planar3<double>(), 1);
+  check_frames_equal_q_overloads<float>(planar3<float>(), 2);
+  check_frames_equal_q_overloads<roam::q16_16>(planar3<roam::q16_16>(), 3);
+  check_frames_equal_q_overloads<double>(ur5<double>(), 4);
+  check_frames_equal_q_overloads<float>(ur5<float>(), 5);
+}
+
 TEST_CASE("dls: away from singularities the solution is exact and undamped") {
   std::mt19937 rng(3);
   const auto u = ur5<double>();

@@ -20,7 +20,8 @@
 //  6. the links where these joint velocities take the arm within lookahead_s: if any would be
 //     in an obstacle, kFaultLinkCollision — the arm is stopped *before* a link enters one.
 // Obstacles are avoided by the tool point through the field; the links are only checked. Every
-// fault gives zero joint velocities. No allocation.
+// fault gives zero joint velocities. One forward kinematics at q (chain_frames) serves the tool
+// point, the link check and the Jacobian. No allocation.
 #ifndef ROAM_ARM_CONTROLLER_HPP_INCLUDED
 #define ROAM_ARM_CONTROLLER_HPP_INCLUDED
 
@@ -53,8 +54,10 @@ struct ArmStep {
 };
 
 /// One cycle (header comment). `field(x)` returns a roam::Result<S, D>.
+// Out of line: a controller calls it from its loop and perhaps a check beside it; inlined
+// into each, it is kilobytes of code twice on a microcontroller.
 template <typename Chain, typename Field>
-inline ArmStep<typename Chain::Scalar, Chain::kTaskDim, Chain::kJoints> arm_step(
+ROAM_DETAIL_OUT_OF_LINE ArmStep<typename Chain::Scalar, Chain::kTaskDim, Chain::kJoints> arm_step(
     const Chain& chain, const ArmConfig<typename Chain::Scalar, Chain::kTaskDim>& cfg,
     ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles, Field&& field,
     const Vector<typename Chain::Scalar, Chain::kJoints>& q) {
@@ -73,7 +76,9 @@ inline ArmStep<typename Chain::Scalar, Chain::kTaskDim, Chain::kJoints> arm_step
       return out;
     }
   }
-  out.tool = tool_position(chain, q);
+  // One forward kinematics at q for the tool point, the link check and the Jacobian.
+  const ChainFrames<Chain> frames = chain_frames(chain, q);
+  out.tool = tool_position(frames);
   if (!detail::all_finite(out.tool)) {
     out.status = kFaultNonFiniteResult;
     return out;
@@ -82,7 +87,7 @@ inline ArmStep<typename Chain::Scalar, Chain::kTaskDim, Chain::kJoints> arm_step
     out.goal = true;
     return out;
   }
-  out.clearance = link_clearance(chain, q, obstacles);
+  out.clearance = link_clearance(chain, frames, obstacles);
   if (!(out.clearance >= S(0))) {
     out.status = math::isfinite(out.clearance) ? kFaultLinkCollision : kFaultNonFiniteResult;
     return out;
@@ -92,7 +97,7 @@ inline ArmStep<typename Chain::Scalar, Chain::kTaskDim, Chain::kJoints> arm_step
   if (!r.ok()) return out;
   out.task_velocity = r.velocity;
   Vector<S, N> qdot;
-  out.dls = joint_velocities(chain, q, r.velocity, cfg.dls, &qdot);
+  out.dls = joint_velocities(chain, q, frames, r.velocity, cfg.dls, &qdot);
   out.status |= out.dls.status;
   if (!out.dls.ok()) return out;
   if (out.dls.frozen != 0) out.status |= kInfoJointHeld;

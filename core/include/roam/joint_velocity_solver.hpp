@@ -152,11 +152,15 @@ inline bool all_finite(const Vector<S, D>& v) {
 
 }  // namespace detail
 
-/// Joint velocities realising the task velocity `v` at joint coordinates `q` (header comment).
-/// A configuration that is not valid (λ_max, w0 ≤ 0, limits empty) is a kFaultNonFiniteInput.
+/// Joint velocities realising the task velocity `v` at joint coordinates `q` (header comment),
+/// given the frames at q (chain_frames(chain, q): arm_step shares them with the tool point and
+/// the link check). A configuration that is not valid (λ_max, w0 ≤ 0, limits empty) is a
+/// kFaultNonFiniteInput.
+// Out of line: arm_step and the q-overload below call it (one copy of the DLS on a
+// microcontroller).
 template <typename Chain>
-inline DlsInfo<typename Chain::Scalar> joint_velocities(
-    const Chain& chain, const Vector<typename Chain::Scalar, Chain::kJoints>& q,
+ROAM_DETAIL_OUT_OF_LINE DlsInfo<typename Chain::Scalar> joint_velocities(
+    const Chain& chain, const Vector<typename Chain::Scalar, Chain::kJoints>& q, const ChainFrames<Chain>& frames,
     const Vector<typename Chain::Scalar, Chain::kTaskDim>& v, const DlsConfig<typename Chain::Scalar>& cfg,
     Vector<typename Chain::Scalar, Chain::kJoints>* qdot) {
   using S = typename Chain::Scalar;
@@ -167,7 +171,7 @@ inline DlsInfo<typename Chain::Scalar> joint_velocities(
     info.status = kFaultNonFiniteInput;
     return info;
   }
-  const Eigen::Matrix<S, Chain::kTaskDim, N> jac = position_jacobian(chain, q);
+  const Eigen::Matrix<S, Chain::kTaskDim, N> jac = position_jacobian(chain, frames);
   const JointLimits<S, N>& lim = chain.limits;
   std::uint32_t frozen = 0;
   Vector<S, N> sol = Vector<S, N>::Zero();
@@ -209,6 +213,15 @@ inline DlsInfo<typename Chain::Scalar> joint_velocities(
   info.frozen = frozen;
   *qdot = sol;
   return info;
+}
+
+/// Joint velocities realising the task velocity `v` at joint coordinates `q` (header comment).
+template <typename Chain>
+inline DlsInfo<typename Chain::Scalar> joint_velocities(
+    const Chain& chain, const Vector<typename Chain::Scalar, Chain::kJoints>& q,
+    const Vector<typename Chain::Scalar, Chain::kTaskDim>& v, const DlsConfig<typename Chain::Scalar>& cfg,
+    Vector<typename Chain::Scalar, Chain::kJoints>* qdot) {
+  return joint_velocities(chain, q, chain_frames(chain, q), v, cfg, qdot);
 }
 
 /// Inverse kinematics by damped least-squares steps from `q_init` (each step at most
@@ -317,15 +330,15 @@ inline S link_samples(const Vector<S, D>& a, const Vector<S, D>& b, const Obstac
 /// The same value as sampling every link against every obstacle, for less: a (link, obstacle)
 /// pair is sampled only when a lower bound from the obstacle's bounding ball does not already
 /// show it cannot hold the least clearance; the pair with the lowest bound goes first.
-// Out of line: arm_step checks the links twice (now and ahead).
+// From the frames at q (arm_step's, shared with the tool point and the Jacobian). Out of line:
+// arm_step checks the links twice (now and ahead).
 template <typename Chain>
 ROAM_DETAIL_OUT_OF_LINE typename Chain::Scalar link_clearance(
-    const Chain& chain, const Vector<typename Chain::Scalar, Chain::kJoints>& q,
-    ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles) {
+    const Chain& chain, const ChainFrames<Chain>& frames, ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles) {
   using S = typename Chain::Scalar;
   constexpr int D = Chain::kTaskDim;
-  Vector<S, D> origins[Chain::kOrigins];
-  const int n = joint_origins(chain, q, origins);
+  const Vector<S, D>* origins = frames.origins;
+  constexpr int n = Chain::kOrigins;
   S half_spacing[Chain::kOrigins];  // of link k's samples (as link_samples steps: same rounding)
   for (int k = 0; k + 1 < n; ++k) {
     half_spacing[k] = math::norm(Vector<S, D>((origins[k + 1] - origins[k]) * detail::kLinkSpacing<S>)) * S(0.5);
@@ -368,6 +381,13 @@ ROAM_DETAIL_OUT_OF_LINE typename Chain::Scalar link_clearance(
     }
   }
   return least;
+}
+
+/// link_clearance at joint coordinates q.
+template <typename Chain>
+inline typename Chain::Scalar link_clearance(const Chain& chain, const Vector<typename Chain::Scalar, Chain::kJoints>& q,
+                                             ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles) {
+  return link_clearance(chain, chain_frames(chain, q), obstacles);
 }
 
 }  // namespace roam

@@ -145,21 +145,6 @@ inline int joint_origins(const SerialChain<S, N>& c, const VectorArg<S, N>& q, V
   return SerialChain<S, N>::kOrigins;
 }
 
-/// ∂(tool position)/∂q: column k is z_{k−1} × (tool − o_{k−1}) for a revolute joint, z_{k−1}
-/// for a prismatic one.
-template <typename S, int N>
-inline Eigen::Matrix<S, 3, N> position_jacobian(const SerialChain<S, N>& c, const VectorArg<S, N>& q) {
-  Vector<S, 3> axes[N];
-  Vector<S, 3> origins[N + 2];
-  detail::serial_frames(c, q, axes, origins);
-  Eigen::Matrix<S, 3, N> jac;
-  for (int k = 0; k < N; ++k) {
-    jac.col(k) = c.joints[k].type == JointType::revolute ? Vector<S, 3>(axes[k].cross(origins[N + 1] - origins[k]))
-                                                         : axes[k];
-  }
-  return jac;
-}
-
 /// Tool point (end of the last link).
 template <typename S, int N>
 inline Vector<S, 2> tool_position(const PlanarChain<S, N>& c, const VectorArg<S, N>& q) {
@@ -186,18 +171,74 @@ inline int joint_origins(const PlanarChain<S, N>& c, const VectorArg<S, N>& q, V
   return PlanarChain<S, N>::kOrigins;
 }
 
-/// Column k: e_z × (tool − o_k) = (−(y_tool − y_k), x_tool − x_k).
+/// The frames of a chain at q: what the tool point, the position Jacobian and the link check
+/// all start from. arm_step needs the three at the same q and computes the frames once
+/// (forward kinematics is a sine and cosine per joint: without an FPU, the M0's costliest part
+/// of it).
+template <typename Chain>
+struct ChainFrames;
 template <typename S, int N>
-inline Eigen::Matrix<S, 2, N> position_jacobian(const PlanarChain<S, N>& c, const VectorArg<S, N>& q) {
-  Vector<S, 2> origins[N + 1];
-  joint_origins(c, q, origins);
+struct ChainFrames<PlanarChain<S, N>> {
+  Vector<S, 2> origins[N + 1];  ///< joint_origins
+};
+template <typename S, int N>
+struct ChainFrames<SerialChain<S, N>> {
+  Vector<S, 3> axes[N];         ///< z_{k−1}, joint k's axis
+  Vector<S, 3> origins[N + 2];  ///< joint_origins
+};
+
+// Out of line (both): arm_step calls it twice (now and ahead), and the q-overloads of the
+// Jacobian, the link check and the joint velocities each once.
+template <typename S, int N>
+ROAM_DETAIL_OUT_OF_LINE ChainFrames<PlanarChain<S, N>> chain_frames(const PlanarChain<S, N>& c, const VectorArg<S, N>& q) {
+  ChainFrames<PlanarChain<S, N>> f;
+  joint_origins(c, q, f.origins);
+  return f;
+}
+template <typename S, int N>
+ROAM_DETAIL_OUT_OF_LINE ChainFrames<SerialChain<S, N>> chain_frames(const SerialChain<S, N>& c, const VectorArg<S, N>& q) {
+  ChainFrames<SerialChain<S, N>> f;
+  detail::serial_frames(c, q, f.axes, f.origins);
+  return f;
+}
+
+/// The tool point of frames (the last origin): the same value as tool_position(c, q).
+template <typename Chain>
+inline Vector<typename Chain::Scalar, Chain::kTaskDim> tool_position(const ChainFrames<Chain>& f) {
+  return f.origins[Chain::kOrigins - 1];
+}
+
+/// ∂(tool position)/∂q from the frames at q: column k is z_{k−1} × (tool − o_{k−1}) for a
+/// revolute joint, z_{k−1} for a prismatic one.
+template <typename S, int N>
+inline Eigen::Matrix<S, 3, N> position_jacobian(const SerialChain<S, N>& c, const ChainFrames<SerialChain<S, N>>& f) {
+  Eigen::Matrix<S, 3, N> jac;
+  for (int k = 0; k < N; ++k) {
+    jac.col(k) = c.joints[k].type == JointType::revolute ? Vector<S, 3>(f.axes[k].cross(f.origins[N + 1] - f.origins[k]))
+                                                         : f.axes[k];
+  }
+  return jac;
+}
+/// Planar: column k is e_z × (tool − o_k) = (−(y_tool − y_k), x_tool − x_k).
+template <typename S, int N>
+inline Eigen::Matrix<S, 2, N> position_jacobian(const PlanarChain<S, N>&, const ChainFrames<PlanarChain<S, N>>& f) {
   Eigen::Matrix<S, 2, N> jac;
   for (int k = 0; k < N; ++k) {
-    const Vector<S, 2> r = origins[N] - origins[k];
+    const Vector<S, 2> r = f.origins[N] - f.origins[k];
     jac(0, k) = -r[1];
     jac(1, k) = r[0];
   }
   return jac;
+}
+
+/// ∂(tool position)/∂q at q (either chain).
+template <typename S, int N>
+inline Eigen::Matrix<S, 3, N> position_jacobian(const SerialChain<S, N>& c, const VectorArg<S, N>& q) {
+  return position_jacobian(c, chain_frames(c, q));
+}
+template <typename S, int N>
+inline Eigen::Matrix<S, 2, N> position_jacobian(const PlanarChain<S, N>& c, const VectorArg<S, N>& q) {
+  return position_jacobian(c, chain_frames(c, q));
 }
 
 /// Radius of link k of either chain (origin k → origin k+1).
