@@ -66,6 +66,10 @@ inline bool collect_close(ObstacleView<S, D> obstacles, const Vector<S, D>& x, S
     out->index[out->count] = i;
     ++out->count;
   }
+  if (out->count == 1) {  // w/Σw = 1 exactly, in every scalar: no division
+    out->weight[0] = S(1);
+    return true;
+  }
   S sum = S(0);
   for (int k = 0; k < out->count; ++k) {
     const S g = out->surface[k].gamma;

@@ -102,6 +102,10 @@ inline void ellipse_gamma_normal(const Vector<S, D>& xo, Vector<S, D> a, S* gamm
     const Vector<S, D> xs = math::detail::doubled_up_to(xo, std::numeric_limits<S>::max() / S(128));
     const S a_min = a.minCoeff();
     for (int i = 0; i < D; ++i) {
+      if (a[i] == a_min) {  // ratio 1, exactly: the division and products would change nothing
+        n[i] = xs[i];
+        continue;
+      }
       const S ratio = a_min / a[i];
       n[i] = xs[i] * ratio * ratio;
     }

@@ -195,9 +195,13 @@ inline Result<S, D> rotational_avoid(const Vector<S, D>& x, const Vector<S, D>& 
   detail::RelativeVelocity<S, D> rel;
   if (!detail::start_avoidance(x, f, obstacles, p.gamma_cutoff, &close, &rel, &res)) return res;
   const Vector<S, D>& f_hat = rel.f_hat;
-  const S c_norm = math::safe_norm(c);
+  // With c = f and no felt obstacle velocity (linear dynamics among static obstacles) c is the
+  // f − 0 whose norm and direction were just computed: the same bits without a second norm
+  // and unit vector (in fixed point four divisions and a root).
+  const bool c_is_f_rel = rel.v_obs.isZero(S(0)) && c == f;
+  const S c_norm = c_is_f_rel ? rel.f_norm : math::safe_norm(c);
 
-  const Vector<S, D> c_hat = c_norm > S(0) ? math::unit(c, c_norm) : f_hat;
+  const Vector<S, D> c_hat = c_is_f_rel ? f_hat : c_norm > S(0) ? math::unit(c, c_norm) : f_hat;
   const bool f_is_c = (c_hat - f_hat).isZero(S(0));  // linear dynamics without moving obstacles
   // The direction obstacle k rotates f̂ to (f̂ itself for a zero convergence velocity).
   const auto rotated = [&](int k) ROAM_DETAIL_FORCE_INLINE -> Vector<S, D> {
