@@ -18,8 +18,10 @@
 //   t  = ĉ if |θc| ≥ R, else exp_b0(θr + s(θc − θr)) with |θr + s(θc − θr)| = R, s ≥ 1
 //        (for R > π/2 through an intermediate node at radius π/2)
 //   d  = f̂ rotated by (1 − w) toward itself and w along ĉ → b0 → t (the reference's rotation
-//        tree; in 2D: θ_out = θc + (1 − w)Δ(ĉ → f̂) + w(θt − θc)).
-// Several obstacles: out̂ = exp_f̂(Σ w_k log_f̂(d_k)) with importance weights w_k ∝ 1/(Γ_k − 1).
+//        tree; in 2D: θ_out = θc + (1 − w)Δ(ĉ → f̂) + w(θt − θc), which is the angle
+//        δ = w(θt − θc − Δ(ĉ → f̂)) from f̂).
+// Several obstacles: out̂ = exp_f̂(Σ w_k log_f̂(d_k)) with importance weights w_k ∝ 1/(Γ_k − 1)
+// (in 2D f̂ turned by Σ w_k δ_k).
 //
 // Edge cases (all finite): at f = 0 (the attractor) the velocity is 0; a zero convergence
 // velocity leaves f unrotated; Γ < 1 is treated as the surface; antiparallel directions take
@@ -94,16 +96,18 @@ inline Vector<S, D> rotate_a_to_b(const Vector<S, D>& y, const VectorArg<S, D>& 
   return rotate_in_plane(y, a, plane_direction(a, b), angle_between(a, b));
 }
 
-// 2D fast path of the per-obstacle rotation: signed angles from b0.
+// 2D fast path of the per-obstacle rotation, as the signed angle δ from f̂ to the rotated
+// direction (d = f̂ turned by δ), given f_turn = ∠(ĉ → f̂) (0 for f = c). From b0 the
+// reference's tree gives θ_out = θc + (1 − w) f_turn + w (θ_end − θc); from f̂, at θc + f_turn,
+// that is δ = w (θ_end − θc − f_turn): two atan2 per obstacle, and f_turn one for all of them.
 template <typename S>
-inline Vector<S, 2> rotated_direction_2d(const Vector<S, 2>& f_hat, const Vector<S, 2>& c_hat,
-                                         const Vector<S, 2>& b0, const Vector<S, 2>& r, S gamma,
-                                         const RoamParams<S>& p, bool f_is_c = false) {
+inline S rotation_angle_2d(const Vector<S, 2>& c_hat, const Vector<S, 2>& b0, const Vector<S, 2>& r,
+                           S gamma, const RoamParams<S>& p, S f_turn) {
   const S half_pi = math::half_pi<S>();
   const S th_c = signed_angle(b0, c_hat);
   const S th_r = signed_angle(b0, r);
   const S w = rotation_weight(gamma, math::abs(th_c), math::abs(th_r), math::abs(th_c - th_r), p);
-  if (!(w > S(0))) return f_hat;
+  if (!(w > S(0))) return S(0);
   const S side = th_c >= th_r ? S(1) : S(-1);
   const S th_t = math::abs(th_c) >= p.convergence_radius ? th_c : side * p.convergence_radius;
   S path_end = th_t;  // angle reached from b0 along b0 → (intermediate) → t
@@ -111,9 +115,16 @@ inline Vector<S, 2> rotated_direction_2d(const Vector<S, 2>& f_hat, const Vector
     const S th_i = side * half_pi;
     path_end = th_i + math::wrap_angle(th_t - th_i);
   }
-  const S f_turn = f_is_c ? S(0) : math::wrap_angle(signed_angle(b0, f_hat) - th_c);
-  const S th_out = th_c + (S(1) - w) * f_turn + w * (path_end - th_c);
-  return rotate_by(b0, th_out);
+  return math::wrap_angle(w * (path_end - th_c - f_turn));
+}
+
+template <typename S>
+inline Vector<S, 2> rotated_direction_2d(const Vector<S, 2>& f_hat, const Vector<S, 2>& c_hat,
+                                         const Vector<S, 2>& b0, const Vector<S, 2>& r, S gamma,
+                                         const RoamParams<S>& p, bool f_is_c = false) {
+  const S f_turn = f_is_c ? S(0) : signed_angle(c_hat, f_hat);
+  const S delta = rotation_angle_2d(c_hat, b0, r, gamma, p, f_turn);
+  return delta == S(0) ? f_hat : rotate_by(f_hat, delta);
 }
 
 // Any dimension: the composition of the reference's rotation tree, in closed form.
@@ -154,18 +165,34 @@ inline Vector<S, D> rotated_direction_nd(const Vector<S, D>& f_hat, const Vector
   return rotate_a_to_b(at_c, c_hat, p1);
 }
 
+// b0 = −n and r of a surface (r flipped for a hull, then b0 flipped if r·b0 < 0).
+template <typename S, int D>
+inline void null_and_reference(const Surface<S, D>& s, bool boundary, Vector<S, D>* b0, Vector<S, D>* r) {
+  *b0 = -s.normal;
+  *r = boundary ? Vector<S, D>(-s.reference_direction) : s.reference_direction;
+  if (r->dot(*b0) < S(0)) *b0 = -*b0;
+}
+
 template <typename S, int D>
 inline Vector<S, D> rotated_direction(const Vector<S, D>& f_hat, const Vector<S, D>& c_hat,
                                       const Surface<S, D>& s, bool boundary,
                                       const RoamParams<S>& p, bool f_is_c) {
-  Vector<S, D> b0 = -s.normal;
-  const Vector<S, D> r = boundary ? Vector<S, D>(-s.reference_direction) : s.reference_direction;
-  if (r.dot(b0) < S(0)) b0 = -b0;
+  Vector<S, D> b0, r;
+  null_and_reference(s, boundary, &b0, &r);
   if constexpr (D == 2) {
     return rotated_direction_2d(f_hat, c_hat, b0, r, s.gamma, p, f_is_c);
   } else {
     return rotated_direction_nd(f_hat, c_hat, b0, r, s.gamma, p, f_is_c);
   }
+}
+
+/// 2D: the signed angle from f̂ to the direction obstacle `s` rotates it to.
+template <typename S>
+inline S rotation_angle(const Vector<S, 2>& c_hat, const Surface<S, 2>& s, bool boundary,
+                        const RoamParams<S>& p, S f_turn) {
+  Vector<S, 2> b0, r;
+  null_and_reference(s, boundary, &b0, &r);
+  return rotation_angle_2d(c_hat, b0, r, s.gamma, p, f_turn);
 }
 
 // Speed factor without sticky surface: the reference's safe magnitude (slow down only when
@@ -203,13 +230,30 @@ inline Result<S, D> rotational_avoid(const Vector<S, D>& x, const Vector<S, D>& 
 
   const Vector<S, D> c_hat = c_is_f_rel ? f_hat : c_norm > S(0) ? math::unit(c, c_norm) : f_hat;
   const bool f_is_c = (c_hat - f_hat).isZero(S(0));  // linear dynamics without moving obstacles
-  // The direction obstacle k rotates f̂ to (f̂ itself for a zero convergence velocity).
-  const auto rotated = [&](int k) ROAM_DETAIL_FORCE_INLINE -> Vector<S, D> {
-    return c_norm > S(0) ? detail::rotated_direction(f_hat, c_hat, close.surface[k],
-                                                     obstacles[close.index[k]].boundary, p, f_is_c)
-                         : f_hat;
-  };
-  const Vector<S, D> out_hat = detail::weighted_direction(f_hat, close, rotated);
+  Vector<S, D> out_hat = f_hat;  // f̂ itself for a zero convergence velocity
+  if constexpr (D == 2) {
+    // In the plane every direction is its angle from f̂: ∠(ĉ → f̂) once, each obstacle's
+    // rotation as an angle, their weighted sum, one rotation — not a rotated vector per
+    // obstacle and its angle from f̂ again (an atan2 and a sin/cos more each).
+    if (c_norm > S(0)) {
+      const S f_turn = f_is_c ? S(0) : signed_angle(c_hat, f_hat);
+      S angle = S(0);
+      for (int k = 0; k < close.count; ++k) {
+        if (!(close.weight[k] > S(0))) continue;  // one-hot where another obstacle touches
+        angle += close.weight[k] *
+                 detail::rotation_angle(c_hat, close.surface[k], obstacles[close.index[k]].boundary, p, f_turn);
+      }
+      if (angle != S(0)) out_hat = rotate_by(f_hat, angle);
+    }
+  } else {
+    // The direction obstacle k rotates f̂ to.
+    const auto rotated = [&](int k) ROAM_DETAIL_FORCE_INLINE -> Vector<S, D> {
+      return c_norm > S(0) ? detail::rotated_direction(f_hat, c_hat, close.surface[k],
+                                                       obstacles[close.index[k]].boundary, p, f_is_c)
+                           : f_hat;
+    };
+    out_hat = detail::weighted_direction(f_hat, close, rotated);
+  }
 
   S speed = rel.f_norm;
   if (p.sticky_surface) {
