@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <limits>
 #include <ostream>
+#include <random>
 #include <type_traits>
 #include <vector>
 
@@ -938,6 +939,48 @@ TEST_CASE("fixed point: unit vectors of vectors a few LSB long are unit") {
   CHECK(std::abs(double(s.normal[0]) - nd[0]) <= 2 * kLsb);
   CHECK(std::abs(double(s.normal[1]) - nd[1]) <= 2 * kLsb);
   CHECK(roam::fixed_point_overflows() == 0);
+}
+
+TEST_CASE("fixed point: unit vectors by one reciprocal are within 0.5 + 2^-14 LSB of v / n") {
+  // math::unit multiplies by one reciprocal of the norm instead of dividing each coefficient:
+  // against the exact quotient v·2^16/n (in long double) every coefficient is within half an
+  // LSB plus the reciprocal's 2^−30 relative error, over norms from 1 LSB to the top of the
+  // range, and the unit length keeps its bound.
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int> bits(0, 31);
+  int compared = 0, off_exact = 0;
+  double worst = 0, worst_length = 0;
+  const auto check = [&](std::int32_t a, std::int32_t b) {
+    const roam::Vector<Q, 2> v(raw(a), raw(b));
+    const Q n = roam::math::norm(v);
+    if (!(n.raw() > 0)) return;
+    const roam::Vector<Q, 2> u = roam::math::detail::UnitImpl<Q, 2>::run(v, n);
+    for (int i = 0; i < 2; ++i) {
+      const long double exact = (long double)(v[i].raw()) * 65536.0L / (long double)(n.raw());
+      const double e = double(std::fabs((long double)(u[i].raw()) - exact));
+      worst = std::max(worst, e);
+      if (u[i] != v[i] / n) ++off_exact;  // the correctly rounded quotient differs (a near tie)
+    }
+    // (A norm that saturated is no norm: the length bound holds below the top of the range.)
+    if (n.raw() < 2147483647 && roam::math::detail::doubled_up_to(v, Q(0.5)) == v) worst_length = std::max(worst_length, std::abs(length(roam::math::unit(v, n)) - 1));
+    ++compared;
+  };
+  for (int i = 0; i < 400000; ++i) {
+    const auto draw = [&] {
+      const int k = bits(rng);
+      const std::int64_t m = std::int64_t(rng() >> (64 - k - 1));  // magnitude below 2^(k+1)
+      return std::int32_t(std::max<std::int64_t>(-2147483647, std::min<std::int64_t>(2147483647, (rng() & 1) ? -m : m)));
+    };
+    check(draw(), draw());
+  }
+  for (std::int32_t a : {1, 2, 3, 65535, 65536, 65537, 1 << 30, 2147483647, -2147483647})
+    for (std::int32_t b : {0, 1, -1, 7, 65536, -2147483647}) check(a, b);
+  CHECK(compared > 390000);
+  CHECK(worst <= 0.5 + 1.0 / 16384);
+  CHECK(worst_length <= 1.5 * kLsb);
+  CHECK(off_exact <= compared / 10000);  // near ties only
+  MESSAGE("unit by reciprocal: " << compared << " vectors, worst " << worst << " LSB from v·2^16/n, "
+                                 << off_exact << " coefficients not the correctly rounded quotient");
 }
 
 TEST_CASE("fixed point: ROAM deep inside a huge ellipse keeps the speed and matches double") {

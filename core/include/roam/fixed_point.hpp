@@ -961,6 +961,33 @@ struct RbfSumImpl<Fixed<Storage, FracBits>, D> {
 /// reciprocal's Newton steps for two or three coefficients (measured: 427 → 481 instructions
 /// for a 2D unit vector on the M3, 1,975 → 1,807 on the M0): there the generic v / b stays. The
 /// quotients are the same either way.
+/// math::unit's v / n for fixed point (n > 0, a norm: every |v_i| ≤ n within rounding): each
+/// coefficient times one reciprocal y = 2^63/(n·2^s) (n normalized by its leading zeros s;
+/// relative error ≤ 2^−30), rounded once, half away from zero — within 0.5 + 2^−14 LSB of the
+/// exact quotient, on every core the same integer operations and no division (a unit vector
+/// is the most frequent quotient of an evaluation: about ten per learned model with two
+/// obstacles, two divisions each).
+template <typename Storage, int FracBits, int D>
+struct UnitImpl<Fixed<Storage, FracBits>, D> {
+  using T = Fixed<Storage, FracBits>;
+  ROAM_FIXED_OUT_OF_LINE static Vector<T, D> run(const Vector<T, D>& v, T n) {
+    if (!(n.raw() > 0)) return v / n;  // not a norm: ÷'s own saturation
+    const std::uint32_t d = std::uint32_t(n.raw());
+    const int s = fixed_detail::clz32(d);
+    const std::uint32_t y = fixed_detail::reciprocal_q31(d << s);
+    // v·2^F/d = v · y · 2^(F + s − 63); the product is below 2^63 (|v| ≤ 2^31, y < 2^32).
+    const int shift = 63 - FracBits - s;  // in [16, 47] for Q16.16
+    const std::uint64_t half = std::uint64_t(1) << (shift - 1);
+    Vector<T, D> q;
+    for (int i = 0; i < D; ++i) {
+      const std::int32_t a = v[i].raw();
+      const std::int64_t m = std::int64_t((fixed_detail::mul_u32(std::uint32_t(fixed_detail::magnitude(a)), y) + half) >> shift);
+      q[i] = T::saturate(a < 0 ? -m : m);
+    }
+    return q;
+  }
+};
+
 #if !(defined(__ARM_FEATURE_IDIV) && defined(__arm__))
 template <typename Storage, int FracBits, int D>
 struct QuotientImpl<Fixed<Storage, FracBits>, D> {

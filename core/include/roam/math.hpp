@@ -275,6 +275,13 @@ inline Vector<S, D> divide(const Vector<S, D>& v, S b) {
 }
 
 namespace detail {
+/// v / n for `unit`: exactly that for float and double; fixed point specializes it
+/// (roam/fixed_point.hpp) to multiply by one reciprocal of n.
+template <typename S, int D>
+struct UnitImpl {
+  static Vector<S, D> run(const Vector<S, D>& v, S n) { return divide(v, n); }
+};
+
 /// True when every coefficient of v lies strictly inside (−h, h). (Compares instead of taking
 /// abs, which saturates — and counts — at a fixed-point type's lowest().)
 template <typename S, int D>
@@ -329,15 +336,17 @@ inline Vector<S, D> doubled_up_to(Vector<S, D> v, S h) {
 /// the normal deep inside a huge ellipse made ROAM 11% faster than f). There v is doubled
 /// first (exactly) until a coefficient reaches 1/2, and divided by its own norm, ≥ 2^(F−1) LSB:
 /// the length is 1 within 1.5 LSB however short v was. (The direction is of course no better
-/// than the few digits v has.) A v with a coefficient ≥ 1/2 is divided by n as it is.
+/// than the few digits v has.) A v with a coefficient ≥ 1/2 is divided by n as it is. Fixed
+/// point divides by multiplying with one reciprocal of the norm (each coefficient within
+/// 0.5 + 2^−14 LSB of the exact quotient: the same bounds, without a division per coefficient).
 template <typename S, int D>
 inline Vector<S, D> unit(const Vector<S, D>& v, S n) {
   if constexpr (!is_fixed_point_v<S>) {
     return v / n;
   } else {
     const Vector<S, D> u = detail::doubled_up_to(v, S(0.5));
-    if (u == v) return divide(v, n);  // long enough already: the caller's norm is as good (no second norm)
-    return divide(u, norm(u));
+    if (u == v) return detail::UnitImpl<S, D>::run(v, n);  // long enough already: the caller's norm is as good
+    return detail::UnitImpl<S, D>::run(u, norm(u));
   }
 }
 
