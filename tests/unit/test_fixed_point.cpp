@@ -479,7 +479,7 @@ TEST_CASE("fixed point: math functions against double") {
   CHECK(e.exp <= 0.51);
   CHECK(e.sin <= 0.51);
   CHECK(e.cos <= 0.51);
-  CHECK(e.atan2 <= 0.51);  // 7.7e−6 rad (a table of atan(i/16) and degree 5, in Q.30)
+  CHECK(e.atan2 <= 0.51);  // 7.7e−6 rad (a table of atan(i/16) and a degree-4 Taylor polynomial there, in Q.30)
   CHECK(e.pow <= 0.51);
   CHECK(e.exp_rel <= 1e-8);
   CHECK(e.pow_rel <= 2e-8);

@@ -203,8 +203,26 @@ inline constexpr std::int32_t kAtanSixteenthsQ30[17] = {
     550173994, 599791448, 646701114, 690954054, 732631822, 771837835, 808690030, 843314857};
 constexpr std::int64_t kHalfPiQ30 = 1686629713;  // π/2 · 2^30
 constexpr std::int64_t kPiQ30 = 3373259426;      // π · 2^30
-constexpr std::int32_t kThirdQ30 = 357913941;    // 1/3 · 2^30
-constexpr std::int32_t kFifthQ31 = 429496730;    // 1/5 · 2^31
+/// Taylor coefficients of atan at a = i/16, c_k = (−1)^(k+1) Im((i/(1 + i a))^k)/k · 2^30, k = 1…4:
+/// atan(a + u) = atan a + c1 u + c2 u² + c3 u³ + c4 u⁴ for |u| ≤ 1/32 within 6e−9 (the u⁵ term).
+inline constexpr std::int32_t kAtanTaylorQ30[17][4] = {
+    {1073741824, 0, -357913941, 0},
+    {1069563840, -66587632, -349606660, 65812361},
+    {1057222719, -130119719, -325632938, 124175789},
+    {1037275121, -187883795, -288639927, 169174342},
+    {1010580540, -237783657, -242446081, 197467396},
+    {978213192, -278494859, -191345459, 208572232},
+    {941362695, -309489105, -139434970, 204428908},
+    {901239039, -330946795, -90112601, 188524940},
+    {858993459, -343597384, -45812984, 164926744},
+    {815661445, -348531893, -7967319, 137486716},
+    {772128952, -347024248, 22875007, 109351411},
+    {729119117, -340384521, 46840150, 82767690},
+    {687194767, -329853488, 64504682, 59109745},
+    {646771546, -316537604, 76694722, 39030729},
+    {608136962, -301377610, 84329849, 22658196},
+    {571471740, -285141825, 88315583, 9780756},
+    {536870912, -268435456, 89478485, 0}};
 
 // The RBF kernel's exponential: 2^(−(i + 1/2)/32) · 2^31, i = 0 … 31, correctly rounded.
 inline constexpr std::uint32_t kExp2NegMidQ31[32] = {
@@ -819,9 +837,10 @@ class Fixed {
   ROAM_FIXED_OUT_OF_LINE static constexpr Storage atan2_raw(Storage ya, Storage xa) {
     using fixed_detail::divide_u64_u32;
     if (ya == 0 && xa == 0) return 0;
-    // The first octant: t = lo/hi ∈ [0, 1] in Q.29, then atan t = atan(i/16) + atan δ with
-    // i = round(16 t), δ = (t − i/16) / (1 + t·i/16), |δ| ≤ 1/32 (tan of the difference), and
-    // atan δ = δ − δ³/3 + δ⁵/5 (truncation < 4e−12). Then the octant and the quadrant.
+    // The first octant: t = lo/hi ∈ [0, 1] in Q.29 (one division), then, with i = round(16 t)
+    // and u = t − i/16 (|u| ≤ 1/32), atan t = atan(i/16) + the degree-4 Taylor polynomial in u
+    // at i/16 (truncation < 6e−9; Horner in Q.30). Then the octant and the quadrant. (The tangent
+    // of the difference, (t − i/16)/(1 + t i/16), cost a second division.)
     std::uint32_t ax = std::uint32_t(fixed_detail::magnitude(xa));
     std::uint32_t ay = std::uint32_t(fixed_detail::magnitude(ya));
     if (ax >= (1u << 30) || ay >= (1u << 30)) {  // keeps lo · 2^29 below 2^59
@@ -832,15 +851,14 @@ class Fixed {
     const std::uint32_t lo = swap ? ax : ay, hi = swap ? ay : ax;  // hi ≥ 1
     const std::uint32_t t = std::uint32_t(divide_u64_u32((std::uint64_t(lo) << 29) + hi / 2, hi));  // ≤ 2^29
     const std::uint32_t i = (t + (1u << 24)) >> 25;
-    const std::int32_t num = std::int32_t(t) - std::int32_t(i << 25);                   // Q.29, |num| ≤ 2^24
-    const std::uint32_t den = (1u << 29) + std::uint32_t((std::uint64_t(t) * i) >> 4);  // Q.29, ≤ 2^30
-    const std::int32_t dm = std::int32_t(divide_u64_u32((fixed_detail::magnitude(num) << 30) + den / 2, den));
-    const std::int32_t d = num < 0 ? -dm : dm;  // δ in Q.30, |δ| ≤ 2^25
+    const std::int32_t u = (std::int32_t(t) - std::int32_t(i << 25)) * 2;  // Q.30, |u| ≤ 2^25
     using fixed_detail::mul_s32;
-    const std::int32_t d2 = std::int32_t(mul_s32(d, d) >> 30);  // δ², ≤ 2^20
-    const std::int32_t q = fixed_detail::kThirdQ30 - std::int32_t(mul_s32(d2, fixed_detail::kFifthQ31) >> 31);  // 1/3 − δ²/5
-    const std::int32_t c = std::int32_t(mul_s32(d, std::int32_t(mul_s32(d2, q) >> 30)) >> 30);  // δ³/3 − δ⁵/5
-    std::int64_t z = std::int64_t(fixed_detail::kAtanSixteenthsQ30[i]) + d - c;
+    const std::int32_t* c = fixed_detail::kAtanTaylorQ30[i];
+    std::int32_t p = c[3];
+    p = c[2] + std::int32_t(mul_s32(p, u) >> 30);
+    p = c[1] + std::int32_t(mul_s32(p, u) >> 30);
+    p = c[0] + std::int32_t(mul_s32(p, u) >> 30);
+    std::int64_t z = std::int64_t(fixed_detail::kAtanSixteenthsQ30[i]) + (mul_s32(p, u) >> 30);
     if (swap) z = fixed_detail::kHalfPiQ30 - z;
     if (xa < 0) z = fixed_detail::kPiQ30 - z;
     if (ya < 0) z = -z;
