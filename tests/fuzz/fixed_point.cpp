@@ -8,7 +8,9 @@
 //  * the Cortex-M3/M4 division and root (from UDIV) equal the host's, bit for bit;
 //  * the documented accuracy: +, −, ×, ÷ and conversions exact (round to nearest, ties away from
 //    zero); sqrt, exp, log, sin, cos, atan2 within 1 LSB (plus 2.5e-9 relative for exp); pow
-//    within 1 LSB plus the error of ln a in Q.30 carried through |b| (2e-9·|b| relative).
+//    within 1 LSB plus the error of ln a in Q.30 carried through |b| (2e-9·|b| relative); the
+//    3D norm within 0.5 LSB, and the quotients of its unit vector (one reciprocal) within
+//    0.5 + 2^-14 LSB of v·2^16/‖v‖.
 // The scene evaluation (ROAM, modulation, none; 2D; raw values for every parameter) must not
 // trip a sanitizer, and a fault must come with zero velocity; and without a counted overflow,
 // ROAM keeps ‖v‖ ≤ (‖f‖ + 2.6·V)(1 + 1%) + 64 LSB. That bound holds because every unit vector
@@ -264,6 +266,16 @@ void scalar_ops(roam_fuzz::ByteReader& in) {
         const long double ref = std::sqrt(sum);
         const Counted got{n.raw(), roam::fixed_point_overflows()};
         expect_close("norm", a, b, ref, 0.5L + 1e-6L, got);
+        // The unit vector's quotients (math::unit: one reciprocal of the norm): each within
+        // 0.5 + 2^−14 LSB of v·2^16/n, for any norm the type holds.
+        if (n.raw() > 0 && n.raw() < kMax) {
+          const roam::Vector<Q, 3> u = roam::math::detail::UnitImpl<Q, 3>::run(v, n);
+          for (int k = 0; k < 3; ++k) {
+            const long double exact = static_cast<long double>(v[k].raw()) * kOne / n.raw();
+            ROAM_FUZZ_CHECK(std::abs(static_cast<long double>(u[k].raw()) - exact) <= 0.5L + 1.0L / 16384,
+                            "unit(" + raw_text(v[k].raw()) + " / " + raw_text(n.raw()) + ") = " + raw_text(u[k].raw()));
+          }
+        }
         break;
       }
     }
