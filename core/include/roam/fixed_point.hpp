@@ -43,8 +43,8 @@
 // evaluation with GCC's -mgeneral-regs-only, which rejects any floating-point instruction.
 // Accuracy in Q16.16 (measured by tests/unit/test_fixed_point.cpp): every function within
 // 0.5 LSB, i.e. correctly rounded from an internal result good to ~1e−9 (Q2.30 or finer: for
-// atan2 a 17-entry table of atan(i/16) and degree 5 on the rest, Taylor polynomials of degree
-// 10–11 for sin/cos, a 13-entry table and degree 4 for exp — 0.50006 LSB at every input, 2.2e−9
+// atan2 a 17-entry table of atan(i/16) and a degree-4 Taylor polynomial at each entry, Taylor
+// polynomials of degree 10–11 for sin/cos, a 13-entry table and degree 4 for exp — 0.50006 LSB at every input, 2.2e−9
 // relative above 1 — a 32-entry table and degree 5 for log), plus, for results above 1, 2.2e−9 (exp) and 5e−9 (pow, |b| ≤ 4) relative.
 // ÷ and sqrt are exact (the correctly rounded quotient and root, bit for bit those of 64-bit
 // integer division and a digit-by-digit root: tested at every divisor near a power of two,
@@ -68,10 +68,11 @@
 // (SMULL/UMULL); ARMv6-M (Cortex-M0) has no such product, and every one here is formed from
 // four 16×16 MULS instead of the generic 64×64 library multiply. Instructions per call on the
 // firmware images (QEMU, `bench primitive`, through a function pointer), Cortex-M3 / M0:
-// × 16 / 71, ÷ 44 / 362, sqrt 84 / 552, exp 106 / 453, log 111 / 481, sin and cos 163 / 882,
-// atan2 188 / 928, pow 290 / 1313.
-// A learned model's RBF sums (math::rbf_sum) and vector quotients (math::divide) have forms of
-// their own here (below), as accurate or more for fewer instructions. The math helpers are out
+// × 16 / 70, ÷ 44 / 413, sqrt 84 / 552, exp 106 / 462, log 111 / 489, sin and cos 163 / 905,
+// atan2 128 / 661, pow 290 / 1320; a 2D unit vector (a short v: doubled, its norm, one
+// reciprocal) 307 / 1494.
+// A learned model's RBF sums (math::rbf_sum), vector quotients (math::divide) and unit vectors
+// (math::unit) have forms of their own here (below), as accurate or more for fewer instructions. The math helpers are out
 // of line (one copy per image). Tables should still hold reciprocals (multiply by 1/scale
 // instead of dividing by scale) wherever the value is known in advance.
 //
@@ -972,13 +973,6 @@ struct RbfSumImpl<Fixed<Storage, FracBits>, D> {
   }
 };
 
-/// math::divide for fixed point: every coefficient's quotient exactly as Fixed's ÷ gives it
-/// (correctly rounded, saturated and counted alike), from one reciprocal of the divisor shared
-/// by all of them — a multiply and an exact correction each instead of a division each. Not
-/// where the CPU divides (Cortex-M3/M4: UDIV), whose ÷ is already cheaper than the shared
-/// reciprocal's Newton steps for two or three coefficients (measured: 427 → 481 instructions
-/// for a 2D unit vector on the M3, 1,975 → 1,807 on the M0): there the generic v / b stays. The
-/// quotients are the same either way.
 /// math::unit's v / n for fixed point (n > 0, a norm: every |v_i| ≤ n within rounding): each
 /// coefficient times one reciprocal y = 2^63/(n·2^s) (n normalized by its leading zeros s;
 /// relative error ≤ 2^−30), rounded once, half away from zero — within 0.5 + 2^−14 LSB of the
@@ -999,13 +993,21 @@ struct UnitImpl<Fixed<Storage, FracBits>, D> {
     Vector<T, D> q;
     for (int i = 0; i < D; ++i) {
       const std::int32_t a = v[i].raw();
-      const std::int64_t m = std::int64_t((fixed_detail::mul_u32(std::uint32_t(fixed_detail::magnitude(a)), y) + half) >> shift);
+      const std::uint64_t p = fixed_detail::mul_u32(std::uint32_t(fixed_detail::magnitude(a)), y);
+      const std::int64_t m = std::int64_t((p + half) >> shift);
       q[i] = T::saturate(a < 0 ? -m : m);
     }
     return q;
   }
 };
 
+/// math::divide for fixed point: every coefficient's quotient exactly as Fixed's ÷ gives it
+/// (correctly rounded, saturated and counted alike), from one reciprocal of the divisor shared
+/// by all of them — a multiply and an exact correction each instead of a division each. Not
+/// where the CPU divides (Cortex-M3/M4: UDIV), whose ÷ is already cheaper than the shared
+/// reciprocal's Newton steps for two or three coefficients (measured: 427 → 481 instructions
+/// for a 2D unit vector on the M3, 1,975 → 1,807 on the M0): there the generic v / b stays. The
+/// quotients are the same either way.
 #if !(defined(__ARM_FEATURE_IDIV) && defined(__arm__))
 template <typename Storage, int FracBits, int D>
 struct QuotientImpl<Fixed<Storage, FracBits>, D> {
