@@ -130,10 +130,11 @@ bool rollout(const V2& start) {
 }
 
 /// arm_step at kSamples configurations spread over the rollout, printed for the host; and its
-/// parts on their own at the same configurations: FK, the field at the tool, DLS, one link check
-/// (arm_step runs the link check twice: now, and where its joint velocities lead).
+/// parts on their own at the same configurations: FK, the field at the tool, DLS, the link check
+/// now (its least clearance) and the look-ahead one (where the joint velocities lead: only
+/// whether a link would touch, FK at the look-ahead configuration included).
 void bench() {
-  Figures whole, fk, field, dls, links;
+  Figures whole, fk, field, dls, links, ahead;
   board::Line line;
   const int n = g_kept_count;
   for (int i = 0; i < kSamples && n > 0; ++i) {
@@ -148,13 +149,18 @@ void bench() {
     const roam::DlsInfo<S> d =
         dls.measure([&] { return roam::joint_velocities(g_arm.chain, q, v.velocity, g_arm.config.dls, &qdot); });
     const S c = links.measure([&] { return roam::link_clearance(g_arm.chain, q, g_arm.obstacles.view()); });
-    g_sink = g_sink ^ bits(tool[0]) ^ bits(v.velocity[1]) ^ bits(qdot[2]) ^ d.status ^ bits(c);
+    const Q q_ahead = q + qdot * g_arm.config.lookahead_s;
+    const S c_ahead = ahead.measure([&] {
+      return roam::link_clearance_or_bound(g_arm.chain, roam::chain_frames(g_arm.chain, q_ahead), g_arm.obstacles.view());
+    });
+    g_sink = g_sink ^ bits(tool[0]) ^ bits(v.velocity[1]) ^ bits(qdot[2]) ^ d.status ^ bits(c) ^ bits(c_ahead);
   }
   whole.print("arm");
   fk.print("arm_fk");
   field.print("arm_field");
   dls.print("arm_dls");
   links.print("arm_links");
+  ahead.print("arm_links_ahead");
 }
 
 }  // namespace

@@ -39,15 +39,16 @@ endforeach()
 # The M4F float figures: no regression (4,648 and 1,056 measured; the first targets were 20,000
 # and 2,000 — the 4,648 is 4,392 + what the one-scale Angle model costs: 4 clusters of ~26
 # support vectors instead of 6 of ~22, the model and not the code changed), the learned model
-# alone ≤ 2,500 (met: 2,147), and the arm cycle's 8,000, missed (10,580). The continuous learned
+# alone ≤ 2,500 (met: 2,147), and the arm cycle's 8,000, missed then (10,580). The continuous learned
 # field (face bands and the blended speed, docs/algorithm.md §6.10) cost ~5%: learned + two
 # obstacles 4,648 → 4,906, the learned model alone 2,147 → 2,403. roam's own float sin, cos,
 # atan2, exp, log, pow (roam/float_math.hpp) instead of newlib's won more back: learned + two
 # obstacles 4,904 → 4,335 (met again), one ellipse 1,050 → 882, arm cycle 10,814 → 9,237; the
 # fuzz finding's guard against denormal normals (math::normalizing_unit) 4,384, 904, 9,283; the
 # link check's cached bounds, out of line, arm cycle 9,022; one forward kinematics per cycle
-# 8,612; 2D ROAM's rotations summed as angles from f (two obstacles 4,334 → 3,956) 8,250 (held
-# at 8,400).
+# 8,612; 2D ROAM's rotations summed as angles from f (two obstacles 4,334 → 3,956) 8,250; the
+# look-ahead link check asking only whether a link would touch (link_clearance_or_bound: pairs
+# whose bound is ≥ 0 not sampled) 7,642 — the 8,000 met, asserted.
 string(JSON m4f_obstacles GET "${report}" images m4f_float evaluation learned_two_obstacles instructions_mean)
 string(JSON m4f_ellipse GET "${report}" images m4f_float evaluation ellipse_roam instructions_mean)
 string(JSON m4f_arm GET "${report}" images m4f_float evaluation arm_step instructions_mean)
@@ -55,7 +56,7 @@ limit("M4F float learned + two obstacles instructions" ${m4f_obstacles} 4750 475
 limit("M4F float one ellipse instructions" ${m4f_ellipse} 1100 1100)
 string(JSON m4f_learned GET "${report}" images m4f_float evaluation learned instructions_mean)
 limit("M4F float learned model alone instructions" ${m4f_learned} 2500 2500)
-limit("M4F float arm cycle instructions" ${m4f_arm} 8000 8400)
+limit("M4F float arm cycle instructions" ${m4f_arm} 8000 8000)
 
 # Q16.16 against the M4F float, per workload: M3 ≤ 3×, M0 ≤ 5× (hundredths).
 # Held about 2% above the measured ratio (M3 / M0, hundredths of the M4F's count). Since the
@@ -87,14 +88,16 @@ limit("M4F float arm cycle instructions" ${m4f_arm} 8000 8400)
 # atan2 from one division: M3 5.05x -> 4.11x one ellipse, 2.99x -> 2.87x learned, 3.63x ->
 # 3.36x with two obstacles, 4.33x -> 4.22x the arm cycle; M0 23.8x / 14.0x / 17.2x / 22.0x ->
 # 19.0x / 13.5x / 15.8x / 21.4x (the M4F gained 4-9% of its own on the workloads with obstacles).
+# Then the look-ahead link check by its sign (the arm cycle M4F 8,250 -> 7,642, M3 34,876 ->
+# 31,123, M0 176,854 -> 157,473): M3 4.22x -> 4.07x, M0 21.4x -> 20.6x.
 set(hold_m3_ellipse_roam 419)  # 4.11x
 set(hold_m3_learned 300)  # met: 2.87x
 set(hold_m3_learned_two_obstacles 343)  # 3.36x
-set(hold_m3_arm_step 430)  # 4.22x
+set(hold_m3_arm_step 415)  # 4.07x
 set(hold_m0_ellipse_roam 1936)  # 18.98x
 set(hold_m0_learned 1373)  # 13.46x
 set(hold_m0_learned_two_obstacles 1610)  # 15.78x
-set(hold_m0_arm_step 2186)  # 21.43x
+set(hold_m0_arm_step 2100)  # 20.60x
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   set(hold_m3_os_${w} 100000)  # reported only
   set(hold_m0_os_${w} 100000)
@@ -132,12 +135,12 @@ set(text_target_m4f_float 28672)
 set(text_target_m4f_float_os 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
-set(text_hold_m4f_float 47300)  # 46,392 B measured (45,416 before 2D ROAM's angle sum)
-set(text_hold_m4f_float_os 28672)  # met: 27,696 B
-set(text_hold_m3_q16 54100)  # 53,028 B (51,868 before the shared frames)
-set(text_hold_m0_q16 58700)  # 57,512 B
-set(text_hold_m3_q16_os 32768)  # met: 31,104 B (30,168 before the atan2 table and the reciprocal unit)
-set(text_hold_m0_q16_os 32768)  # met: 31,864 B
+set(text_hold_m4f_float 47300)  # 46,736 B measured (45,416 before 2D ROAM's angle sum)
+set(text_hold_m4f_float_os 28672)  # met: 27,996 B
+set(text_hold_m3_q16 54100)  # 52,844 B (51,868 before the shared frames)
+set(text_hold_m0_q16 58700)  # 57,624 B
+set(text_hold_m3_q16_os 32768)  # met: 31,376 B (30,168 before the atan2 table and the reciprocal unit)
+set(text_hold_m0_q16_os 32768)  # met: 32,132 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
   limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})

@@ -359,7 +359,7 @@ int main(int argc, char** argv) {
   if (log.arm_rollout.empty() || log.arm_rollout.at("reached") != "1") {
     failures.push_back("the arm's rollout did not reach the attractor");
   }
-  for (const char* w : {"ellipse", "learned", "learned_obstacles", "arm", "arm_fk", "arm_field", "arm_dls", "arm_links"}) {
+  for (const char* w : {"ellipse", "learned", "learned_obstacles", "arm", "arm_fk", "arm_field", "arm_dls", "arm_links", "arm_links_ahead"}) {
     if (!log.benches.count(w) || log.benches.at(w).evaluations != 100) failures.push_back(std::string("no bench line for ") + w);
   }
   for (const char* p : {"mul", "div", "sqrt", "exp", "log", "pow", "sin", "atan2", "norm2", "unit2"}) {
@@ -403,7 +403,8 @@ int main(int argc, char** argv) {
        << "},\n          \"parts\": {\"fk\": " << bench_json("arm_fk") << ",\n"
        << "                    \"field\": " << bench_json("arm_field") << ",\n"
        << "                    \"dls\": " << bench_json("arm_dls") << ",\n"
-       << "                    \"link_check\": " << bench_json("arm_links") << "}},\n"
+       << "                    \"link_check\": " << bench_json("arm_links") << ",\n"
+       << "                    \"link_check_ahead\": " << bench_json("arm_links_ahead") << "}},\n"
        << "  \"primitives\": {" << primitives_json.str() << "},\n"
        << "  \"compared_with_host\": {\"samples\": " << c.compared << ", \"arm_cycles\": " << c.arm_compared
        << ", \"mismatches\": " << c.mismatches

@@ -425,6 +425,14 @@ TEST_CASE("link clearance: distances of the links from obstacles") {
   hull.push_back(b);
   CHECK(roam::link_clearance(c, q, hull.view()) == std::numeric_limits<double>::max());
   CHECK_FALSE(std::isfinite(roam::link_clearance(c, roam::Vector<double, 1>(std::nan("")), obs.view())));
+  CHECK_FALSE(std::isfinite(roam::link_clearance_or_bound(c, roam::chain_frames(c, roam::Vector<double, 1>(std::nan(""))), obs.view())));
+  // The look-ahead form: the same value where a link touches, a bound ≥ 0 (here no Γ at all:
+  // the circle lies beyond its bounding distance from the link) where none does.
+  const roam::Vector<double, 1> into(std::atan2(0.3, 0.5));
+  CHECK(roam::link_clearance_or_bound(c, roam::chain_frames(c, into), obs.view()) == roam::link_clearance(c, into, obs.view()));
+  const double bound = roam::link_clearance_or_bound(c, roam::chain_frames(c, q), obs.view());
+  CHECK(bound >= 0);
+  CHECK(bound <= roam::link_clearance(c, q, obs.view()));
   // 3D: the UR5's links against a sphere on its forearm.
   const auto u = ur5<double>();
   roam::ObstacleSet<double, 3, 4> s;
@@ -496,6 +504,9 @@ int clearance_mismatches(Chain chain, double reach, unsigned seed, int* near) {
     const S fast = roam::link_clearance(chain, q, obs.view());
     const S every = every_sample_clearance(chain, q, obs.view());
     if (!(fast == every)) ++mismatches;
+    // The look-ahead form: the clearance itself where negative, a lower bound ≥ 0 elsewhere.
+    const S sign_only = roam::link_clearance_or_bound(chain, roam::chain_frames(chain, q), obs.view());
+    if (every < S(0) ? !(sign_only == every) : !(sign_only >= S(0) && sign_only <= every)) ++mismatches;
     if (every > S(-0.05) && every < S(0.05)) ++*near;
   }
   return mismatches;
@@ -503,7 +514,7 @@ int clearance_mismatches(Chain chain, double reach, unsigned seed, int* near) {
 
 }  // namespace
 
-TEST_CASE("link clearance: the bounded check gives every sample's least clearance, to the bit") {
+TEST_CASE("link clearance: the bounded check gives every sample's least clearance, to the bit; the look-ahead form its sign") {
   int near = 0;
   CHECK(clearance_mismatches(planar3<double>(), 0.9, 1, &near) == 0);
   CHECK(clearance_mismatches(planar3<float>(), 0.9, 2, &near) == 0);

@@ -18,7 +18,8 @@
 //  5. the field at the tool point (its faults pass through), joint velocities by
 //     joint_velocities() (kInfoJointHeld, kInfoJointSpeedScaled tell what the limits did);
 //  6. the links where these joint velocities take the arm within lookahead_s: if any would be
-//     in an obstacle, kFaultLinkCollision — the arm is stopped *before* a link enters one.
+//     in an obstacle, kFaultLinkCollision — the arm is stopped *before* a link enters one (only
+//     whether: link_clearance_or_bound, which samples no link that its bound shows clear).
 // Obstacles are avoided by the tool point through the field; the links are only checked. Every
 // fault gives zero joint velocities. One forward kinematics at q (chain_frames) serves the tool
 // point, the link check and the Jacobian. No allocation.
@@ -103,8 +104,9 @@ ROAM_DETAIL_OUT_OF_LINE ArmStep<typename Chain::Scalar, Chain::kTaskDim, Chain::
   if (out.dls.frozen != 0) out.status |= kInfoJointHeld;
   if (out.dls.scale < S(1)) out.status |= kInfoJointSpeedScaled;
   if (cfg.lookahead_s > S(0)) {
+    // Only the sign matters here: pairs whose bound shows them clear are not sampled.
     const Vector<S, N> ahead = q + qdot * cfg.lookahead_s;
-    const S c = link_clearance(chain, ahead, obstacles);
+    const S c = link_clearance_or_bound(chain, chain_frames(chain, ahead), obstacles);
     if (!(c >= S(0))) {
       out.status |= math::isfinite(c) ? kFaultLinkCollision : kFaultNonFiniteResult;
       return out;

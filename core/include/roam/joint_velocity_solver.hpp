@@ -319,22 +319,13 @@ inline S link_samples(const Vector<S, D>& a, const Vector<S, D>& b, const Obstac
   return least;
 }
 
-}  // namespace detail
-
-/// Clearance of the arm's links from the obstacles: the least (Γ − 1) − radius − h/2 over
-/// kLinkSamples points along every link and every obstacle that is not a boundary (the tool's
-/// avoidance keeps the arm inside hulls). Γ − 1 is the distance outside an obstacle (box: exact;
-/// ellipse: along the ray to its centre, exact for a circle or sphere), and h/2 covers the
-/// points between samples, so < 0 means a link may touch an obstacle.
-/// +∞-like (the scalar's max) without obstacles; a non-finite input gives a non-finite value.
-/// The same value as sampling every link against every obstacle, for less: a (link, obstacle)
-/// pair is sampled only when a lower bound from the obstacle's bounding ball does not already
-/// show it cannot hold the least clearance; the pair with the lowest bound goes first.
-// From the frames at q (arm_step's, shared with the tool point and the Jacobian). Out of line:
+// link_clearance, exact where it is below `enough`; where it is not, some value ≥ enough (a pair
+// whose bound is ≥ enough is not sampled: it cannot take the least below enough). Out of line:
 // arm_step checks the links twice (now and ahead).
 template <typename Chain>
-ROAM_DETAIL_OUT_OF_LINE typename Chain::Scalar link_clearance(
-    const Chain& chain, const ChainFrames<Chain>& frames, ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles) {
+ROAM_DETAIL_OUT_OF_LINE typename Chain::Scalar least_link_clearance(
+    const Chain& chain, const ChainFrames<Chain>& frames, ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles,
+    typename Chain::Scalar enough) {
   using S = typename Chain::Scalar;
   constexpr int D = Chain::kTaskDim;
   const Vector<S, D>* origins = frames.origins;
@@ -351,11 +342,13 @@ ROAM_DETAIL_OUT_OF_LINE typename Chain::Scalar link_clearance(
   S bounds[kCachedPairs] = {};
   int first_k = -1, first_i = -1;
   S first_bound = std::numeric_limits<S>::max();
+  bool all_enough = true;  // every bound ≥ enough (none NaN): nothing needs sampling
   for (int k = 0, pair = 0; k + 1 < n; ++k) {
     for (int i = 0; i < obstacles.size(); ++i, ++pair) {
       if (obstacles[i].boundary) continue;
       const S b = detail::link_bound(origins[k], origins[k + 1], obstacles[i], link_radius(chain, k), half_spacing[k]);
       if (pair < kCachedPairs) bounds[pair] = b;
+      if (!(b >= enough)) all_enough = false;
       if (first_k < 0 || !(b >= first_bound)) {
         first_k = k;
         first_i = i;
@@ -364,6 +357,7 @@ ROAM_DETAIL_OUT_OF_LINE typename Chain::Scalar link_clearance(
     }
   }
   if (first_k < 0) return std::numeric_limits<S>::max();
+  if (all_enough) return first_bound;  // the least bound: ≤ the clearance, ≥ enough
   S least = detail::link_samples(origins[first_k], origins[first_k + 1], obstacles[first_i], link_radius(chain, first_k),
                                  half_spacing[first_k]);
   if (!math::isfinite(least)) return least;
@@ -374,13 +368,41 @@ ROAM_DETAIL_OUT_OF_LINE typename Chain::Scalar link_clearance(
       const S bound = pair < kCachedPairs
                           ? bounds[pair]
                           : detail::link_bound(origins[k], origins[k + 1], obstacles[i], radius, half_spacing[k]);
-      if (bound >= least) continue;
+      if (bound >= least || bound >= enough) continue;
       const S c = detail::link_samples(origins[k], origins[k + 1], obstacles[i], radius, half_spacing[k]);
       if (!math::isfinite(c)) return c;
       least = math::min(least, c);
     }
   }
   return least;
+}
+
+}  // namespace detail
+
+/// Clearance of the arm's links from the obstacles: the least (Γ − 1) − radius − h/2 over
+/// kLinkSamples points along every link and every obstacle that is not a boundary (the tool's
+/// avoidance keeps the arm inside hulls). Γ − 1 is the distance outside an obstacle (box: exact;
+/// ellipse: along the ray to its centre, exact for a circle or sphere), and h/2 covers the
+/// points between samples, so < 0 means a link may touch an obstacle.
+/// +∞-like (the scalar's max) without obstacles; a non-finite input gives a non-finite value.
+/// The same value as sampling every link against every obstacle, for less: a (link, obstacle)
+/// pair is sampled only when a lower bound from the obstacle's bounding ball does not already
+/// show it cannot hold the least clearance; the pair with the lowest bound goes first.
+// From the frames at q (arm_step's, shared with the tool point and the Jacobian).
+template <typename Chain>
+inline typename Chain::Scalar link_clearance(const Chain& chain, const ChainFrames<Chain>& frames,
+                                             ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles) {
+  return detail::least_link_clearance(chain, frames, obstacles, std::numeric_limits<typename Chain::Scalar>::max());
+}
+
+/// Whether no link may touch an obstacle: `link_clearance(chain, frames, obstacles) >= 0`, for
+/// less — a pair whose bound is ≥ 0 is not sampled, so where every bound is (the links far from
+/// every obstacle) no Γ is evaluated. The value: the clearance where it is < 0 (non-finite where
+/// that is), else a lower bound of it (≥ 0). arm_step's look-ahead check.
+template <typename Chain>
+inline typename Chain::Scalar link_clearance_or_bound(const Chain& chain, const ChainFrames<Chain>& frames,
+                                                          ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles) {
+  return detail::least_link_clearance(chain, frames, obstacles, typename Chain::Scalar(0));
 }
 
 /// link_clearance at joint coordinates q.
