@@ -319,13 +319,13 @@ inline S link_samples(const Vector<S, D>& a, const Vector<S, D>& b, const Obstac
   return least;
 }
 
-// link_clearance, exact where it is below `enough`; where it is not, some value ≥ enough (a pair
-// whose bound is ≥ enough is not sampled: it cannot take the least below enough). Out of line:
-// arm_step checks the links twice (now and ahead).
+// link_clearance; with sign_only, link_clearance_or_bound: a pair whose bound is ≥ 0 is not
+// sampled (it cannot take the least below 0), its bound stands in for its clearance. Out of
+// line: arm_step checks the links twice (now and ahead).
 template <typename Chain>
 ROAM_DETAIL_OUT_OF_LINE typename Chain::Scalar least_link_clearance(
     const Chain& chain, const ChainFrames<Chain>& frames, ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles,
-    typename Chain::Scalar enough) {
+    bool sign_only) {
   using S = typename Chain::Scalar;
   constexpr int D = Chain::kTaskDim;
   const Vector<S, D>* origins = frames.origins;
@@ -342,13 +342,13 @@ ROAM_DETAIL_OUT_OF_LINE typename Chain::Scalar least_link_clearance(
   S bounds[kCachedPairs] = {};
   int first_k = -1, first_i = -1;
   S first_bound = std::numeric_limits<S>::max();
-  bool all_enough = true;  // every bound ≥ enough (none NaN): nothing needs sampling
+  bool all_clear = true;  // every bound ≥ 0 (none NaN)
   for (int k = 0, pair = 0; k + 1 < n; ++k) {
     for (int i = 0; i < obstacles.size(); ++i, ++pair) {
       if (obstacles[i].boundary) continue;
       const S b = detail::link_bound(origins[k], origins[k + 1], obstacles[i], link_radius(chain, k), half_spacing[k]);
       if (pair < kCachedPairs) bounds[pair] = b;
-      if (!(b >= enough)) all_enough = false;
+      if (!(b >= S(0))) all_clear = false;
       if (first_k < 0 || !(b >= first_bound)) {
         first_k = k;
         first_i = i;
@@ -357,10 +357,11 @@ ROAM_DETAIL_OUT_OF_LINE typename Chain::Scalar least_link_clearance(
     }
   }
   if (first_k < 0) return std::numeric_limits<S>::max();
-  if (all_enough) return first_bound;  // the least bound: ≤ the clearance, ≥ enough
+  if (sign_only && all_clear) return first_bound;  // the least bound: ≤ the clearance, ≥ 0
   S least = detail::link_samples(origins[first_k], origins[first_k + 1], obstacles[first_i], link_radius(chain, first_k),
                                  half_spacing[first_k]);
   if (!math::isfinite(least)) return least;
+  S skipped = std::numeric_limits<S>::max();  // sign_only: the least bound ≥ 0 of a pair not sampled
   for (int k = 0, pair = 0; k + 1 < n; ++k) {
     for (int i = 0; i < obstacles.size(); ++i, ++pair) {
       if (obstacles[i].boundary || (k == first_k && i == first_i)) continue;
@@ -368,13 +369,17 @@ ROAM_DETAIL_OUT_OF_LINE typename Chain::Scalar least_link_clearance(
       const S bound = pair < kCachedPairs
                           ? bounds[pair]
                           : detail::link_bound(origins[k], origins[k + 1], obstacles[i], radius, half_spacing[k]);
-      if (bound >= least || bound >= enough) continue;
+      if (bound >= least) continue;
+      if (sign_only && bound >= S(0)) {
+        skipped = math::min(skipped, bound);
+        continue;
+      }
       const S c = detail::link_samples(origins[k], origins[k + 1], obstacles[i], radius, half_spacing[k]);
       if (!math::isfinite(c)) return c;
       least = math::min(least, c);
     }
   }
-  return least;
+  return math::min(least, skipped);
 }
 
 }  // namespace detail
@@ -392,17 +397,18 @@ ROAM_DETAIL_OUT_OF_LINE typename Chain::Scalar least_link_clearance(
 template <typename Chain>
 inline typename Chain::Scalar link_clearance(const Chain& chain, const ChainFrames<Chain>& frames,
                                              ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles) {
-  return detail::least_link_clearance(chain, frames, obstacles, std::numeric_limits<typename Chain::Scalar>::max());
+  return detail::least_link_clearance(chain, frames, obstacles, false);
 }
 
 /// Whether no link may touch an obstacle: `link_clearance(chain, frames, obstacles) >= 0`, for
 /// less — a pair whose bound is ≥ 0 is not sampled, so where every bound is (the links far from
 /// every obstacle) no Γ is evaluated. The value: the clearance where it is < 0 (non-finite where
-/// that is), else a lower bound of it (≥ 0). arm_step's look-ahead check.
+/// that is), else a lower bound of it that is ≥ 0 (the least of the sampled clearances and the
+/// bounds of the pairs not sampled). arm_step's look-ahead check.
 template <typename Chain>
 inline typename Chain::Scalar link_clearance_or_bound(const Chain& chain, const ChainFrames<Chain>& frames,
                                                           ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles) {
-  return detail::least_link_clearance(chain, frames, obstacles, typename Chain::Scalar(0));
+  return detail::least_link_clearance(chain, frames, obstacles, true);
 }
 
 /// link_clearance at joint coordinates q.
