@@ -48,7 +48,8 @@ endforeach()
 # link check's cached bounds, out of line, arm cycle 9,022; one forward kinematics per cycle
 # 8,612; 2D ROAM's rotations summed as angles from f (two obstacles 4,334 → 3,956) 8,250; the
 # look-ahead link check asking only whether a link would touch (link_clearance_or_bound: pairs
-# whose bound is ≥ 0 not sampled) 7,661 — the 8,000 met, asserted.
+# whose bound is ≥ 0 not sampled) 7,661 — the 8,000 met, asserted; the learned sample's speed and
+# directions taken as they are by ROAM 7,662 (learned + two obstacles 3,950, one ellipse 917).
 string(JSON m4f_obstacles GET "${report}" images m4f_float evaluation learned_two_obstacles instructions_mean)
 string(JSON m4f_ellipse GET "${report}" images m4f_float evaluation ellipse_roam instructions_mean)
 string(JSON m4f_arm GET "${report}" images m4f_float evaluation arm_step instructions_mean)
@@ -89,15 +90,17 @@ limit("M4F float arm cycle instructions" ${m4f_arm} 8000 8000)
 # 3.36x with two obstacles, 4.33x -> 4.22x the arm cycle; M0 23.8x / 14.0x / 17.2x / 22.0x ->
 # 19.0x / 13.5x / 15.8x / 21.4x (the M4F gained 4-9% of its own on the workloads with obstacles).
 # Then the look-ahead link check by its sign (the arm cycle M4F 8,250 -> 7,661, M3 34,876 ->
-# 31,111, M0 176,854 -> 157,531): M3 4.22x -> 4.06x, M0 21.4x -> 20.6x.
-set(hold_m3_ellipse_roam 419)  # 4.11x
+# 31,111, M0 176,854 -> 157,531): M3 4.22x -> 4.06x, M0 21.4x -> 20.6x. Then ROAM from the
+# learned sample's speed and directions (no norms and unit vectors of its products): M3 with two
+# obstacles 3.36x -> 3.17x, the arm cycle 4.06x -> 3.96x; M0 15.8x -> 14.8x, 20.6x -> 20.0x.
+set(hold_m3_ellipse_roam 419)  # 4.10x
 set(hold_m3_learned 300)  # met: 2.87x
-set(hold_m3_learned_two_obstacles 343)  # 3.36x
-set(hold_m3_arm_step 415)  # 4.06x
-set(hold_m0_ellipse_roam 1936)  # 18.98x
+set(hold_m3_learned_two_obstacles 323)  # 3.17x
+set(hold_m3_arm_step 404)  # 3.96x
+set(hold_m0_ellipse_roam 1936)  # 18.89x
 set(hold_m0_learned 1373)  # 13.46x
-set(hold_m0_learned_two_obstacles 1610)  # 15.78x
-set(hold_m0_arm_step 2100)  # 20.56x
+set(hold_m0_learned_two_obstacles 1512)  # 14.81x
+set(hold_m0_arm_step 2046)  # 20.04x
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   set(hold_m3_os_${w} 100000)  # reported only
   set(hold_m0_os_${w} 100000)
@@ -135,12 +138,13 @@ set(text_target_m4f_float 28672)
 set(text_target_m4f_float_os 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
-set(text_hold_m4f_float 47300)  # 46,836 B measured (45,416 before 2D ROAM's angle sum)
-set(text_hold_m4f_float_os 28672)  # met: 28,044 B
-set(text_hold_m3_q16 54100)  # 53,468 B (51,868 before the shared frames)
-set(text_hold_m0_q16 58700)  # 57,828 B
-set(text_hold_m3_q16_os 32768)  # met: 31,424 B (30,168 before the atan2 table and the reciprocal unit)
-set(text_hold_m0_q16_os 32768)  # met: 32,172 B
+set(text_hold_m4f_float 47300)  # 47,216 B measured (45,416 before 2D ROAM's angle sum)
+set(text_hold_m4f_float_os 28672)  # met: 28,304 B
+set(text_hold_m3_q16 54100)  # 53,916 B (51,868 before the shared frames)
+set(text_hold_m0_q16 59900)  # 58,816 B (57,828 before GCC inlined the Q30 multiply into exp_q30,
+                                # with ROAM taking the learned speed and directions; -O2 has no target)
+set(text_hold_m3_q16_os 32768)  # met: 31,784 B (30,168 before the atan2 table and the reciprocal unit)
+set(text_hold_m0_q16_os 32768)  # met: 32,472 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
   limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})

@@ -391,6 +391,12 @@ TEST_CASE("learned speed and direction come out in physical units") {
   const V2 c_hat = toward_local(t, 1, V2(2.5, 0.3));
   CHECK((unit(r.velocity) - unit(c_hat.cwiseProduct(V2(2, 0.5)))).norm() < 1e-12);
   CHECK(r.velocity.norm() == doctest::Approx(1.0).epsilon(1e-12));
+  // The parts: speed times unit directions.
+  CHECK(r.speed == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(r.direction.norm() == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(r.convergence_direction.norm() == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(r.velocity == V2(r.speed * r.direction));
+  CHECK(r.convergence == V2(r.speed * r.convergence_direction));
   // The attractor (−0.5, 0) normalized is physical (9, −5).
   CHECK(roam::evaluate_learned(m, V2(9, -5)).velocity == V2::Zero());
   // One scale for both axes (what the learner writes): the direction is the model frame's.
@@ -793,6 +799,12 @@ TEST_CASE("learned field with an extra obstacle: rollouts avoid the ellipse and 
          roam::evaluate_learned(m, near).velocity)
             .norm() == 0.0);
   CHECK((roam::evaluate<2>(m, obstacles.view(), params, V2(2, 9)).status & roam::kInfoOutsideRegions) != 0);
+  // ROAM from the sample's speed and directions: what the vector form gives.
+  for (const V2& x : {near, far, V2(2.6, -0.4), V2(1.4, 0.9)}) {
+    const auto l = roam::evaluate_learned(m, x);
+    const auto plain = roam::rotational_avoid<2>(x, l.velocity, l.convergence, obstacles.view(), params);
+    CHECK((roam::evaluate<2>(m, obstacles.view(), params, x).velocity - plain.velocity).norm() < 1e-12);
+  }
 
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> ux(2.5, 6.4), uy(-2.3, 2.3);

@@ -177,3 +177,61 @@ TEST_CASE("float evaluates like double") {
     CHECK((vf.cast<double>() - vd).norm() <= 1e-4 * (1 + vd.norm()));
   }
 }
+
+TEST_CASE("f and c as speed and direction: the vector form's velocity, in 2D and 3D, with moving obstacles") {
+  const auto s2 = roam_test::ellipse_box_2d<double>();
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> ux(-4, 6), uy(-5, 4), angle(-3.1, 3.1), speed(0.0, 2.0);
+  int compared = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const V2 x(ux(rng), uy(rng));
+    if (roam_test::min_gamma(s2, x) < 1.02) continue;
+    roam::SpeedAndDirection<double, 2> f, c;
+    f.speed = speed(rng);
+    c.speed = i % 5 == 0 ? 0.0 : speed(rng);  // a zero convergence velocity too
+    const double a = angle(rng), b = a + 0.5 * angle(rng);
+    f.direction = V2(std::cos(a), std::sin(a));
+    c.direction = V2(std::cos(b), std::sin(b));
+    const auto known = roam::rotational_avoid<4>(x, f, c, s2.obstacles.view(), s2.roam);
+    const auto plain = roam::rotational_avoid<4>(x, V2(f.speed * f.direction), V2(c.speed * c.direction),
+                                                 s2.obstacles.view(), s2.roam);
+    CHECK(known.status == plain.status);
+    CHECK((known.velocity - plain.velocity).norm() <= 1e-12 * (1 + plain.velocity.norm()));
+    ++compared;
+  }
+  CHECK(compared > 1000);
+  // A negative speed is no speed: the velocity it stands for is avoided like any other.
+  {
+    roam::SpeedAndDirection<double, 2> f, c;
+    f.speed = -0.8;
+    f.direction = V2(0.6, 0.8);
+    c.speed = -0.5;
+    c.direction = V2(1, 0);
+    const V2 x(-1.2, 0.6);
+    const auto known = roam::rotational_avoid<4>(x, f, c, s2.obstacles.view(), s2.roam);
+    const auto plain = roam::rotational_avoid<4>(x, V2(-0.8 * f.direction), V2(-0.5 * c.direction), s2.obstacles.view(), s2.roam);
+    CHECK((known.velocity - plain.velocity).norm() < 1e-12);
+    CHECK(known.velocity != V2(-0.8 * f.direction));  // avoided, not passed through
+  }
+  // A moving obstacle: f relative to it is not f, so its norm and direction are computed again.
+  auto moving = circle_scene();
+  moving.obstacles[0].velocity = V2(0.4, -0.2);
+  roam::SpeedAndDirection<double, 2> f;
+  f.speed = 1.0;
+  f.direction = V2(0.6, 0.8);
+  const V2 x(-1.6, 0.4);
+  const auto known = roam::rotational_avoid<4>(x, f, f, moving.obstacles.view(), moving.roam);
+  const auto plain = roam::rotational_avoid<4>(x, V2(0.6, 0.8), V2(0.6, 0.8), moving.obstacles.view(), moving.roam);
+  CHECK((known.velocity - plain.velocity).norm() < 1e-12);
+  // 3D (the N-D composition).
+  const auto s3 = roam_test::mixed_3d<double>();
+  roam::SpeedAndDirection<double, 3> f3, c3;
+  f3.speed = 0.7;
+  f3.direction = V3(1, 2, -2) / 3.0;
+  c3.speed = 0.7;
+  c3.direction = V3(2, 1, 2) / 3.0;
+  const V3 x3(-1.2, 0.3, 0.4);
+  const auto k3 = roam::rotational_avoid<4>(x3, f3, c3, s3.obstacles.view(), s3.roam);
+  const auto p3 = roam::rotational_avoid<4>(x3, V3(0.7 * f3.direction), V3(0.7 * c3.direction), s3.obstacles.view(), s3.roam);
+  CHECK((k3.velocity - p3.velocity).norm() < 1e-12);
+}

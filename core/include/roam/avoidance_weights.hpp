@@ -118,6 +118,22 @@ inline Vector<S, D> felt_obstacle_velocity(ObstacleView<S, D> obstacles,
 #define ROAM_DETAIL_FORCE_INLINE
 #endif
 
+}  // namespace detail
+
+/// A velocity as its speed (≥ 0; a negative one is not taken as given) and unit direction, for
+/// a caller that has both — a learned
+/// sample does (LearnedSample::speed, direction): the avoiders take them as they are instead
+/// of the norm and the unit vector of their product (without an FPU, two divisions, a root and
+/// a reciprocal per velocity), and lose no digits of a slow velocity's direction to the
+/// product's rounding.
+template <typename S, int D>
+struct SpeedAndDirection {
+  S speed = S(0);
+  Vector<S, D> direction = Vector<S, D>::Zero();
+};
+
+namespace detail {
+
 /// The initial velocity f relative to the obstacle velocity felt at a position: that
 /// velocity, and f − v_obs as its speed and unit direction.
 template <typename S, int D>
@@ -132,11 +148,14 @@ struct RelativeVelocity {
 /// are filled in). Returns false when *result is already the answer: a fault for a non-finite
 /// x, f or Γ; else f itself, with the status of the close obstacles, when no obstacle is close
 /// or f is at rest relative to them. (Separate outputs, not one struct, so that the small ones
-/// stay in registers on a microcontroller.)
+/// stay in registers on a microcontroller.) `f_known`, when given, is f as speed and direction:
+/// taken as the relative speed and direction where no obstacle velocity is felt (and the speed
+/// is not negative: then, as for moving obstacles, they are computed from f).
 template <typename S, int D, int Capacity>
 ROAM_DETAIL_FORCE_INLINE inline bool start_avoidance(
     const Vector<S, D>& x, const Vector<S, D>& f, ObstacleView<S, D> obstacles, S gamma_cutoff,
-    CloseObstacles<S, D, Capacity>* close, RelativeVelocity<S, D>* rel, Result<S, D>* result) {
+    CloseObstacles<S, D, Capacity>* close, RelativeVelocity<S, D>* rel, Result<S, D>* result,
+    const SpeedAndDirection<S, D>* f_known = nullptr) {
   if (!math::all_finite(x) || !math::all_finite(f)) {
     *result = fault_result<S, D>(kFaultNonFiniteInput);
     return false;
@@ -152,6 +171,12 @@ ROAM_DETAIL_FORCE_INLINE inline bool start_avoidance(
   if (close->count == 0) return false;
 
   rel->v_obs = felt_obstacle_velocity(obstacles, *close);
+  if (f_known != nullptr && f_known->speed >= S(0) && rel->v_obs.isZero(S(0))) {
+    rel->f_norm = f_known->speed;
+    if (!(rel->f_norm > S(0))) return false;  // at rest
+    rel->f_hat = f_known->direction;
+    return true;
+  }
   const Vector<S, D> f_rel = f - rel->v_obs;
   rel->f_norm = math::safe_norm(f_rel);
   if (!(rel->f_norm > S(0))) return false;  // at rest relative to the obstacles

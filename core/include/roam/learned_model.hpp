@@ -79,6 +79,11 @@ template <typename S, int D>
 struct LearnedSample {
   Vector<S, D> velocity = Vector<S, D>::Zero();
   Vector<S, D> convergence = Vector<S, D>::Zero();
+  /// velocity = speed · direction and convergence = speed · convergence_direction, the
+  /// directions unit vectors (zero at the attractor).
+  S speed = S(0);
+  Vector<S, D> direction = Vector<S, D>::Zero();
+  Vector<S, D> convergence_direction = Vector<S, D>::Zero();
   int cluster = -1;
   std::uint32_t status = kStatusOk;
   bool ok() const { return (status & kFaultMask) == 0; }
@@ -526,8 +531,11 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
     dir = detail::unit_or(Vector<S, D>(toward + rest * dir), dir);
     conv_out = detail::unit_or(Vector<S, D>(toward + rest * conv), conv);
   }
-  out.velocity = speed * detail::to_physical_direction(m, dir, one_scale);
-  out.convergence = speed * detail::to_physical_direction(m, conv_out, one_scale);
+  out.speed = speed;
+  out.direction = detail::to_physical_direction(m, dir, one_scale);
+  out.convergence_direction = detail::to_physical_direction(m, conv_out, one_scale);
+  out.velocity = speed * out.direction;
+  out.convergence = speed * out.convergence_direction;
   if (!math::all_finite(out.velocity) || !math::all_finite(out.convergence)) {
     LearnedSample<S, D> bad;
     bad.status = kFaultNonFiniteResult;
@@ -537,13 +545,18 @@ inline LearnedSample<S, D> evaluate_learned(const LearnedModel<S, D>& m, const V
 }
 
 /// The learned field with extra obstacles: ROAM with the learned velocity as initial dynamics
-/// and the region's reference velocity as convergence dynamics.
+/// and the region's reference velocity as convergence dynamics (their speed and directions as
+/// the learned sample has them).
 template <int Capacity, typename S, int D>
 inline Result<S, D> evaluate(const LearnedModel<S, D>& m, ObstacleView<S, D> obstacles,
                              const RoamParams<S>& p, const VectorArg<S, D>& x) {
   const LearnedSample<S, D> l = evaluate_learned(m, x);
   if (!l.ok()) return fault_result<S, D>(l.status);
-  Result<S, D> r = rotational_avoid<Capacity>(x, l.velocity, l.convergence, obstacles, p);
+  SpeedAndDirection<S, D> f, c;
+  f.speed = c.speed = l.speed;
+  f.direction = l.direction;
+  c.direction = l.convergence_direction;
+  Result<S, D> r = detail::rotational_avoid_from<Capacity>(x, l.velocity, l.convergence, obstacles, p, &f, &c);
   r.status |= l.status;
   return r;
 }

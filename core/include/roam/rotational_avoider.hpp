@@ -208,27 +208,29 @@ inline S safe_speed_factor(const Vector<S, D>& out_hat, const Vector<S, D>& mean
   return math::pow(S(1) + S(0.8) * dot, power);
 }
 
-}  // namespace detail
-
-/// ROAM velocity at `x` for initial velocity `f` and convergence velocity `c`, around the
-/// obstacles in `obstacles` (at most `Capacity` of them are used).
+// rotational_avoid, with f and c as speed and direction where the caller has them (null: not).
 template <int Capacity, typename S, int D>
-inline Result<S, D> rotational_avoid(const Vector<S, D>& x, const Vector<S, D>& f,
-                                     const Vector<S, D>& c, ObstacleView<S, D> obstacles,
-                                     const RoamParams<S>& p) {
+inline Result<S, D> rotational_avoid_from(const Vector<S, D>& x, const Vector<S, D>& f, const Vector<S, D>& c,
+                                          ObstacleView<S, D> obstacles, const RoamParams<S>& p,
+                                          const SpeedAndDirection<S, D>* f_known,
+                                          const SpeedAndDirection<S, D>* c_known) {
   if (!math::all_finite(c)) return fault_result<S, D>(kFaultNonFiniteInput);
   Result<S, D> res;
   detail::CloseObstacles<S, D, Capacity> close;
   detail::RelativeVelocity<S, D> rel;
-  if (!detail::start_avoidance(x, f, obstacles, p.gamma_cutoff, &close, &rel, &res)) return res;
+  if (!detail::start_avoidance(x, f, obstacles, p.gamma_cutoff, &close, &rel, &res, f_known)) return res;
   const Vector<S, D>& f_hat = rel.f_hat;
   // With c = f and no felt obstacle velocity (linear dynamics among static obstacles) c is the
   // f − 0 whose norm and direction were just computed: the same bits without a second norm
   // and unit vector (in fixed point four divisions and a root).
   const bool c_is_f_rel = rel.v_obs.isZero(S(0)) && c == f;
-  const S c_norm = c_is_f_rel ? rel.f_norm : math::safe_norm(c);
+  const bool c_given = c_known != nullptr && c_known->speed >= S(0);
+  const S c_norm = c_is_f_rel ? rel.f_norm : c_given ? c_known->speed : math::safe_norm(c);
 
-  const Vector<S, D> c_hat = c_is_f_rel ? f_hat : c_norm > S(0) ? math::unit(c, c_norm) : f_hat;
+  const Vector<S, D> c_hat = c_is_f_rel         ? f_hat
+                             : !(c_norm > S(0)) ? f_hat
+                             : c_given          ? c_known->direction
+                                                : math::unit(c, c_norm);
   const bool f_is_c = (c_hat - f_hat).isZero(S(0));  // linear dynamics without moving obstacles
   Vector<S, D> out_hat = f_hat;  // f̂ itself for a zero convergence velocity
   if constexpr (D == 2) {
@@ -279,6 +281,28 @@ inline Result<S, D> rotational_avoid(const Vector<S, D>& x, const Vector<S, D>& 
   res.velocity = speed * out_hat + rel.v_obs;
   if (!math::all_finite(res.velocity)) return fault_result<S, D>(kFaultNonFiniteResult);
   return res;
+}
+
+}  // namespace detail
+
+/// ROAM velocity at `x` for initial velocity `f` and convergence velocity `c`, around the
+/// obstacles in `obstacles` (at most `Capacity` of them are used).
+template <int Capacity, typename S, int D>
+inline Result<S, D> rotational_avoid(const Vector<S, D>& x, const Vector<S, D>& f,
+                                     const Vector<S, D>& c, ObstacleView<S, D> obstacles,
+                                     const RoamParams<S>& p) {
+  const SpeedAndDirection<S, D>* none = nullptr;
+  return detail::rotational_avoid_from<Capacity>(x, f, c, obstacles, p, none, none);
+}
+
+/// Same, with f and c given as speed and unit direction (f = speed · direction): their norms
+/// and unit vectors are not computed again.
+template <int Capacity, typename S, int D>
+inline Result<S, D> rotational_avoid(const Vector<S, D>& x, const SpeedAndDirection<S, D>& f,
+                                     const SpeedAndDirection<S, D>& c, ObstacleView<S, D> obstacles,
+                                     const RoamParams<S>& p) {
+  return detail::rotational_avoid_from<Capacity>(x, Vector<S, D>(f.speed * f.direction),
+                                                 Vector<S, D>(c.speed * c.direction), obstacles, p, &f, &c);
 }
 
 /// Same, with the capacity taken from a fixed-capacity obstacle set.
