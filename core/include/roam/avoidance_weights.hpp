@@ -121,11 +121,10 @@ inline Vector<S, D> felt_obstacle_velocity(ObstacleView<S, D> obstacles,
 }  // namespace detail
 
 /// A velocity as its speed (≥ 0; a negative one is not taken as given) and unit direction, for
-/// a caller that has both — a learned
-/// sample does (LearnedSample::speed, direction): the avoiders take them as they are instead
-/// of the norm and the unit vector of their product (without an FPU, two divisions, a root and
-/// a reciprocal per velocity), and lose no digits of a slow velocity's direction to the
-/// product's rounding.
+/// a caller that has both — a learned sample does (LearnedSample::speed, direction): the
+/// avoiders take them as they are instead of the norm and the unit vector of their product
+/// (without an FPU, two divisions, a root and a reciprocal per velocity), and lose no digits of
+/// a slow velocity's direction to the product's rounding.
 template <typename S, int D>
 struct SpeedAndDirection {
   S speed = S(0);

@@ -407,7 +407,7 @@ inline typename Chain::Scalar link_clearance(const Chain& chain, const ChainFram
 /// bounds of the pairs not sampled). arm_step's look-ahead check.
 template <typename Chain>
 inline typename Chain::Scalar link_clearance_or_bound(const Chain& chain, const ChainFrames<Chain>& frames,
-                                                          ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles) {
+                                                      ObstacleView<typename Chain::Scalar, Chain::kTaskDim> obstacles) {
   return detail::least_link_clearance(chain, frames, obstacles, true);
 }
 
