@@ -33,16 +33,18 @@ case $CASE in *cia402*) ;; *) STREAM_VM_OPTS+=(--current-limit-a 10) ;; esac
 # teach and repeat starts PLAY_DELAY_S = 6 s after the simulator instead of 4: a sanitized
 # roam record once took over 2.5 s to start listening and missed the first 0.8 s of a
 # demonstration. The latency bounds stay.
+# EXIT_S: how much longer than the release binary a sanitized roam may take to exit after its
+# summary: LeakSanitizer's scan at exit, 0.35-0.48 s in the VM on a loaded machine (1 s).
 # Sanitized, the CiA 402 drives' RPDO event timer is 300 ms (CIA_VM_OPTS, for the cases that do
 # not set it) instead of 100: a 180 ms stall of the VM at the start of streaming fired it once.
 if [ "${ROAM_HIL_SANITIZED:-0}" = 1 ]; then
-  RATE_HZ=250 FLOOD_X=4 MARGIN_MIN=0.95 FAULT_AFTER_S=5 PLAY_DELAY_S=6
+  RATE_HZ=250 FLOOD_X=4 MARGIN_MIN=0.95 FAULT_AFTER_S=5 PLAY_DELAY_S=6 EXIT_S=1
   CIA_VM_OPTS=(--rpdo-timeout-ms 300)
 else
   # 0.96: the one-scale Angle model passes the ellipse's margin 1.8–2.1% inside it at 500 Hz and
   # at 250 Hz alike (0.979–0.984 measured, loaded and quiet; the ideal rollout keeps 1.058): the
   # drives' response, not the rate — 0.98 sat on that figure. The obstacle itself: Γ ≥ 1.
-  RATE_HZ=500 FLOOD_X=1 MARGIN_MIN=0.96 FAULT_AFTER_S=3 PLAY_DELAY_S=4
+  RATE_HZ=500 FLOOD_X=1 MARGIN_MIN=0.96 FAULT_AFTER_S=3 PLAY_DELAY_S=4 EXIT_S=0
   CIA_VM_OPTS=()
 fi
 
