@@ -10,7 +10,7 @@ set -euo pipefail
 
 ROAM_PACKAGES=(
   # build
-  cmake g++ make pkg-config
+  cmake ninja-build g++ make pkg-config
   # core
   libeigen3-dev
   # host tools: scene/model files, CLI, plots; learning (K-Means, SVR) and LASA .mat files

@@ -26,10 +26,11 @@ set(ROAM_HIL_VM_ALLOWANCE 150)
 #                   [ENVIRONMENT <VAR=value>...] set for the command, in the VM too (the names
 #                                             go into ROAM_VM_PASSENV)
 #                   [LABELS <label>...]       in addition to hil
-#                   [PROPERTIES <prop> <value>...] more test properties, e.g. RUN_SERIAL TRUE
-#                                             for cases that measure timing
+#                   [PROPERTIES <prop> <value>...] more test properties
 # Registers a ctest test that runs the command as root with the interfaces up, through
-# vcan-run.sh; the test passes when the command exits 0. Programs built by the project are
+# vcan-run.sh; the test passes when the command exits 0. Serial (RUN_SERIAL), like every HIL
+# test: ctest runs two tests at a time (the presets' jobs), and a VM beside another test on 2
+# cores stalls for longer than the timing the cases measure allows. Programs built by the project are
 # given as $<TARGET_FILE:tgt>; in the VM they run from the build tree (the host's file system is
 # visible at the same paths), so dynamically linked ones work as they are.
 function(roam_add_hil_test)
@@ -66,7 +67,7 @@ function(roam_add_hil_test)
            COMMAND ${ROAM_VCAN_RUN} ${harness_args} --timeout-s ${arg_TIMEOUT} -- ${arg_COMMAND}
            WORKING_DIRECTORY ${arg_WORKING_DIRECTORY})
   math(EXPR ctest_timeout "${arg_TIMEOUT} + ${ROAM_HIL_VM_ALLOWANCE}")
-  set_tests_properties(${arg_NAME} PROPERTIES LABELS "hil;${arg_LABELS}" TIMEOUT ${ctest_timeout})
+  set_tests_properties(${arg_NAME} PROPERTIES LABELS "hil;${arg_LABELS}" TIMEOUT ${ctest_timeout} RUN_SERIAL TRUE)
   if(arg_ENVIRONMENT)
     # The VM passes on only some variables (see vcan-run.sh): name these.
     set(names)
@@ -96,7 +97,7 @@ if(NOT ROAM_SANITIZE)
   add_test(NAME hil_vcan_exit_status
            COMMAND ${CMAKE_COMMAND} -DVCAN_RUN=${ROAM_VCAN_RUN} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/exit_status
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_exit_status.cmake)
-  set_tests_properties(hil_vcan_exit_status PROPERTIES LABELS hil TIMEOUT 600)
+  set_tests_properties(hil_vcan_exit_status PROPERTIES LABELS hil TIMEOUT 600 RUN_SERIAL TRUE)
 
   # The native mode, where the only kernel with vcan is the VM's: the harness run inside the VM
   # with --native (network and PID namespaces with their own vcan0) runs the smoke test. The

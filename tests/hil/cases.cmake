@@ -14,8 +14,8 @@ target_link_libraries(roam-make-arm-demos PRIVATE roam::demonstrations roam::sch
 set(roam_hil_artifacts ${PROJECT_BINARY_DIR}/hil-artifacts)
 
 # roam_add_hil_case(<name>): the test hil_<name>, running tests/hil/case_<name>.sh in
-# scripts/vcan-run.sh. Serial: the cases measure timing (heartbeat loss within 300 ms, the
-# watchdogs, exits within the setpoint timeout) on 2 cores.
+# scripts/vcan-run.sh. Serial (ctest otherwise runs two tests at a time): the cases measure timing
+# (heartbeat loss within 300 ms, the watchdogs, stops within the setpoint timeout) on 2 cores.
 function(roam_add_hil_case name)
   add_test(NAME hil_${name}
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout-s 120 --
