@@ -2,7 +2,9 @@ find_package(doctest REQUIRED)
 
 # One doctest runner per area; every one is registered with ctest (CI reads ctest's summary).
 add_subdirectory(unit)
-add_subdirectory(header_check)  # every public header compiles on its own (label header_check)
+if(NOT ROAM_SANITIZE)            # compile-only: nothing for the sanitizers to see
+  add_subdirectory(header_check) # every public header compiles on its own (label header_check)
+endif()
 if(ROAM_BUILD_TOOLS)
   add_subdirectory(host_tools)
   add_subdirectory(export)
