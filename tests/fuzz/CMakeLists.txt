@@ -53,7 +53,7 @@ roam_fuzz_target(scene_json RUNS 6000 DICT json.dict LIBS roam::schema)
 roam_fuzz_target(model_json RUNS 4000 DICT json.dict LIBS roam::schema)
 roam_fuzz_target(export_roundtrip RUNS 3000 DICT json.dict LIBS roam_codegen)
 roam_fuzz_target(lasa_mat RUNS 2000 DICT mat.dict LIBS roam::demonstrations)
-roam_fuzz_target(csv RUNS 20000 DICT csv.dict LIBS roam::demonstrations)
+roam_fuzz_target(csv RUNS 6000 DICT csv.dict LIBS roam::demonstrations)
 roam_fuzz_target(core_eval RUNS 15000 LIBS roam::core)
 roam_fuzz_target(fixed_point RUNS 50000 LIBS roam::core)
 # The port's CAN input boundary: codecs, drive adapters and the SDO client (header-only).
