@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 scripts/deps.sh
-cmake --preset release --log-level=ERROR > /dev/null  # the dataset is reported below, once
+scripts/configure.sh release --log-level=ERROR > /dev/null  # the dataset is reported below, once
 cmake --build --preset release --target roam  # only the command: no tests, benchmarks, firmware
 
 lasa=${ROAM_LASA_DIR:-../shared/datasets/lasa}

@@ -44,7 +44,7 @@ else
 fi
 
 scripts/deps.sh fuzz
-cmake --preset fuzz > /dev/null
+scripts/configure.sh fuzz > /dev/null
 build_targets=()
 for t in "${targets[@]}"; do build_targets+=("fuzz_$t"); done
 cmake --build --preset fuzz --target "${build_targets[@]}"

@@ -32,7 +32,7 @@ case $preset in
 esac
 
 scripts/deps.sh hil
-cmake --preset "$preset" > /dev/null
+scripts/configure.sh "$preset" > /dev/null
 cmake --build --preset "$preset" --target roam
 
 export ROAM_HIL_SANITIZED=$sanitized
