@@ -30,9 +30,9 @@ set(ROAM_HIL_VM_ALLOWANCE 150)
 # Registers a ctest test that runs the command as root with the interfaces up, through
 # vcan-run.sh; the test passes when the command exits 0. Serial (RUN_SERIAL), like every HIL
 # test: ctest runs two tests at a time (the presets' jobs), and a VM beside another test on 2
-# cores stalls for longer than the timing the cases measure allows. Programs built by the project are
-# given as $<TARGET_FILE:tgt>; in the VM they run from the build tree (the host's file system is
-# visible at the same paths), so dynamically linked ones work as they are.
+# cores stalls for longer than the timing the cases measure allows. Programs built by the
+# project are given as $<TARGET_FILE:tgt>; in the VM they run from the build tree (the host's
+# file system is visible at the same paths), so dynamically linked ones work as they are.
 function(roam_add_hil_test)
   cmake_parse_arguments(PARSE_ARGV 0 arg "VM;NATIVE" "NAME;TIMEOUT;WORKING_DIRECTORY"
                         "COMMAND;IFACES;ENVIRONMENT;LABELS;PROPERTIES")
