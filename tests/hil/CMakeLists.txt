@@ -28,11 +28,10 @@ set(ROAM_HIL_VM_ALLOWANCE 150)
 #                   [LABELS <label>...]       in addition to hil
 #                   [PROPERTIES <prop> <value>...] more test properties
 # Registers a ctest test that runs the command as root with the interfaces up, through
-# vcan-run.sh; the test passes when the command exits 0. Serial (RUN_SERIAL), like every HIL
-# test: ctest runs two tests at a time (the presets' jobs), and a VM beside another test on 2
-# cores stalls for longer than the timing the cases measure allows. Programs built by the
-# project are given as $<TARGET_FILE:tgt>; in the VM they run from the build tree (the host's
-# file system is visible at the same paths), so dynamically linked ones work as they are.
+# vcan-run.sh; the test passes when the command exits 0 (serial, like every test here: see the
+# end of this file). Programs built by the project are given as $<TARGET_FILE:tgt>; in the VM
+# they run from the build tree (the host's file system is visible at the same paths), so
+# dynamically linked ones work as they are.
 function(roam_add_hil_test)
   cmake_parse_arguments(PARSE_ARGV 0 arg "VM;NATIVE" "NAME;TIMEOUT;WORKING_DIRECTORY"
                         "COMMAND;IFACES;ENVIRONMENT;LABELS;PROPERTIES")
@@ -67,7 +66,7 @@ function(roam_add_hil_test)
            COMMAND ${ROAM_VCAN_RUN} ${harness_args} --timeout-s ${arg_TIMEOUT} -- ${arg_COMMAND}
            WORKING_DIRECTORY ${arg_WORKING_DIRECTORY})
   math(EXPR ctest_timeout "${arg_TIMEOUT} + ${ROAM_HIL_VM_ALLOWANCE}")
-  set_tests_properties(${arg_NAME} PROPERTIES LABELS "hil;${arg_LABELS}" TIMEOUT ${ctest_timeout} RUN_SERIAL TRUE)
+  set_tests_properties(${arg_NAME} PROPERTIES LABELS "hil;${arg_LABELS}" TIMEOUT ${ctest_timeout})
   if(arg_ENVIRONMENT)
     # The VM passes on only some variables (see vcan-run.sh): name these.
     set(names)
@@ -97,7 +96,7 @@ if(NOT ROAM_SANITIZE)
   add_test(NAME hil_vcan_exit_status
            COMMAND ${CMAKE_COMMAND} -DVCAN_RUN=${ROAM_VCAN_RUN} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/exit_status
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke_exit_status.cmake)
-  set_tests_properties(hil_vcan_exit_status PROPERTIES LABELS hil TIMEOUT 600 RUN_SERIAL TRUE)
+  set_tests_properties(hil_vcan_exit_status PROPERTIES LABELS hil TIMEOUT 600)
 
   # The native mode, where the only kernel with vcan is the VM's: the harness run inside the VM
   # with --native (network and PID namespaces with their own vcan0) runs the smoke test. The
@@ -126,6 +125,12 @@ foreach(protocol odrive cia402)
            COMMAND ${ROAM_VCAN_RUN} --timeout-s 120 --
                    ${CMAKE_CURRENT_SOURCE_DIR}/soak_run.sh $<TARGET_FILE_DIR:roam>
                    ${PROJECT_BINARY_DIR}/hil-artifacts ${PROJECT_SOURCE_DIR} ${protocol} 20)
-  set_tests_properties(hil_soak_${protocol} PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 300
+  set_tests_properties(hil_soak_${protocol} PROPERTIES LABELS hil TIMEOUT 300
                        ENVIRONMENT "${ROAM_HIL_CASE_ENV}")
 endforeach()
+
+# Every test of this directory (the harness's, the cases, the soak) runs alone (RUN_SERIAL):
+# ctest runs two tests at a time (the presets' jobs), and a VM beside another test on 2 cores
+# stalls for longer than the timing the cases measure allows.
+get_property(roam_hil_tests DIRECTORY PROPERTY TESTS)
+set_tests_properties(${roam_hil_tests} PROPERTIES RUN_SERIAL TRUE)

@@ -14,14 +14,14 @@ target_link_libraries(roam-make-arm-demos PRIVATE roam::demonstrations roam::sch
 set(roam_hil_artifacts ${PROJECT_BINARY_DIR}/hil-artifacts)
 
 # roam_add_hil_case(<name>): the test hil_<name>, running tests/hil/case_<name>.sh in
-# scripts/vcan-run.sh. Serial (ctest otherwise runs two tests at a time): the cases measure timing
-# (heartbeat loss within 300 ms, the watchdogs, stops within the setpoint timeout) on 2 cores.
+# scripts/vcan-run.sh. Serial (tests/hil/CMakeLists.txt sets it for every HIL test): the cases
+# measure timing (heartbeat loss within 300 ms, the watchdogs, stops within the setpoint timeout).
 function(roam_add_hil_case name)
   add_test(NAME hil_${name}
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout-s 120 --
                    ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/case_${name}.sh $<TARGET_FILE_DIR:roam>
                    ${roam_hil_artifacts} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(hil_${name} PROPERTIES LABELS hil RUN_SERIAL TRUE TIMEOUT 300
+  set_tests_properties(hil_${name} PROPERTIES LABELS hil TIMEOUT 300
                        ENVIRONMENT "${ROAM_HIL_CASE_ENV}")
 endfunction()
 
