@@ -62,18 +62,26 @@ stream_run() {
   [ "$(count 'EMCY 0x8130')" -eq 0 ] || fail "$tag: a heartbeat-loss EMCY 0x8130 after the master left"
 }
 # on_wire TAG MOVED: the stop sequence for both nodes after T_SIG (see the header); MOVED 1: a
-# non-zero target went out before the signal, 0: no NMT start and no non-zero target at all
+# non-zero target went out before the signal, 0: no NMT start and no non-zero target at all.
+# The stop begins with the run of target-0 frames that leads into controlword 0x0007: T_SIG is
+# taken before the kill, and a zero target between the two can be a cycle's hold on stale
+# feedback (seen after a 55 ms VM stall), after which streaming resumes until the signal lands.
+# How late the stop may come is bounded by the NMT pre-operational's 0.5 s after T_SIG.
 on_wire() {
   local tag=$1 moved=$2 n
   for n in 2 3; do
     frames "$tag" | awk -v n=$n -v ts="$T_SIG" -v moved=$moved -v tag="$tag" \
       -v rpdo1="$(cob $n 0x200)" -v rpdo2="$(cob $n 0x300)" -v sdo_rx="$(cob $n 0x600)" -v sdo_tx="$(cob $n 0x580)" \
       -v preop="80$(printf '%02X' $n)" -v start="01$(printf '%02X' $n)" '
-      $2 == rpdo2 && $3 != "0000000000000000" { if ($1 < ts) nonzero_before = 1; else if (zero) bad = "a non-zero target after the stop began" }
-      $2 == rpdo2 && $3 == "0000000000000000" && $1 >= ts && !zero { zero = $1 }
+      $2 == rpdo2 && $3 != "0000000000000000" {
+        if ($1 < ts) nonzero_before = 1
+        else if (cw7) bad = "a non-zero target after the stop began"
+        else run = 0
+      }
+      $2 == rpdo2 && $3 == "0000000000000000" && $1 >= ts && !run && !cw7 { run = $1 }
       $2 == "000" && $3 == start { started = 1 }
       $2 == sdo_rx && $1 < ts { configuring = 1 }
-      $2 == rpdo1 && substr($3, 1, 4) == "0700" && $1 >= ts && zero && !cw7 { cw7 = $1 }
+      $2 == rpdo1 && substr($3, 1, 4) == "0700" && $1 >= ts && run && !cw7 { cw7 = $1; zero = run }
       $2 == rpdo1 && substr($3, 1, 4) == "0600" && cw7 && !cw6 { cw6 = $1 }
       $2 == "000" && $3 == preop && $1 >= ts && cw6 && !pre { pre = $1 }
       $2 == sdo_rx && $3 == "2316100100000000" && pre && !clear { clear = $1 }
@@ -84,7 +92,7 @@ on_wire() {
         if (!moved && started) bad = "NMT start although stopped during the configuration"
         if (!moved && !configuring) bad = "no SDO configuration before the signal"
         if (bad == "") {
-          if (!zero) bad = "no target 0 after the signal"
+          if (!run) bad = "no target 0 after the signal"
           else if (!cw7) bad = "no controlword 0x0007 after the target 0"
           else if (!cw6) bad = "no controlword 0x0006 after 0x0007"
           else if (!pre) bad = "no NMT pre-operational after 0x0006"
