@@ -21,8 +21,7 @@ ctest --preset release
 echo "== ASan + UBSan build"
 scripts/configure.sh sanitize > /dev/null
 cmake --build --preset sanitize
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp ctest --preset sanitize
+ctest --preset sanitize   # the sanitizers' options are in the preset
 
 echo "== fuzz regression (clang libFuzzer, every target over its committed corpus)"
 scripts/configure.sh fuzz > /dev/null

@@ -17,8 +17,6 @@ if(ROAM_BUILD_TOOLS)
 endif()
 if(ROAM_BUILD_PORT)
   add_subdirectory(port)     # codecs, streamer and simulated drives on the loopback transport
-  # The same on real SocketCAN: vcan, natively or in a VM (label hil); in both tiers.
-  add_subdirectory(hil)
 endif()
 if(ROAM_FUZZ)
   add_subdirectory(fuzz)     # libFuzzer targets on their committed corpora (label fuzz)
@@ -35,3 +33,9 @@ add_test(NAME install_find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWITH_PORT=$<TARGET_EXISTS:roam_port_linux> "-DCONSUMER_FLAGS=${roam_consumer_flags}"
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+
+# The port on real SocketCAN: vcan, natively or in a VM (label hil); in both tiers. Last: its
+# tests are ordered after every test defined before it (see the end of tests/hil/CMakeLists.txt).
+if(ROAM_BUILD_PORT)
+  add_subdirectory(hil)
+endif()

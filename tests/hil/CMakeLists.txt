@@ -28,8 +28,8 @@ set(ROAM_HIL_VM_ALLOWANCE 150)
 #                   [LABELS <label>...]       in addition to hil
 #                   [PROPERTIES <prop> <value>...] more test properties
 # Registers a ctest test that runs the command as root with the interfaces up, through
-# vcan-run.sh; the test passes when the command exits 0 (serial, like every test here: see the
-# end of this file). Programs built by the project are given as $<TARGET_FILE:tgt>; in the VM
+# vcan-run.sh; the test passes when the command exits 0 (after every non-HIL test: see the end
+# of tests/CMakeLists.txt). Programs built by the project are given as $<TARGET_FILE:tgt>; in the VM
 # they run from the build tree (the host's file system is visible at the same paths), so
 # dynamically linked ones work as they are.
 function(roam_add_hil_test)
@@ -129,8 +129,24 @@ foreach(protocol odrive cia402)
                        ENVIRONMENT "${ROAM_HIL_CASE_ENV}")
 endforeach()
 
-# Every test of this directory (the harness's, the cases, the soak) runs alone (RUN_SERIAL):
-# ctest runs two tests at a time (the presets' jobs), and a VM beside another test on 2 cores
-# stalls for longer than the timing the cases measure allows.
+# Every test here runs after every other test of the run (this directory comes last in
+# tests/CMakeLists.txt). ctest runs two tests at a time (the presets' jobs): two of these side
+# by side are two VMs of a core each, which the cases' timing allows for; a VM beside a build
+# (the install test, the target images, the LASA models) is not. DEPENDS only orders: a failed
+# test does not hold these back, and a run that selects only some (ctest -L hil) ignores the rest.
+function(roam_collect_tests dir out)
+  get_property(found DIRECTORY ${dir} PROPERTY TESTS)
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(sub IN LISTS subdirs)
+    if(NOT sub STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+      roam_collect_tests(${sub} sub_found)
+      list(APPEND found ${sub_found})
+    endif()
+  endforeach()
+  set(${out} ${found} PARENT_SCOPE)
+endfunction()
+roam_collect_tests(${PROJECT_SOURCE_DIR}/tests roam_other_tests)
 get_property(roam_hil_tests DIRECTORY PROPERTY TESTS)
-set_tests_properties(${roam_hil_tests} PROPERTIES RUN_SERIAL TRUE)
+if(roam_other_tests)
+  set_tests_properties(${roam_hil_tests} PROPERTIES DEPENDS "${roam_other_tests}")
+endif()
