@@ -26,32 +26,36 @@ if(NOT ROAM_SANITIZE)
   add_test(NAME no_heap COMMAND roam-no-heap-test)
 endif()
 
-# The core must build with exceptions and RTTI off, as on a microcontroller, and give the same
-# answers bit for bit as a hosted build: roam-freestanding-expected (normal flags) writes its
-# values at build time, the freestanding program compares its own with them.
-add_executable(roam-freestanding-expected freestanding_expected.cpp)
-target_link_libraries(roam-freestanding-expected PRIVATE roam::core roam_example_scenes roam_warnings)
-set(expected ${CMAKE_CURRENT_BINARY_DIR}/freestanding/freestanding_expected.hpp)
-add_custom_command(OUTPUT ${expected}
-                   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/freestanding
-                   COMMAND roam-freestanding-expected ${expected}
-                   DEPENDS roam-freestanding-expected
-                   COMMENT "hosted values for the freestanding check" VERBATIM)
-add_executable(roam-freestanding-check freestanding_check.cpp ${expected})
-target_include_directories(roam-freestanding-check PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/freestanding)
-target_link_libraries(roam-freestanding-check PRIVATE roam::core roam_example_scenes roam_warnings)
-target_compile_options(roam-freestanding-check PRIVATE -fno-exceptions -fno-rtti)
-target_compile_definitions(roam-freestanding-check PRIVATE EIGEN_NO_MALLOC EIGEN_NO_IO)
-add_test(NAME freestanding_build COMMAND roam-freestanding-check)
+# The next two are build properties (flags, bit-equal answers), release tier only: their
+# evaluations are the core tests' own, which the sanitize tier runs.
+if(NOT ROAM_SANITIZE)
+  # The core must build with exceptions and RTTI off, as on a microcontroller, and give the same
+  # answers bit for bit as a hosted build: roam-freestanding-expected (normal flags) writes its
+  # values at build time, the freestanding program compares its own with them.
+  add_executable(roam-freestanding-expected freestanding_expected.cpp)
+  target_link_libraries(roam-freestanding-expected PRIVATE roam::core roam_example_scenes roam_warnings)
+  set(expected ${CMAKE_CURRENT_BINARY_DIR}/freestanding/freestanding_expected.hpp)
+  add_custom_command(OUTPUT ${expected}
+                     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/freestanding
+                     COMMAND roam-freestanding-expected ${expected}
+                     DEPENDS roam-freestanding-expected
+                     COMMENT "hosted values for the freestanding check" VERBATIM)
+  add_executable(roam-freestanding-check freestanding_check.cpp ${expected})
+  target_include_directories(roam-freestanding-check PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/freestanding)
+  target_link_libraries(roam-freestanding-check PRIVATE roam::core roam_example_scenes roam_warnings)
+  target_compile_options(roam-freestanding-check PRIVATE -fno-exceptions -fno-rtti)
+  target_compile_definitions(roam-freestanding-check PRIVATE EIGEN_NO_MALLOC EIGEN_NO_IO)
+  add_test(NAME freestanding_build COMMAND roam-freestanding-check)
 
-# Fixed point without an FPU: a whole Q16.16 evaluation compiled with GCC's -mgeneral-regs-only,
-# which rejects every floating-point instruction (x86 stand-in for a Cortex-M3 build), at -Os,
-# where the fewest constant literals are folded.
-include(CheckCXXCompilerFlag)
-check_cxx_compiler_flag(-mgeneral-regs-only ROAM_HAVE_GENERAL_REGS_ONLY)
-if(ROAM_HAVE_GENERAL_REGS_ONLY AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  add_executable(roam-fixed-integer-only fixed_point_integer_only.cpp)
-  target_link_libraries(roam-fixed-integer-only PRIVATE roam::core roam_warnings)
-  target_compile_options(roam-fixed-integer-only PRIVATE -mgeneral-regs-only -Os)
-  add_test(NAME fixed_point_integer_only COMMAND roam-fixed-integer-only)
+  # Fixed point without an FPU: a whole Q16.16 evaluation compiled with GCC's -mgeneral-regs-only,
+  # which rejects every floating-point instruction (x86 stand-in for a Cortex-M3 build), at -Os,
+  # where the fewest constant literals are folded.
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-mgeneral-regs-only ROAM_HAVE_GENERAL_REGS_ONLY)
+  if(ROAM_HAVE_GENERAL_REGS_ONLY AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_executable(roam-fixed-integer-only fixed_point_integer_only.cpp)
+    target_link_libraries(roam-fixed-integer-only PRIVATE roam::core roam_warnings)
+    target_compile_options(roam-fixed-integer-only PRIVATE -mgeneral-regs-only -Os)
+    add_test(NAME fixed_point_integer_only COMMAND roam-fixed-integer-only)
+  endif()
 endif()
