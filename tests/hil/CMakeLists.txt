@@ -28,9 +28,9 @@ set(ROAM_HIL_VM_ALLOWANCE 150)
 #                   [LABELS <label>...]       in addition to hil
 #                   [PROPERTIES <prop> <value>...] more test properties
 # Registers a ctest test that runs the command as root with the interfaces up, through
-# vcan-run.sh; the test passes when the command exits 0 (after every non-HIL test: see the end
-# of tests/CMakeLists.txt). Programs built by the project are given as $<TARGET_FILE:tgt>; in the VM
-# they run from the build tree (the host's file system is visible at the same paths), so
+# vcan-run.sh; the test passes when the command exits 0 (it runs after every non-HIL test: see
+# the end of this file). Programs built by the project are given as $<TARGET_FILE:tgt>; in the
+# VM they run from the build tree (the host's file system is visible at the same paths), so
 # dynamically linked ones work as they are.
 function(roam_add_hil_test)
   cmake_parse_arguments(PARSE_ARGV 0 arg "VM;NATIVE" "NAME;TIMEOUT;WORKING_DIRECTORY"
@@ -131,9 +131,11 @@ endforeach()
 
 # Every test here runs after every other test of the run (this directory comes last in
 # tests/CMakeLists.txt). ctest runs two tests at a time (the presets' jobs): two of these side
-# by side are two VMs of a core each, which the cases' timing allows for; a VM beside a build
-# (the install test, the target images, the LASA models) is not. DEPENDS only orders: a failed
-# test does not hold these back, and a run that selects only some (ctest -L hil) ignores the rest.
+# by side are two VMs of about a core each on the two cores, which the cases' timing allows
+# for; a VM beside a build (the install test, the target images, the LASA models) would get
+# less than a core, and a VM emulates its CPU: it stalls, drives, bus and streamer alike.
+# DEPENDS only orders: a failed test does not hold these back, and a run that selects only some
+# (ctest -L hil) ignores the rest.
 function(roam_collect_tests dir out)
   get_property(found DIRECTORY ${dir} PROPERTY TESTS)
   get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
