@@ -14,8 +14,9 @@ target_link_libraries(roam-make-arm-demos PRIVATE roam::demonstrations roam::sch
 set(roam_hil_artifacts ${PROJECT_BINARY_DIR}/hil-artifacts)
 
 # roam_add_hil_case(<name>): the test hil_<name>, running tests/hil/case_<name>.sh in
-# scripts/vcan-run.sh. Serial (tests/hil/CMakeLists.txt sets it for every HIL test): the cases
-# measure timing (heartbeat loss within 300 ms, the watchdogs, stops within the setpoint timeout).
+# scripts/vcan-run.sh. After every non-HIL test, beside at most one other HIL test (the end of
+# tests/hil/CMakeLists.txt orders every HIL test so): the cases measure timing (heartbeat loss
+# within 300 ms, the watchdogs, stops within the setpoint timeout).
 function(roam_add_hil_case name)
   add_test(NAME hil_${name}
            COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-run.sh --timeout-s 120 --

@@ -86,9 +86,10 @@ limit("M4F float arm cycle instructions" ${m4f_arm} 8000 8000)
 # harness inlines the frames' copies differently); every -Os image stayed within 60 B.
 # Then fewer divisions and transcendentals (docs/fixed_point_speedups.md, "Sixth round"):
 # divisions whose result is known skipped, 2D ROAM's rotations summed as angles from f, unit
-# vectors by one reciprocal, atan2 from one division: M3 5.05x -> 4.11x one ellipse, 2.99x -> 2.87x learned, 3.63x ->
-# 3.36x with two obstacles, 4.33x -> 4.22x the arm cycle; M0 23.8x / 14.0x / 17.2x / 22.0x ->
-# 19.0x / 13.5x / 15.8x / 21.4x (the M4F gained 4-9% of its own on the workloads with obstacles).
+# vectors by one reciprocal, atan2 from one division: M3 5.05x -> 4.11x one ellipse, 2.99x ->
+# 2.87x learned, 3.63x -> 3.36x with two obstacles, 4.33x -> 4.22x the arm cycle; M0 23.8x /
+# 14.0x / 17.2x / 22.0x -> 19.0x / 13.5x / 15.8x / 21.4x (the M4F gained 4-9% of its own on the
+# workloads with obstacles).
 # Then the look-ahead link check by its sign (the arm cycle M4F 8,250 -> 7,661, M3 34,876 ->
 # 31,111, M0 176,854 -> 157,531): M3 4.22x -> 4.06x, M0 21.4x -> 20.6x. Then ROAM from the
 # learned sample's speed and directions (no norms and unit vectors of its products): M3 with two

@@ -16,19 +16,16 @@ target_link_libraries(roam-core-tests PRIVATE roam::core roam_example_scenes doc
 target_compile_definitions(roam-core-tests PRIVATE ROAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME core COMMAND roam-core-tests)
 
-# No heap in an evaluation: replacement operator new / malloc count, and Eigen's own check.
-# It replaces malloc itself, which AddressSanitizer also does: the test belongs to the release
-# tier (scripts/test.sh runs both), and the sanitizer build leaves it out.
+# Release tier only (scripts/test.sh runs both): the no-heap test replaces malloc itself, which
+# AddressSanitizer also does; the other two check build properties (flags, bit-equal answers),
+# and their evaluations are the core tests' own, which the sanitize tier runs.
 if(NOT ROAM_SANITIZE)
+  # No heap in an evaluation: replacement operator new / malloc count, and Eigen's own check.
   add_executable(roam-no-heap-test test_no_heap.cpp)
   target_link_libraries(roam-no-heap-test PRIVATE roam::core roam_example_scenes doctest::doctest roam_warnings)
   target_compile_definitions(roam-no-heap-test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
   add_test(NAME no_heap COMMAND roam-no-heap-test)
-endif()
 
-# The next two are build properties (flags, bit-equal answers), release tier only: their
-# evaluations are the core tests' own, which the sanitize tier runs.
-if(NOT ROAM_SANITIZE)
   # The core must build with exceptions and RTTI off, as on a microcontroller, and give the same
   # answers bit for bit as a hosted build: roam-freestanding-expected (normal flags) writes its
   # values at build time, the freestanding program compares its own with them.
