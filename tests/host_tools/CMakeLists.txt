@@ -294,7 +294,7 @@ if(NOT lasa_missing)
          --random-starts 10 --out ${cli_out}/lasa_bench_split.csv
     EXIT_CODE 0 STDERR "roam lasa-bench: wrote .*; convergence 100%"
     OUTPUT ${cli_out}/lasa_bench_split.csv OUTPUT_LINES 2
-    OUTPUT_FIRST_LINE "shape,multi_model,clusters,support_vectors,train_time_s,rmse_train,rmse_test,edot_train,edot_test,dtwd_train,dtwd_test,demo_starts,demo_reached,random_starts,random_reached,all_converged,table_bytes_float")
+    OUTPUT_FIRST_LINE "shape,multi_model,clusters,support_vectors,train_time_s,rmse_train,rmse_test,edot_train,edot_test,dtwd_train,dtwd_test,demo_starts,demo_reached,random_starts,random_reached,all_converged,table_bytes_float,edot_test_bound,bound_neighbours")
 endif()
 roam_cli_test(lasa_bench_bad_demo_list
   ARGS lasa-bench --data ${lasa_dir} --shapes Angle --test-demos 0,4 --out ${cli_out}/never_written_split.csv
@@ -461,7 +461,7 @@ else()
          --out ${cli_out}/learn_bench.csv
     EXIT_CODE 0 STDERR "roam learn-bench: wrote .*; 4 of 4 sets converge from every start"
     OUTPUT ${cli_out}/learn_bench.csv
-    OUTPUT_FIRST_LINE "set,dimension,train_demos,test_demos,clusters,support_vectors,table_bytes_float,train_time_s,max_end_shift,rmse_train,rmse_test,edot_train,edot_test,dtwd_train,dtwd_test,train_starts,train_reached,test_starts,test_reached,random_starts,random_reached,all_converged"
+    OUTPUT_FIRST_LINE "set,dimension,train_demos,test_demos,clusters,support_vectors,table_bytes_float,train_time_s,max_end_shift,rmse_train,rmse_test,edot_train,edot_test,dtwd_train,dtwd_test,train_starts,train_reached,test_starts,test_reached,random_starts,random_reached,all_converged,edot_test_bound,bound_neighbours"
     OUTPUT_LINES 5)
 endif()
 roam_cli_test(learn_bench_unknown_set

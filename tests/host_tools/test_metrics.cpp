@@ -1,5 +1,6 @@
 // LASA metrics (ds-opt definitions): hand-computed cases for RMSE, ė, DTW, chamfer, reach, the
-// Euler rollout and its two stop rules, and the DTWD protocol helpers.
+// Euler rollout and its two stop rules, the DTWD protocol helpers, and the nearest-direction
+// bound.
 #include <doctest/doctest.h>
 
 #include <chrono>
@@ -7,6 +8,7 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "roam_learning/metrics.hpp"
@@ -154,6 +156,89 @@ TEST_CASE("edot: same direction 0, perpendicular 1, opposite 2, zero norms 0") {
   const Trajectory p3{3, {0, 0, 0, 0, 0, 0}};
   const Trajectory v3{3, {0, 0, 4, -1, 0, 0}};
   CHECK(m::edot(constant({1, 0, 0}), p3, v3) == doctest::Approx(1.5));
+}
+
+// ---- nearest-direction bound -------------------------------------------------------------------
+
+// Points along the x axis of 2D: positions x_i, all with velocity (vx, 0).
+std::pair<Trajectory, Trajectory> along_x(const std::vector<double>& xs, double vx) {
+  std::pair<Trajectory, Trajectory> t{Trajectory{2, {}}, Trajectory{2, {}}};
+  for (const double x : xs) {
+    t.first.x.insert(t.first.x.end(), {x, 0.0});
+    t.second.x.insert(t.second.x.end(), {vx, 0.0});
+  }
+  return t;
+}
+void append(std::pair<Trajectory, Trajectory>* to, const std::pair<Trajectory, Trajectory>& from) {
+  to->first.x.insert(to->first.x.end(), from.first.x.begin(), from.first.x.end());
+  to->second.x.insert(to->second.x.end(), from.second.x.begin(), from.second.x.end());
+}
+std::vector<double> spaced(int n, double step, double offset) {
+  std::vector<double> xs;
+  for (int i = 0; i < n; ++i) xs.push_back(offset + step * i);
+  return xs;
+}
+
+TEST_CASE("nearest_direction_bound: 0 where the demonstrations agree, about 1 where they contradict") {
+  // Agreeing: training and test both move +x along the same line (test states in between).
+  const auto train = along_x(spaced(50, 1.0, 0.0), 2.0);
+  const auto test = along_x(spaced(40, 1.1, 0.3), 0.5);
+  const auto agree = m::nearest_direction_bound(train.first, train.second, test.first, test.second);
+  CHECK(agree.edot == doctest::Approx(0.0).epsilon(1e-12));
+  CHECK(agree.neighbours == 1);  // every k scores 0; the first tried is kept
+
+  // Contradicting: a second training demonstration on the same line moves −x. Whatever k, the
+  // neighbours point both ways: the nearest one is right half the time (1 − cos = 0 or 2), and
+  // more of them cancel (a zero sum scores 1, not edot's 0).
+  auto both = train;
+  append(&both, along_x(spaced(50, 1.0, 0.5), -2.0));
+  const auto contra = m::nearest_direction_bound(both.first, both.second, test.first, test.second);
+  CHECK(contra.edot > 0.7);
+  CHECK(contra.edot < 1.3);
+
+  // The k actually used is clamped to the moving training states; states at rest are left out
+  // (training) or count 0 (test, as in edot).
+  auto with_rest = train;
+  append(&with_rest, along_x(spaced(10, 1.0, 0.2), 0.0));
+  const auto clamped = m::nearest_direction_bound(with_rest.first, with_rest.second, test.first,
+                                                  test.second, {1000});
+  CHECK(clamped.neighbours == 50);
+  CHECK(clamped.edot == doctest::Approx(0.0).epsilon(1e-12));
+  const auto resting = along_x(spaced(5, 1.0, 0.1), 0.0);
+  CHECK(m::nearest_direction_bound(both.first, both.second, resting.first, resting.second).edot == 0.0);
+
+  // The best k: with one wrong sample among many right ones, k = 1 is wrong beside it and
+  // larger k outvote it.
+  auto one_wrong = train;
+  append(&one_wrong, along_x({10.05}, -2.0));
+  const auto near_wrong = along_x({10.06}, 1.0);
+  const auto outvoted = m::nearest_direction_bound(one_wrong.first, one_wrong.second,
+                                                   near_wrong.first, near_wrong.second, {1, 5});
+  CHECK(outvoted.neighbours == 5);
+  CHECK(outvoted.edot == doctest::Approx(0.0).epsilon(1e-12));
+  CHECK(m::nearest_direction_bound(one_wrong.first, one_wrong.second, near_wrong.first,
+                                   near_wrong.second, {1})
+            .edot == doctest::Approx(2.0));
+}
+
+TEST_CASE("nearest_direction_bound refuses malformed input") {
+  const auto train = along_x(spaced(5, 1.0, 0.0), 1.0);
+  const auto test = along_x(spaced(3, 1.0, 0.5), 1.0);
+  CHECK_THROWS_AS(m::nearest_direction_bound(train.first, train.second, test.first, test.second, {}),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(m::nearest_direction_bound(train.first, train.second, test.first, test.second, {0}),
+                  std::invalid_argument);
+  const auto still = along_x(spaced(5, 1.0, 0.0), 0.0);
+  CHECK_THROWS_AS(m::nearest_direction_bound(still.first, still.second, test.first, test.second),
+                  std::invalid_argument);
+  const Trajectory three{3, {0, 0, 0}};
+  CHECK_THROWS_AS(m::nearest_direction_bound(train.first, train.second, three, three), std::invalid_argument);
+  Trajectory bad = test.first;
+  bad.x[1] = kNaN;
+  CHECK_THROWS_AS(m::nearest_direction_bound(train.first, train.second, bad, test.second),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(m::nearest_direction_bound(train.first, train.second, Trajectory{2, {}}, Trajectory{2, {}}),
+                  std::invalid_argument);
 }
 
 // ---- DTW ----------------------------------------------------------------------------------------

@@ -72,6 +72,12 @@ SplitAccuracy split_accuracy(const metrics::VectorField& field,
   return a;
 }
 
+metrics::DirectionBound direction_bound(const roam_host::DemonstrationSet& train,
+                                        const roam_host::DemonstrationSet& test) {
+  return metrics::nearest_direction_bound(stack(train, false), stack(train, true), stack(test, false),
+                                          stack(test, true));
+}
+
 bool converges(const roam_host::ModelData& model, const std::vector<double>& start, double radius) {
   return model.dimension == 2 ? converges_d<2>(model, start, radius)
                               : converges_d<3>(model, start, radius);

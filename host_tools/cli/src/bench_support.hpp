@@ -28,6 +28,13 @@ struct SplitAccuracy {
 SplitAccuracy split_accuracy(const roam_host::metrics::VectorField& field,
                              const roam_host::DemonstrationSet& split, double stop_speed);
 
+/// How well the test split's directions can be predicted from the position at all
+/// (metrics::nearest_direction_bound: the mean direction of the k nearest training states, the
+/// best k for the test split): an optimistic estimate of the least ė a field of the position
+/// reaches on it, beside which the learned model's ė can be read.
+roam_host::metrics::DirectionBound direction_bound(const roam_host::DemonstrationSet& train,
+                                                   const roam_host::DemonstrationSet& test);
+
 /// Reached = within `radius` of the model's attractor within 3000 Euler steps of 0.01 s
 /// (a step that fails to evaluate: not reached). `start` has the model's dimension.
 bool converges(const roam_host::ModelData& model, const std::vector<double>& start, double radius);

@@ -61,6 +61,8 @@ struct ShapeResult {
   std::size_t table_bytes_float = 0;  // what `roam export --scalar float` puts into flash
   double train_time_s = 0, rmse_train = 0, rmse_test = 0, edot_train = 0, edot_test = 0;
   double dtwd_train = 0, dtwd_test = 0;
+  double edot_test_bound = 0;  // the test directions from the position alone (bench_support.hpp)
+  int bound_neighbours = 0;
   int demo_starts = 0, demo_reached = 0, random_starts = 0, random_reached = 0;
 };
 
@@ -89,6 +91,9 @@ ShapeResult bench_shape(const std::string& dir, const std::string& name, bool mu
   r.edot_test = on_test.edot;
   r.dtwd_train = on_train.dtwd;
   r.dtwd_test = on_test.dtwd;
+  const auto bound = direction_bound(train, test);
+  r.edot_test_bound = bound.edot;
+  r.bound_neighbours = bound.neighbours;
 
   // Reached = within 1 unit (LASA's millimetre-like units) of the attractor.
   const auto starts = demo_starts(all);
@@ -122,10 +127,10 @@ std::vector<std::pair<std::string, bool>> selected_shapes(const std::string& tex
 }
 
 void print_row(const ShapeResult& r) {
-  std::printf("%-17s %3d %5zu %6.3f  %6.2f %6.2f  %6.3f %6.3f  %7.0f %7.0f  %d/%d %3d/%3d\n", r.name.c_str(),
+  std::printf("%-17s %3d %5zu %6.3f  %6.2f %6.2f  %6.3f %6.3f  %7.0f %7.0f  %d/%d %3d/%3d  %6.3f\n", r.name.c_str(),
               r.clusters, r.support_vectors, r.train_time_s, r.rmse_train, r.rmse_test, r.edot_train,
               r.edot_test, r.dtwd_train, r.dtwd_test, r.demo_reached, r.demo_starts, r.random_reached,
-              r.random_starts);
+              r.random_starts, r.edot_test_bound);
 }
 
 void print_mean(const std::vector<ShapeResult>& rs, const char* label) {
@@ -143,15 +148,17 @@ void print_mean(const std::vector<ShapeResult>& rs, const char* label) {
     m.edot_test += r.edot_test;
     m.dtwd_train += r.dtwd_train;
     m.dtwd_test += r.dtwd_test;
+    m.edot_test_bound += r.edot_test_bound;
     m.demo_starts += r.demo_starts;
     m.demo_reached += r.demo_reached;
     m.random_starts += r.random_starts;
     m.random_reached += r.random_reached;
   }
   const double n = double(rs.size());
-  std::printf("%-17s %5.1f %5.0f %6.3f  %6.2f %6.2f  %6.3f %6.3f  %7.0f %7.0f  %d/%d %d/%d\n", label, k / n, sv / n,
+  std::printf("%-17s %5.1f %5.0f %6.3f  %6.2f %6.2f  %6.3f %6.3f  %7.0f %7.0f  %d/%d %d/%d  %6.3f\n", label, k / n, sv / n,
               m.train_time_s / n, m.rmse_train / n, m.rmse_test / n, m.edot_train / n, m.edot_test / n,
-              m.dtwd_train / n, m.dtwd_test / n, m.demo_reached, m.demo_starts, m.random_reached, m.random_starts);
+              m.dtwd_train / n, m.dtwd_test / n, m.demo_reached, m.demo_starts, m.random_reached, m.random_starts,
+              m.edot_test_bound / n);
 }
 
 void run_bench(BenchOptions o) {
@@ -160,8 +167,8 @@ void run_bench(BenchOptions o) {
   if (!std::filesystem::is_directory(o.data)) throw roam_host::InputError("--data: not a directory: " + o.data);
   const auto shapes = selected_shapes(o.shapes);
   std::vector<ShapeResult> results;
-  std::printf("%-17s %3s %5s %6s  %6s %6s  %6s %6s  %7s %7s  %s %s\n", "shape", "K", "SVs", "train", "RMSEtr",
-              "RMSEte", "edot_tr", "edot_te", "DTWDtr", "DTWDte", "demo", "random");
+  std::printf("%-17s %3s %5s %6s  %6s %6s  %6s %6s  %7s %7s  %s %s  %s\n", "shape", "K", "SVs", "train", "RMSEtr",
+              "RMSEte", "edot_tr", "edot_te", "DTWDtr", "DTWDte", "demo", "random", "edot_te_bound");
   for (std::size_t i = 0; i < shapes.size(); ++i) {
     std::fprintf(stderr, "roam lasa-bench: [%zu/%zu] %s\n", i + 1, shapes.size(), shapes[i].first.c_str());
     results.push_back(bench_shape(o.data, shapes[i].first, shapes[i].second, o));
@@ -181,12 +188,13 @@ void run_bench(BenchOptions o) {
                      double(r.demo_starts), double(r.demo_reached), double(r.random_starts),
                      double(r.random_reached),
                      double(r.demo_reached == r.demo_starts && r.random_reached == r.random_starts),
-                     double(r.table_bytes_float)}});
+                     double(r.table_bytes_float), r.edot_test_bound, double(r.bound_neighbours)}});
   }
   write_report_csv(o.out,
                    "shape,multi_model,clusters,support_vectors,train_time_s,rmse_train,rmse_test,"
                    "edot_train,edot_test,dtwd_train,dtwd_test,demo_starts,demo_reached,"
-                   "random_starts,random_reached,all_converged,table_bytes_float",
+                   "random_starts,random_reached,all_converged,table_bytes_float,edot_test_bound,"
+                   "bound_neighbours",
                    rows);
   bool all = true;
   for (const auto& r : results) all &= r.demo_reached == r.demo_starts && r.random_reached == r.random_starts;

@@ -38,6 +38,7 @@ struct SetResult {
   std::size_t support_vectors = 0, table_bytes_float = 0;
   double train_time_s = 0, max_end_shift = 0;
   SplitAccuracy train, test;
+  roam_host::metrics::DirectionBound bound;  // the test directions from the position alone
   int train_starts = 0, train_reached = 0, test_starts = 0, test_reached = 0;
   int random_starts = 0, random_reached = 0;
   bool all_converged() const {
@@ -85,6 +86,7 @@ SetResult bench_set(const fs::path& file, const LearnBenchOptions& o) {
   r.max_end_shift = roam_host::largest_end_shift(train);
   r.train = split_accuracy(field, train, o.stop_speed);
   r.test = split_accuracy(field, test, o.stop_speed);
+  r.bound = direction_bound(train, test);
   const auto train_starts = demo_starts(train);
   const auto test_starts = demo_starts(test);
   const auto randoms = random_starts(model, o.seed, o.random_starts);
@@ -121,11 +123,11 @@ std::vector<fs::path> selected_files(const LearnBenchOptions& o) {
 }
 
 void print_row(const SetResult& r) {
-  std::printf("%-16s %dD %2d/%-2d %3d %5zu %6zu %6.3f  %6.4f %6.4f  %6.3f %6.3f  %7.3f %7.3f  %d/%d %d/%d %3d/%3d\n",
+  std::printf("%-16s %dD %2d/%-2d %3d %5zu %6zu %6.3f  %6.4f %6.4f  %6.3f %6.3f  %7.3f %7.3f  %d/%d %d/%d %3d/%3d  %6.3f\n",
               r.name.c_str(), r.dimension, r.train_demos, r.test_demos, r.clusters, r.support_vectors,
               r.table_bytes_float, r.train_time_s, r.train.rmse, r.test.rmse, r.train.edot,
               r.test.edot, r.train.dtwd, r.test.dtwd, r.train_reached, r.train_starts,
-              r.test_reached, r.test_starts, r.random_reached, r.random_starts);
+              r.test_reached, r.test_starts, r.random_reached, r.random_starts, r.bound.edot);
 }
 
 void run_learn_bench(const LearnBenchOptions& o) {
@@ -133,9 +135,9 @@ void run_learn_bench(const LearnBenchOptions& o) {
   if (!(o.radius > 0)) throw roam_host::InputError("--radius: must be > 0");
   if (!(o.stop_speed >= 0)) throw roam_host::InputError("--stop-speed: must be >= 0");
   const std::vector<fs::path> files = selected_files(o);
-  std::printf("%-16s %2s %5s %3s %5s %6s %6s  %6s %6s  %6s %6s  %7s %7s  %s %s %s\n", "set", "D",
+  std::printf("%-16s %2s %5s %3s %5s %6s %6s  %6s %6s  %6s %6s  %7s %7s  %s %s %s  %s\n", "set", "D",
               "tr/te", "K", "SVs", "bytes", "train", "RMSEtr", "RMSEte", "edot_tr", "edot_te",
-              "DTWDtr", "DTWDte", "train", "test", "random");
+              "DTWDtr", "DTWDte", "train", "test", "random", "edot_te_bound");
   std::vector<SetResult> results;
   for (std::size_t i = 0; i < files.size(); ++i) {
     std::fprintf(stderr, "roam learn-bench: [%zu/%zu] %s\n", i + 1, files.size(),
@@ -153,13 +155,14 @@ void run_learn_bench(const LearnBenchOptions& o) {
                      r.test.edot, r.train.dtwd, r.test.dtwd, double(r.train_starts),
                      double(r.train_reached), double(r.test_starts), double(r.test_reached),
                      double(r.random_starts), double(r.random_reached),
-                     double(r.all_converged())}});
+                     double(r.all_converged()), r.bound.edot, double(r.bound.neighbours)}});
   }
   write_report_csv(o.out,
                    "set,dimension,train_demos,test_demos,clusters,support_vectors,"
                    "table_bytes_float,train_time_s,max_end_shift,rmse_train,rmse_test,edot_train,"
                    "edot_test,dtwd_train,dtwd_test,train_starts,train_reached,test_starts,"
-                   "test_reached,random_starts,random_reached,all_converged",
+                   "test_reached,random_starts,random_reached,all_converged,edot_test_bound,"
+                   "bound_neighbours",
                    rows);
   int converged = 0;
   for (const SetResult& r : results) converged += r.all_converged() ? 1 : 0;

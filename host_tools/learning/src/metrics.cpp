@@ -210,6 +210,80 @@ double edot(const VectorField& field, const Trajectory& positions, const Traject
   return total / static_cast<double>(n);
 }
 
+// ---- how far any field of the position can go ------------------------------------------------
+
+DirectionBound nearest_direction_bound(const Trajectory& train_positions,
+                                       const Trajectory& train_velocities,
+                                       const Trajectory& test_positions,
+                                       const Trajectory& test_velocities,
+                                       const std::vector<int>& neighbours) {
+  const char* fn = "nearest_direction_bound";
+  check_pairs(train_positions, train_velocities, fn);
+  check_pairs(test_positions, test_velocities, fn);
+  check_same_dim(train_positions, test_positions, fn);
+  if (neighbours.empty()) bad(fn, "no neighbour count to try");
+  for (const int k : neighbours) {
+    if (k < 1) bad(fn, "neighbour counts must be >= 1 (got " + std::to_string(k) + ")");
+  }
+  const auto d = static_cast<std::size_t>(train_positions.dim);
+  // The moving training states and their unit directions.
+  std::vector<std::size_t> moving;
+  std::vector<double> unit;
+  for (std::size_t t = 0; t < train_positions.size(); ++t) {
+    const double* v = train_velocities.point(t);
+    const double s = norm(v, d);
+    if (!(s > 0)) continue;
+    moving.push_back(t);
+    for (std::size_t i = 0; i < d; ++i) unit.push_back(v[i] / s);
+  }
+  if (moving.empty()) bad(fn, "no training state moves");
+  const std::size_t m = moving.size();
+  std::vector<std::size_t> ks;
+  for (const int k : neighbours) ks.push_back(std::min(m, static_cast<std::size_t>(k)));
+  const std::size_t k_max = *std::max_element(ks.begin(), ks.end());
+  std::vector<double> total(ks.size(), 0.0);
+  std::vector<std::pair<double, std::size_t>> by_distance(m);
+  std::vector<double> sum(d);
+  const std::size_t n = test_positions.size();
+  for (std::size_t t = 0; t < n; ++t) {
+    const double* x = test_positions.point(t);
+    for (std::size_t j = 0; j < m; ++j) {
+      double sq = 0;
+      const double* y = train_positions.point(moving[j]);
+      for (std::size_t i = 0; i < d; ++i) sq += (x[i] - y[i]) * (x[i] - y[i]);
+      by_distance[j] = {sq, j};  // ties broken by index: the same answer on every run
+    }
+    std::partial_sort(by_distance.begin(), by_distance.begin() + std::ptrdiff_t(k_max), by_distance.end());
+    const double* ref = test_velocities.point(t);
+    std::fill(sum.begin(), sum.end(), 0.0);
+    std::size_t taken = 0;
+    // ks in any order: walk the neighbours once per k (k_max ≤ a few hundred).
+    for (std::size_t q = 0; q < ks.size(); ++q) {
+      if (ks[q] < taken) {
+        std::fill(sum.begin(), sum.end(), 0.0);
+        taken = 0;
+      }
+      for (; taken < ks[q]; ++taken) {
+        const double* u = unit.data() + by_distance[taken].second * d;
+        for (std::size_t i = 0; i < d; ++i) sum[i] += u[i];
+      }
+      double dot = 0.0;
+      for (std::size_t i = 0; i < d; ++i) dot += sum[i] * ref[i];
+      // A test state at rest counts 0, as in edot; neighbours whose directions cancel exactly
+      // predict nothing and count 1 (what a random direction scores), not edot's 0 for a zero
+      // field value, which would reward the cancellation.
+      const double sum_norm = norm(sum.data(), d), ref_norm = norm(ref, d);
+      total[q] += !(ref_norm > 0) ? 0.0 : !(sum_norm > 0) ? 1.0 : std::fabs(1.0 - dot / (sum_norm * ref_norm));
+    }
+  }
+  DirectionBound best{std::numeric_limits<double>::infinity(), 0};
+  for (std::size_t q = 0; q < ks.size(); ++q) {
+    const double e = total[q] / static_cast<double>(n);
+    if (e < best.edot) best = {e, int(ks[q])};
+  }
+  return best;
+}
+
 // ---- rollouts -----------------------------------------------------------------------------------
 
 const char* to_string(RolloutEnd end) {

@@ -50,6 +50,29 @@ double velocity_rmse(const VectorField& field, const Trajectory& positions,
 /// NaN (a zero field value or a zero demo velocity, 0/0) counts as 0, as `edot_error.m` does.
 double edot(const VectorField& field, const Trajectory& positions, const Trajectory& velocities);
 
+// ---- how far any field of the position can go -------------------------------------------------
+
+/// The best ė (as `edot` defines it) that the field "mean unit direction of the k nearest
+/// training states" reaches at the test states, over k in `neighbours`, k chosen on the test
+/// states themselves. The mean unit direction is what minimizes the expected 1 − cos at a
+/// point, so this estimates how well the test directions can be predicted from the position
+/// alone: where demonstrations disagree at the same place (one passes a place twice in opposite
+/// directions, or each starts with a hook of its own) no field of the position does much
+/// better, and since k is picked with the test's hindsight the figure is optimistic. Training
+/// states at rest (zero velocity) have no direction and are left out. Exact neighbours (brute
+/// force, O(n_train · n_test)). Bad input (dimensions, lengths, non-finite numbers, an empty or
+/// non-positive `neighbours`, no training state that moves) throws std::invalid_argument.
+struct DirectionBound {
+  double edot = 0;     ///< the least ė over the k tried
+  int neighbours = 0;  ///< the k that reached it (clamped to the moving training states)
+};
+DirectionBound nearest_direction_bound(const Trajectory& train_positions,
+                                       const Trajectory& train_velocities,
+                                       const Trajectory& test_positions,
+                                       const Trajectory& test_velocities,
+                                       const std::vector<int>& neighbours = {1, 2, 3, 5, 10, 20,
+                                                                             50, 100, 200, 400});
+
 // ---- rollouts ---------------------------------------------------------------------------------
 
 /// When a rollout counts as arrived. Both evaluate v_k = f(x_k) at each point x_k (k = 0 is the
