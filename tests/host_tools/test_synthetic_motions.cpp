@@ -72,12 +72,12 @@ struct Learned {
   roam_host::ModelData model;
 };
 
-Learned learn(roam_host::SyntheticShape shape) {
+Learned learn(roam_host::SyntheticShape shape, const roam_host::LearnOptions& options = {}) {
   roam_host::SyntheticOptions o;
   o.shape = shape;
   Learned l;
   l.set = roam_host::synthetic_demonstrations(o);
-  l.model = roam_host::learn_model(l.set, roam_host::LearnOptions{});
+  l.model = roam_host::learn_model(l.set, options);
   return l;
 }
 
@@ -191,18 +191,39 @@ TEST_CASE("synthetic: rollouts from the outward demos' starts go out as far as t
   check_converges_from_random_starts(l.model);
 }
 
-TEST_CASE("synthetic: rollouts from the spirals' starts follow them and wind at least 3.6 pi of 4 pi") {
+TEST_CASE("synthetic: rollouts from the spirals' starts follow them within 2% and wind at least 3.8 pi of 4 pi") {
   const Learned l = learn(roam_host::SyntheticShape::spiral);
   for (std::size_t i = 0; i < l.set.demos.size(); ++i) {
     CAPTURE(i);
     const DemoRollout d = roll_from_demo(l, i);
     const metrics::Trajectory& r = d.rollout;
     const metrics::Trajectory& demo = d.demo;
-    // The target is 2% of the extent; the outermost start misses it (2.2%, README), so the
-    // bound is held at 2.5% until it is met.
-    CHECK(metrics::mean_distance_to_polyline(r, demo) <= (i == 2 ? 0.025 : 0.02) * extent(demo));
-    // The issue's target is 0.95 · 4π; the learner reaches 3.66–3.86π (README).
-    CHECK(metrics::winding_angle(r, {0.0, 0.0}) >= 0.9 * 4 * kPi);
+    CHECK(metrics::mean_distance_to_polyline(r, demo) <= 0.02 * extent(demo));
+    CHECK(metrics::winding_angle(r, {0.0, 0.0}) >= 0.95 * 4 * kPi);
   }
   check_converges_from_random_starts(l.model);
+}
+
+TEST_CASE("synthetic: the finer progress split is chosen on the training demonstrations, as the spirals need") {
+  // Without the finer gap the outermost spiral start drifts to the middle of the bundle and its
+  // rollout cuts the innermost turn; the learner learns both, and the held-out retrace (each
+  // half of the demonstrations learned, the other half rolled out) keeps the finer partition.
+  roam_host::LearnOptions coarse_only;
+  coarse_only.finer_sequence_gap = 0;
+  const Learned coarse = learn(roam_host::SyntheticShape::spiral, coarse_only);
+  const Learned chosen = learn(roam_host::SyntheticShape::spiral);
+  CHECK(chosen.model.centers != coarse.model.centers);
+  const DemoRollout c = roll_from_demo(coarse, 2), f = roll_from_demo(chosen, 2);
+  CHECK(metrics::winding_angle(c.rollout, {0.0, 0.0}) < 0.95 * 4 * kPi);
+  CHECK(metrics::winding_angle(f.rollout, {0.0, 0.0}) >= 0.95 * 4 * kPi);
+  CHECK(metrics::mean_distance_to_polyline(f.rollout, f.demo) < metrics::mean_distance_to_polyline(c.rollout, c.demo));
+  // Where the finer gap changes nothing (the outward motions) the model is the coarse one, and
+  // a finer model with more than twice the cells is never taken.
+  roam_host::LearnOptions never = {};
+  never.finer_gap_max_cell_ratio = 0;
+  CHECK(learn(roam_host::SyntheticShape::spiral, never).model.centers == coarse.model.centers);
+  CHECK(learn(roam_host::SyntheticShape::outward).model.centers ==
+        learn(roam_host::SyntheticShape::outward, coarse_only).model.centers);
+  // Same input and seed, same model.
+  CHECK(learn(roam_host::SyntheticShape::spiral).model.sv_coefficients == chosen.model.sv_coefficients);
 }

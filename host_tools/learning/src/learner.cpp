@@ -8,6 +8,7 @@
 // across the face it shares with its parent, where the demonstrations cross; regress the
 // deviation from the local reference direction and the speed with RBF SVRs (libsvm).
 #include "roam_learning/learner.hpp"
+#include "roam_learning/metrics.hpp"
 
 #include "roam_schema/errors.hpp"
 
@@ -845,11 +846,95 @@ ModelData learn_impl(const DemonstrationSet& set, const LearnOptions& o) {
   return m;
 }
 
+// How closely the model's rollouts from the training demonstrations' starts retrace them: for
+// each demonstration the symmetric mean nearest-point distance (metrics::chamfer_distance)
+// between the rollout and the demonstration, over the demonstration's extent (its largest
+// distance from its end); the mean over the demonstrations. A rollout cutting a spiral's inner
+// turn, or leaving a demonstration for another's path, is far from points of the demonstration
+// even where its own points lie on it. Explicit Euler at the demonstration's median sample
+// interval, for at most three times its duration, until within 1% of the extent of the end.
+template <int D>
+double retrace_error(const ModelData& m, const DemonstrationSet& set) {
+  const auto view = m.view<D>();
+  double total = 0;
+  int counted = 0;
+  for (const Demonstration& d : set.demos) {
+    const std::size_t n = d.size();
+    if (n < 2 || d.end_position.size() != std::size_t(D)) continue;
+    std::vector<double> steps;
+    for (std::size_t i = 1; i < n; ++i) steps.push_back(d.t[i] - d.t[i - 1]);
+    std::nth_element(steps.begin(), steps.begin() + std::ptrdiff_t(steps.size() / 2), steps.end());
+    const double dt = steps[steps.size() / 2];
+    const Vec<D> end = Eigen::Map<const Vec<D>>(d.end_position.data());
+    double extent = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      extent = std::max(extent, (Eigen::Map<const Vec<D>>(&d.position[i * D]) - end).norm());
+    }
+    if (!(dt > 0) || !(extent > 0)) continue;
+    const double duration = d.t[n - 1] - d.t[0];
+    const long max_steps = std::min(100000L, long(std::ceil(3 * duration / dt)));
+    metrics::Trajectory path{D, {}};
+    Vec<D> x = Eigen::Map<const Vec<D>>(&d.position[0]);
+    for (long k = 0; k <= max_steps; ++k) {
+      for (int j = 0; j < D; ++j) path.x.push_back(x[j]);
+      if ((x - end).norm() <= 0.01 * extent) break;
+      const Vec<D> v = roam::evaluate_learned(view, x).velocity;
+      if (!v.allFinite()) break;
+      x += dt * v;
+    }
+    total += metrics::chamfer_distance(path, metrics::Trajectory{D, d.position}) / extent;
+    ++counted;
+  }
+  return counted > 0 ? total / counted : 0.0;
+}
+
+// Held-out retrace error of learning with `o`: the training demonstrations split in two by
+// alternation, each half learned and the other half retraced (retrace_error), the mean of both.
+// Without two demonstrations: the in-sample retrace error of `model`.
+template <int D>
+double held_out_retrace_error(const DemonstrationSet& set, const LearnOptions& o, const ModelData& model) {
+  if (set.demos.size() < 2) return retrace_error<D>(model, set);
+  double total = 0;
+  for (std::size_t fold = 0; fold < 2; ++fold) {
+    DemonstrationSet train = set, test = set;
+    train.demos.clear();
+    test.demos.clear();
+    for (std::size_t i = 0; i < set.demos.size(); ++i) (i % 2 == fold ? test : train).demos.push_back(set.demos[i]);
+    total += retrace_error<D>(learn_impl<D>(train, o), test);
+  }
+  return total / 2;
+}
+
+// The partition's progress split with sequence_gap, and with finer_sequence_gap when that gives
+// another model of at most finer_gap_max_cell_ratio times the cells: the finer one is kept when
+// learning with it retraces held-out training demonstrations more closely (ties: the coarser).
+// Chosen on the training demonstrations alone (docs/algorithm.md §6.2).
+template <int D>
+ModelData learn_selecting_gap(const DemonstrationSet& set, const LearnOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  ModelData coarse = learn_impl<D>(set, o);
+  if (o.finer_sequence_gap > 0 && o.finer_sequence_gap < o.sequence_gap) {
+    LearnOptions f = o;
+    f.sequence_gap = o.finer_sequence_gap;
+    ModelData fine = learn_impl<D>(set, f);
+    // More than a few cells more is not a misordered cell split but a partition shattered by
+    // noise (kinesthetic recordings at rest): every cell costs table bytes and cycles.
+    const bool compact = double(fine.cluster_count) <= o.finer_gap_max_cell_ratio * double(coarse.cluster_count);
+    if (compact && (fine.centers != coarse.centers || fine.parent != coarse.parent) &&
+        held_out_retrace_error<D>(set, f, fine) < held_out_retrace_error<D>(set, o, coarse)) {
+      coarse = std::move(fine);
+    }
+  }
+  coarse.training.training_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return coarse;
+}
+
 }  // namespace
 
 ModelData learn_model(const DemonstrationSet& demos, const LearnOptions& options) {
-  if (demos.dimension == 2) return learn_impl<2>(demos, options);
-  if (demos.dimension == 3) return learn_impl<3>(demos, options);
+  if (demos.dimension == 2) return learn_selecting_gap<2>(demos, options);
+  if (demos.dimension == 3) return learn_selecting_gap<3>(demos, options);
   throw InputError(demos.source + ": only 2D and 3D demonstrations can be learned");
 }
 

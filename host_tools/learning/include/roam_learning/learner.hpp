@@ -52,6 +52,12 @@ struct LearnOptions {
   // max_split_clusters clusters (which may exceed max_clusters, the automatic choice's k-means
   // range).
   double sequence_gap = 0.3;
+  // A second model is learned with this finer gap (0: never) and kept when it has at most
+  // finer_gap_max_cell_ratio times the cells and learning with it retraces held-out training
+  // demonstrations more closely (learner.cpp, learn_selecting_gap): the spirals' inner turns
+  // want it; most shapes get the same model either way.
+  double finer_sequence_gap = 0.17;
+  double finer_gap_max_cell_ratio = 2.0;
   double root_deviation_fraction = 0.75;
   double root_outside_fraction = 0.1;
   double root_min_speed_fraction = 0.15;
