@@ -94,14 +94,17 @@ limit("M4F float arm cycle instructions" ${m4f_arm} 8000 8000)
 # 31,111, M0 176,854 -> 157,531): M3 4.22x -> 4.06x, M0 21.4x -> 20.6x. Then ROAM from the
 # learned sample's speed and directions (no norms and unit vectors of its products): M3 with two
 # obstacles 3.36x -> 3.17x, the arm cycle 4.06x -> 3.96x; M0 15.8x -> 14.8x, 20.6x -> 20.0x.
-set(hold_m3_ellipse_roam 419)  # 4.10x
+# Then the rotation weight's 1/Γ only where it is the answer: M3 4.11x -> 4.03x one ellipse,
+# 3.17x -> 3.13x with two obstacles, 3.96x -> 3.94x the arm cycle; M0 18.9x -> 18.6x, 14.8x ->
+# 14.7x, but its arm cycle 20.0x -> 20.3x (GCC's inlining on ARMv6-M moved).
+set(hold_m3_ellipse_roam 411)  # 4.03x
 set(hold_m3_learned 300)  # met: 2.87x
-set(hold_m3_learned_two_obstacles 323)  # 3.17x
-set(hold_m3_arm_step 404)  # 3.96x
-set(hold_m0_ellipse_roam 1936)  # 18.89x
-set(hold_m0_learned 1373)  # 13.46x
-set(hold_m0_learned_two_obstacles 1512)  # 14.81x
-set(hold_m0_arm_step 2046)  # 20.04x
+set(hold_m3_learned_two_obstacles 319)  # 3.13x
+set(hold_m3_arm_step 402)  # 3.94x
+set(hold_m0_ellipse_roam 1901)  # 18.64x
+set(hold_m0_learned 1377)  # 13.50x
+set(hold_m0_learned_two_obstacles 1498)  # 14.69x
+set(hold_m0_arm_step 2066)  # 20.25x
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   set(hold_m3_os_${w} 100000)  # reported only
   set(hold_m0_os_${w} 100000)
@@ -139,12 +142,12 @@ set(text_target_m4f_float 28672)
 set(text_target_m4f_float_os 28672)
 set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
-set(text_hold_m4f_float 47300)  # 47,216 B measured (45,416 before 2D ROAM's angle sum)
+set(text_hold_m4f_float 47300)  # 47,196 B measured (45,416 before 2D ROAM's angle sum)
 set(text_hold_m4f_float_os 28672)  # met: 28,304 B
-set(text_hold_m3_q16 54100)  # 53,916 B (51,868 before the shared frames)
-set(text_hold_m0_q16 59900)  # 58,816 B (57,828 before GCC inlined the Q30 multiply into exp_q30,
+set(text_hold_m3_q16 54100)  # 53,820 B (51,868 before the shared frames)
+set(text_hold_m0_q16 59900)  # 58,972 B (57,828 before GCC inlined the Q30 multiply into exp_q30,
                                 # with ROAM taking the learned speed and directions; -O2 has no target)
-set(text_hold_m3_q16_os 32768)  # met: 31,784 B (30,168 before the atan2 table and the reciprocal unit)
+set(text_hold_m3_q16_os 32768)  # met: 31,772 B (30,168 before the atan2 table and the reciprocal unit)
 set(text_hold_m0_q16_os 32768)  # met: 32,472 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)

@@ -54,15 +54,16 @@ template <typename S>
 inline S rotation_weight(S gamma, S conv_norm, S ref_norm, S conv_ref_distance,
                          const RoamParams<S>& p) {
   if (gamma <= S(1)) return S(1);
-  const S w0 = S(1) / gamma;
-  if (conv_norm >= p.convergence_radius) return w0;
+  // 1/Γ only where it is the answer: in the smoothing zone the weight needs ln Γ, not 1/Γ (a
+  // division less per obstacle there, in fixed point ~60 instructions on a Cortex-M3).
+  if (conv_norm >= p.convergence_radius) return S(1) / gamma;
   const S radius = math::min(p.convergence_radius - ref_norm, math::half_pi<S>());
   // A reference direction outside the convergence ball (possible only for a reference point
   // placed near the surface) leaves no room for the smoothing: use the plain distance weight.
-  if (!(radius > S(0))) return w0;
+  if (!(radius > S(0))) return S(1) / gamma;
   const S q = conv_ref_distance / radius;
   if (!(q > S(0))) return S(0);
-  if (q >= S(1)) return w0;
+  if (q >= S(1)) return S(1) / gamma;
   // (1/Γ)^(1/q^c_s) = exp(−ln Γ · q^(−c_s)): two exp/log instead of two pow.
   return math::exp(-math::log(gamma) * math::exp(-p.smoothness * math::log(q)));
 }
