@@ -707,11 +707,9 @@ SvrSetting choose_by_cross_validation(const Targets<D>& t, int out, double base_
   return best;
 }
 
+// The partition and tree: a fixed K, or the automatic choice.
 template <int D>
-ModelData learn_impl(const DemonstrationSet& set, const LearnOptions& o) {
-  const auto start = std::chrono::steady_clock::now();
-  const Prepared<D> p = prepare<D>(set, o.isotropic_scale);
-
+Fit<D> choose_structure(const Prepared<D>& p, const LearnOptions& o) {
   Fit<D> fit;
   if (o.clusters > 0) {
     fit = fit_structure(p, o.clusters, o);
@@ -731,6 +729,13 @@ ModelData learn_impl(const DemonstrationSet& set, const LearnOptions& o) {
       }
     }
   }
+  return fit;
+}
+
+// The model of a structure: regions, local attractors, regressors.
+template <int D>
+ModelData build_model(const DemonstrationSet& set, const Prepared<D>& p, const Fit<D>& fit,
+                      const LearnOptions& o) {
   const auto& centers = fit.clusters.centers;
   const auto& label = fit.clusters.label;
   const int k = int(centers.size());
@@ -840,10 +845,14 @@ ModelData learn_impl(const DemonstrationSet& set, const LearnOptions& o) {
   m.training.clipped_fraction = fit.clipped;
   m.training.seed = o.seed;
   m.training.clusters_option = o.clusters > 0 ? std::to_string(o.clusters) : "auto";
-  m.training.training_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!roam::model_is_valid(m.view<D>())) throw std::logic_error("learner produced an invalid model");
   return m;
+}
+
+template <int D>
+ModelData learn_impl(const DemonstrationSet& set, const LearnOptions& o) {
+  const Prepared<D> p = prepare<D>(set, o.isotropic_scale);
+  return build_model<D>(set, p, choose_structure<D>(p, o), o);
 }
 
 // How closely the model's rollouts from the training demonstrations' starts retrace them: for
@@ -906,28 +915,36 @@ double held_out_retrace_error(const DemonstrationSet& set, const LearnOptions& o
 }
 
 // The partition's progress split with sequence_gap, and with finer_sequence_gap when that gives
-// another model of at most finer_gap_max_cell_ratio times the cells: the finer one is kept when
-// learning with it retraces held-out training demonstrations more closely (ties: the coarser).
-// Chosen on the training demonstrations alone (docs/algorithm.md §6.2).
+// another structure of at most finer_gap_max_cell_ratio times the cells: the finer one is kept
+// when learning with it retraces held-out training demonstrations more closely (ties: the
+// coarser). Chosen on the training demonstrations alone (docs/algorithm.md §6.2). The second
+// structure's regressors are fitted only when it differs from the first.
 template <int D>
 ModelData learn_selecting_gap(const DemonstrationSet& set, const LearnOptions& o) {
   const auto start = std::chrono::steady_clock::now();
-  ModelData coarse = learn_impl<D>(set, o);
+  const Prepared<D> p = prepare<D>(set, o.isotropic_scale);
+  const Fit<D> coarse_fit = choose_structure<D>(p, o);
+  ModelData m = build_model<D>(set, p, coarse_fit, o);
   if (o.finer_sequence_gap > 0 && o.finer_sequence_gap < o.sequence_gap) {
     LearnOptions f = o;
     f.sequence_gap = o.finer_sequence_gap;
-    ModelData fine = learn_impl<D>(set, f);
+    // The automatic choice of K runs again: with the finer splits a different K may explain
+    // the directions first (Leaf_1, 2D_messy-snake; with the coarse K they keep the coarse
+    // model, test DTWD 956 → 1021 and ė 0.130 → 0.285, at half the training time).
+    const Fit<D> fine_fit = choose_structure<D>(p, f);
     // More than a few cells more is not a misordered cell split but a partition shattered by
     // noise (kinesthetic recordings at rest): every cell costs table bytes and cycles.
-    const bool compact = double(fine.cluster_count) <= o.finer_gap_max_cell_ratio * double(coarse.cluster_count);
-    if (compact && (fine.centers != coarse.centers || fine.parent != coarse.parent) &&
-        held_out_retrace_error<D>(set, f, fine) < held_out_retrace_error<D>(set, o, coarse)) {
-      coarse = std::move(fine);
+    const bool compact = double(fine_fit.clusters.centers.size()) <=
+                         o.finer_gap_max_cell_ratio * double(coarse_fit.clusters.centers.size());
+    if (compact && (fine_fit.clusters.centers != coarse_fit.clusters.centers ||
+                    fine_fit.tree.parent != coarse_fit.tree.parent)) {
+      ModelData fine = build_model<D>(set, p, fine_fit, f);
+      if (held_out_retrace_error<D>(set, f, fine) < held_out_retrace_error<D>(set, o, m)) m = std::move(fine);
     }
   }
-  coarse.training.training_time_s =
+  m.training.training_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return coarse;
+  return m;
 }
 
 }  // namespace
