@@ -227,3 +227,25 @@ TEST_CASE("synthetic: the finer progress split is chosen on the training demonst
   // Same input and seed, same model.
   CHECK(learn(roam_host::SyntheticShape::spiral).model.sv_coefficients == chosen.model.sv_coefficients);
 }
+
+TEST_CASE("synthetic: the finer gap's held-out check never makes learning fail") {
+  // One spiral and a demonstration of three samples: the held-out check learns from each alone,
+  // and the short one has too few moving samples to learn from. Learning still succeeds and
+  // gives the coarse model (there is no evidence for the finer one).
+  roam_host::SyntheticOptions so;
+  so.shape = roam_host::SyntheticShape::spiral;
+  roam_host::DemonstrationSet set = roam_host::synthetic_demonstrations(so);
+  set.demos.resize(1);
+  roam_host::Demonstration tiny;
+  tiny.t = {0.0, 0.01, 0.02};
+  tiny.position = {3.0, 0.0, 2.0, 0.0, 0.0, 0.0};
+  tiny.velocity = {-100.0, 0.0, -100.0, 0.0, 0.0, 0.0};
+  tiny.end_position = {0.0, 0.0};
+  set.demos.push_back(tiny);
+  roam_host::LearnOptions coarse_only;
+  coarse_only.finer_sequence_gap = 0;
+  const roam_host::ModelData coarse = roam_host::learn_model(set, coarse_only);
+  roam_host::ModelData chosen;
+  CHECK_NOTHROW(chosen = roam_host::learn_model(set, roam_host::LearnOptions{}));
+  CHECK(chosen.centers == coarse.centers);
+}

@@ -22,6 +22,7 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -925,21 +926,28 @@ ModelData learn_selecting_gap(const DemonstrationSet& set, const LearnOptions& o
   const Prepared<D> p = prepare<D>(set, o.isotropic_scale);
   const Fit<D> coarse_fit = choose_structure<D>(p, o);
   ModelData m = build_model<D>(set, p, coarse_fit, o);
+  // The finer gap is a second opinion: whatever goes wrong on its way (a half of the
+  // demonstrations too little to learn from, no valid tree for its structure) leaves the coarse
+  // model, and learning never fails where the coarse gap succeeds.
   if (o.finer_sequence_gap > 0 && o.finer_sequence_gap < o.sequence_gap) {
-    LearnOptions f = o;
-    f.sequence_gap = o.finer_sequence_gap;
-    // The automatic choice of K runs again: with the finer splits a different K may explain
-    // the directions first (Leaf_1, 2D_messy-snake; with the coarse K they keep the coarse
-    // model, test DTWD 956 → 1021 and ė 0.130 → 0.285, at half the training time).
-    const Fit<D> fine_fit = choose_structure<D>(p, f);
-    // More than a few cells more is not a misordered cell split but a partition shattered by
-    // noise (kinesthetic recordings at rest): every cell costs table bytes and cycles.
-    const bool compact = double(fine_fit.clusters.centers.size()) <=
-                         o.finer_gap_max_cell_ratio * double(coarse_fit.clusters.centers.size());
-    if (compact && (fine_fit.clusters.centers != coarse_fit.clusters.centers ||
-                    fine_fit.tree.parent != coarse_fit.tree.parent)) {
-      ModelData fine = build_model<D>(set, p, fine_fit, f);
-      if (held_out_retrace_error<D>(set, f, fine) < held_out_retrace_error<D>(set, o, m)) m = std::move(fine);
+    try {
+      LearnOptions f = o;
+      f.sequence_gap = o.finer_sequence_gap;
+      // The automatic choice of K runs again: with the finer splits a different K may explain
+      // the directions first (Leaf_1, 2D_messy-snake; with the coarse K they keep the coarse
+      // model, test DTWD 956 → 1021 and ė 0.130 → 0.285, at half the training time).
+      const Fit<D> fine_fit = choose_structure<D>(p, f);
+      // More than a few cells more is not a misordered cell split but a partition shattered by
+      // noise (kinesthetic recordings at rest): every cell costs table bytes and cycles.
+      const bool compact = double(fine_fit.clusters.centers.size()) <=
+                           o.finer_gap_max_cell_ratio * double(coarse_fit.clusters.centers.size());
+      if (compact && (fine_fit.clusters.centers != coarse_fit.clusters.centers ||
+                      fine_fit.tree.parent != coarse_fit.tree.parent)) {
+        ModelData fine = build_model<D>(set, p, fine_fit, f);
+        if (held_out_retrace_error<D>(set, f, fine) < held_out_retrace_error<D>(set, o, m)) m = std::move(fine);
+      }
+    } catch (const std::exception&) {
+      // the coarse model stays
     }
   }
   m.training.training_time_s =
