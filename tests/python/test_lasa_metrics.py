@@ -38,6 +38,10 @@ def test_metrics_are_lasa_bench(tmp_path):
         dtwd = roam.metrics.dtwd(model, x)
         assert len(dtwd) == len(split)
         assert np.mean(dtwd) == pytest.approx(float(row[f"dtwd_{name}"]), rel=1e-9)
+    bound, k = roam.metrics.direction_bound([d.position for d in train], [d.velocity for d in train],
+                                            [d.position for d in test], [d.velocity for d in test])
+    assert bound == pytest.approx(float(row["edot_test_bound"]), rel=1e-9)
+    assert k == int(float(row["bound_neighbours"]))
     one = roam.metrics.dtwd(model, train[0].position)
     assert np.isfinite(one) and one > 0
 
@@ -56,6 +60,17 @@ def test_metrics_by_hand():
     b = np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]])
     assert roam.metrics.dtw(a, b) == pytest.approx(1.0)  # 0 + 0 + |(1,0) - (2,0)|
     assert roam.metrics.dtw(a, a) == 0.0
+    # The bound: agreeing neighbours predict exactly; two demonstrations moving opposite ways
+    # along one line leave about 1 whatever k.
+    line = np.column_stack([np.arange(50.0), np.zeros(50)])
+    right = np.tile([2.0, 0.0], (50, 1))
+    test = np.column_stack([np.arange(40) * 1.1 + 0.3, np.zeros(40)])
+    assert roam.metrics.direction_bound(line, right, test, np.tile([1.0, 0.0], (40, 1)))[0] == pytest.approx(0.0, abs=1e-12)
+    both_x, both_v = [line, line + [0.5, 0.0]], [right, -right]
+    contra, _ = roam.metrics.direction_bound(both_x, both_v, test, np.tile([1.0, 0.0], (40, 1)))
+    assert 0.7 < contra < 1.3
+    with pytest.raises(ValueError, match="neighbour"):
+        roam.metrics.direction_bound(line, right, test, np.tile([1.0, 0.0], (40, 1)), neighbours=[0])
     model = roam.learn_csv(DEMOS_CSV)
     positions = [np.asarray(p) for p in (model.rollout([-40.0, 0.0], steps=100)[0],)]
     assert roam.metrics.dtwd(model, positions[0], start_index=0, steps=100) >= 0.0

@@ -5,6 +5,8 @@
 - dtwd(field, demo): DTW cost of a rollout from sample start_index (dt 0.01 s, ≤ 3000 steps,
   ds-opt's stop rule) against the whole demonstration; a list of demos: lock step, one each
 - dtw(a, b): the plain DTW cost of two trajectories
+- direction_bound(train_positions, train_velocities, test_positions, test_velocities): how well
+  the test directions can be predicted from the position at all (the benchmarks' ė bound)
 
 field is a roam.Model (with an optional scene= for extra obstacles) or a roam.Scene.
 positions and velocities are (N, D) arrays, or lists of them (one per demonstration; stacked,
@@ -18,7 +20,7 @@ import numpy as np
 
 from . import _roam
 
-__all__ = ["rmse", "edot", "dtwd", "dtw"]
+__all__ = ["rmse", "edot", "dtwd", "dtw", "direction_bound"]
 
 
 def _field(field: Any) -> Any:
@@ -66,3 +68,18 @@ def dtwd(field: Any, demo: Union[np.ndarray, Sequence[np.ndarray]], start_index:
 def dtw(a: np.ndarray, b: np.ndarray) -> float:
     """Classic DTW accumulated cost of two (N, D) and (M, D) trajectories (Euclidean)."""
     return _roam.metric_dtw(a, b)
+
+
+def direction_bound(train_positions: Union[np.ndarray, Sequence[np.ndarray]],
+                    train_velocities: Union[np.ndarray, Sequence[np.ndarray]],
+                    test_positions: Union[np.ndarray, Sequence[np.ndarray]],
+                    test_velocities: Union[np.ndarray, Sequence[np.ndarray]],
+                    neighbours: Sequence[int] = (1, 2, 3, 5, 10, 20, 50, 100, 200, 400)) -> "tuple[float, int]":
+    """The least ė at the test states of "the mean unit direction of the k nearest training
+    states", over k in `neighbours` (chosen on the test states: an optimistic estimate of what a
+    field of the position reaches; docs/algorithm.md §9.1), and that k. Training states at rest
+    are left out; a test state at rest counts 0, neighbours that cancel exactly count 1."""
+    edot_value, k = _roam.metric_direction_bound(_stacked(train_positions), _stacked(train_velocities),
+                                                 _stacked(test_positions), _stacked(test_velocities),
+                                                 [int(n) for n in neighbours])
+    return float(edot_value), int(k)

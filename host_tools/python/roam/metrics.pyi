@@ -1,4 +1,4 @@
-from typing import Any, List, Optional, Sequence, Union, overload
+from typing import Any, List, Optional, Sequence, Tuple, Union, overload
 
 import numpy.typing as npt
 
@@ -16,3 +16,5 @@ def dtwd(field: Field, demo: npt.NDArray[Any], start_index: int = ..., dt: float
 def dtwd(field: Field, demo: Sequence[npt.ArrayLike], start_index: int = ..., dt: float = ...,
          steps: int = ..., scene: Optional[Scene] = ...) -> List[float]: ...
 def dtw(a: npt.ArrayLike, b: npt.ArrayLike) -> float: ...
+def direction_bound(train_positions: Samples, train_velocities: Samples, test_positions: Samples,
+                    test_velocities: Samples, neighbours: Sequence[int] = ...) -> Tuple[float, int]: ...

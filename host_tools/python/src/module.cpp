@@ -301,6 +301,27 @@ PYBIND11_MODULE(_roam, m) {
       py::arg("field"), py::arg("scene"), py::arg("demos"), py::arg("start_index"), py::arg("dt"),
       py::arg("steps"));
   m.def(
+      "metric_direction_bound",
+      [](const py::handle& train_x, const py::handle& train_v, const py::handle& test_x,
+         const py::handle& test_v, const std::vector<int>& neighbours) {
+        const Points px = as_array(train_x, "train_positions", 2, -1, "an (N, D) array");
+        const int dim = static_cast<int>(px.shape(1));
+        const metrics::Trajectory tx = as_trajectory(train_x, "train_positions", dim);
+        const metrics::Trajectory tv = as_trajectory(train_v, "train_velocities", dim);
+        const metrics::Trajectory sx = as_trajectory(test_x, "test_positions", dim);
+        const metrics::Trajectory sv = as_trajectory(test_v, "test_velocities", dim);
+        if (tx.size() != tv.size()) fail("train_velocities: expected as many rows as train_positions");
+        if (sx.size() != sv.size()) fail("test_velocities: expected as many rows as test_positions");
+        metrics::DirectionBound b;
+        {
+          py::gil_scoped_release release;
+          b = metrics::nearest_direction_bound(tx, tv, sx, sv, neighbours);
+        }
+        return py::make_tuple(b.edot, b.neighbours);  // Python objects: with the GIL held
+      },
+      py::arg("train_positions"), py::arg("train_velocities"), py::arg("test_positions"),
+      py::arg("test_velocities"), py::arg("neighbours"));
+  m.def(
       "metric_dtw",
       [](const py::handle& a, const py::handle& b) {
         const Points pa = as_array(a, "a", 2, -1, "an (N, D) array");
