@@ -933,9 +933,9 @@ ModelData learn_selecting_gap(const DemonstrationSet& set, const LearnOptions& o
     try {
       LearnOptions f = o;
       f.sequence_gap = o.finer_sequence_gap;
-      // The automatic choice of K runs again: with the finer splits a different K may explain
-      // the directions first (Leaf_1, 2D_messy-snake; with the coarse K they keep the coarse
-      // model, test DTWD 956 → 1021 and ė 0.130 → 0.285, at half the training time).
+      // Each gap's structure by the same rule: the automatic choice of K runs again, since with
+      // the finer splits a smaller K may explain the directions first (reusing the coarse K
+      // would halve the time, but then Leaf_1 and 2D_messy-snake keep their coarse models).
       const Fit<D> fine_fit = choose_structure<D>(p, f);
       // More than a few cells more is not a misordered cell split but a partition shattered by
       // noise (kinesthetic recordings at rest): every cell costs table bytes and cycles.
