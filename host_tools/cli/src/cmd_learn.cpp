@@ -57,7 +57,8 @@ void run_learn(const LearnCommandOptions& o) {
   roam_host::write_model_file(model, o.out);
   std::cerr << "roam learn: " << set.demos.size() << " demonstrations, " << model.training.samples
             << " samples -> " << model.cluster_count << " clusters, " << model.support_vector_count()
-            << " support vectors, " << model.training.training_time_s << " s; ";
+            << " support vectors (progress split " << model.training.sequence_gap << "), "
+            << model.training.training_time_s << " s; ";
   if (!set.end_shift.empty()) std::cerr << "ends shifted to their mean (at most " << roam_host::largest_end_shift(set) << "); ";
   std::cerr << "attractor (";
   const std::vector<double> a = model.physical_attractor();

@@ -846,6 +846,7 @@ ModelData build_model(const DemonstrationSet& set, const Prepared<D>& p, const F
   m.training.clipped_fraction = fit.clipped;
   m.training.seed = o.seed;
   m.training.clusters_option = o.clusters > 0 ? std::to_string(o.clusters) : "auto";
+  m.training.sequence_gap = o.sequence_gap;
   if (!roam::model_is_valid(m.view<D>())) throw std::logic_error("learner produced an invalid model");
   return m;
 }

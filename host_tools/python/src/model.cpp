@@ -180,6 +180,7 @@ py::dict training_dict(const roam_host::TrainingInfo& t, int dimension) {
   d["samples"] = t.samples;
   d["clipped_fraction"] = t.clipped_fraction;
   d["training_time_s"] = t.training_time_s;
+  d["sequence_gap"] = t.sequence_gap;  // the progress split the learner kept (not in model files)
   // Each demonstration's shift onto the mean end point (learn_mat of a ds-opt file); [] when
   // they ended at one point.
   py::list shifts;

@@ -27,6 +27,7 @@ struct TrainingInfo {
   /// the file as `end_shift` (an array of D-vectors), written only when not empty.
   std::vector<double> end_shift;
   double training_time_s = 0.0;   // measured by the learner; not stored in model files
+  double sequence_gap = 0.0;      // the progress split the learner kept (LearnOptions); not stored
 };
 
 struct ModelData {
