@@ -257,7 +257,7 @@ DirectionBound nearest_direction_bound(const Trajectory& train_positions,
     const double* ref = test_velocities.point(t);
     std::fill(sum.begin(), sum.end(), 0.0);
     std::size_t taken = 0;
-    // ks in any order: walk the neighbours once per k (k_max ≤ a few hundred).
+    // The sum grows from k to the next larger k; only a smaller k than the last starts it again.
     for (std::size_t q = 0; q < ks.size(); ++q) {
       if (ks[q] < taken) {
         std::fill(sum.begin(), sum.end(), 0.0);
