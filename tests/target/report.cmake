@@ -97,14 +97,17 @@ limit("M4F float arm cycle instructions" ${m4f_arm} 8000 8000)
 # Then the rotation weight's 1/Γ only where it is the answer: M3 4.11x -> 4.03x one ellipse,
 # 3.17x -> 3.13x with two obstacles, 3.96x -> 3.94x the arm cycle; M0 18.9x -> 18.6x, 14.8x ->
 # 14.7x, but its arm cycle 20.0x -> 20.3x (GCC's inlining on ARMv6-M moved).
-set(hold_m3_ellipse_roam 411)  # 4.03x
-set(hold_m3_learned 300)  # met: 2.87x
-set(hold_m3_learned_two_obstacles 319)  # 3.13x
-set(hold_m3_arm_step 402)  # 3.94x
-set(hold_m0_ellipse_roam 1901)  # 18.64x
-set(hold_m0_learned 1377)  # 13.50x
-set(hold_m0_learned_two_obstacles 1498)  # 14.69x
-set(hold_m0_arm_step 2066)  # 20.25x
+# Then short vectors doubled by one shift instead of a loop (ninth round): M3 4.03x -> 3.92x,
+# 2.87x -> 2.85x, 3.13x -> 3.11x, 3.94x -> 3.93x; M0 18.6x -> 18.2x, 13.5x -> 13.4x, 14.7x ->
+# 14.5x, 20.3x -> 19.9x; the M4F unchanged.
+set(hold_m3_ellipse_roam 400)  # 3.92x
+set(hold_m3_learned 300)  # met: 2.85x
+set(hold_m3_learned_two_obstacles 316)  # 3.10x
+set(hold_m3_arm_step 400)  # 3.92x
+set(hold_m0_ellipse_roam 1851)  # 18.15x
+set(hold_m0_learned 1367)  # 13.40x
+set(hold_m0_learned_two_obstacles 1478)  # 14.49x
+set(hold_m0_arm_step 2028)  # 19.88x
 foreach(w ellipse_roam learned learned_two_obstacles arm_step)
   set(hold_m3_os_${w} 100000)  # reported only
   set(hold_m0_os_${w} 100000)
@@ -144,11 +147,11 @@ set(text_target_m3_q16 32768)
 set(text_target_m0_q16 32768)
 set(text_hold_m4f_float 47300)  # 47,196 B measured (45,416 before 2D ROAM's angle sum)
 set(text_hold_m4f_float_os 28672)  # met: 28,304 B
-set(text_hold_m3_q16 54100)  # 53,820 B (51,868 before the shared frames)
-set(text_hold_m0_q16 59900)  # 58,972 B (57,828 before GCC inlined the Q30 multiply into exp_q30,
+set(text_hold_m3_q16 54100)  # 53,700 B (51,868 before the shared frames)
+set(text_hold_m0_q16 59900)  # 58,956 B (57,828 before GCC inlined the Q30 multiply into exp_q30,
                                 # with ROAM taking the learned speed and directions; -O2 has no target)
-set(text_hold_m3_q16_os 32768)  # met: 31,772 B (30,168 before the atan2 table and the reciprocal unit)
-set(text_hold_m0_q16_os 32768)  # met: 32,472 B
+set(text_hold_m3_q16_os 32768)  # met: 31,776 B (30,168 before the atan2 table and the reciprocal unit)
+set(text_hold_m0_q16_os 32768)  # met: 32,508 B
 foreach(image IN LISTS IMAGES)
   string(JSON text GET "${report}" images ${image} size text)
   limit("${image} text bytes" ${text} ${text_target_${image}} ${text_hold_${image}})

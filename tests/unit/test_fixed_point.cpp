@@ -983,6 +983,44 @@ TEST_CASE("fixed point: unit vectors by one reciprocal are within 0.5 + 2^-14 LS
                                  << off_exact << " coefficients not the correctly rounded quotient");
 }
 
+TEST_CASE("fixed point: doubling a vector up to a threshold in one shift is the doubling loop") {
+  // math::detail::doubled_up_to (the normal of an ellipse, short unit vectors, ROAM's
+  // difference of directions) shifts once instead of doubling in a loop: the same vector, for
+  // every magnitude and sign and the thresholds core uses, and v itself where the loop does
+  // nothing (zero, already long enough, h ≤ 0).
+  roam::reset_fixed_point_overflows();
+  const auto loop = [](roam::Vector<Q, 3> v, Q h) {
+    for (int i = 0; i < 31 && roam::math::detail::nonzero_below(v, h); ++i) v += v;
+    return v;
+  };
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> bits(0, 31);
+  const auto draw = [&] {
+    const int k = bits(rng);
+    const std::int64_t m = std::int64_t(rng() >> (64 - k - 1));  // magnitude below 2^(k+1)
+    return std::int32_t(std::max<std::int64_t>(-2147483647, std::min<std::int64_t>(2147483647, (rng() & 1) ? -m : m)));
+  };
+  const Q thresholds[] = {Q(0.25), Q(0.5), std::numeric_limits<Q>::max() / Q(128), raw(1), raw(2),
+                          raw(3), raw(1 << 30), Q(0), Q(-1)};
+  int compared = 0, doubled = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const roam::Vector<Q, 3> v(raw(draw()), raw(draw()), raw(i % 3 == 0 ? 0 : draw()));
+    for (const Q h : thresholds) {
+      const roam::Vector<Q, 3> expected = loop(v, h);
+      REQUIRE(roam::math::detail::doubled_up_to(v, h) == expected);
+      doubled += expected != v;
+      ++compared;
+    }
+  }
+  for (std::int32_t a : {0, 1, -1, 2, 3, -3, 32767, -32768, 65535, 1 << 24, -(1 << 24), 1 << 29})
+    for (const Q h : thresholds) {
+      const roam::Vector<Q, 3> v(raw(a), raw(-a / 2), Q(0));
+      CHECK(roam::math::detail::doubled_up_to(v, h) == loop(v, h));
+    }
+  CHECK(doubled > compared / 10);  // the shift was exercised (19%), not only the early return
+  CHECK(roam::fixed_point_overflows() == 0);
+}
+
 TEST_CASE("fixed point: ROAM deep inside a huge ellipse keeps the speed and matches double") {
   // Found by tests/fuzz/fixed_point: |v| = 2455.97 for |f| = 2196.70
   // without any counted overflow. x_o ⊘ a was (−1, 1) LSB, the normal (−1.104, 0.175): 21° off

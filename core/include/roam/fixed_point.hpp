@@ -1001,6 +1001,30 @@ struct UnitImpl<Fixed<Storage, FracBits>, D> {
   }
 };
 
+/// math::detail::doubled_up_to for fixed point: the loop's result in one shift. The loop stops
+/// at the least k with max |v_i| · 2^k ≥ h; then max |v_i| · 2^(k−1) < h ≤ max/2, so the shifted
+/// coefficients do not overflow (on Cortex-M3 the loop ran ~7 doublings of ~12 instructions
+/// for an ellipse's normal).
+template <typename Storage, int FracBits, int D>
+struct DoubledUpToImpl<Fixed<Storage, FracBits>, D> {
+  using T = Fixed<Storage, FracBits>;
+  static Vector<T, D> run(const Vector<T, D>& v, T h) {
+    if (!nonzero_below(v, h)) return v;  // zero, or long enough already (or h ≤ 0)
+    std::uint32_t m = 0;  // the largest magnitude, 0 < m < h
+    for (int i = 0; i < D; ++i) {
+      const std::uint32_t a = std::uint32_t(fixed_detail::magnitude(v[i].raw()));
+      if (a > m) m = a;
+    }
+    const std::uint32_t hr = std::uint32_t(h.raw());
+    int k = fixed_detail::clz32(m) - fixed_detail::clz32(hr);  // ≥ 0: m < hr
+    if ((m << k) < hr) ++k;
+    const Storage scale = Storage(1) << k;  // k ≤ 30: m ≥ 1, hr < 2^31
+    Vector<T, D> out;
+    for (int i = 0; i < D; ++i) out[i] = T::from_raw(Storage(v[i].raw() * scale));
+    return out;
+  }
+};
+
 /// math::divide for fixed point: every coefficient's quotient exactly as Fixed's ÷ gives it
 /// (correctly rounded, saturated and counted alike), from one reciprocal of the divisor shared
 /// by all of them — a multiply and an exact correction each instead of a division each. Not

@@ -319,12 +319,20 @@ ROAM_MATH_COLD Vector<S, D> unit_by_largest(const Vector<S, D>& v, S n) {
   return w / w.norm();
 }
 
+/// doubled_up_to's loop; fixed point specializes it (roam/fixed_point.hpp) to one shift.
+template <typename S, int D>
+struct DoubledUpToImpl {
+  static Vector<S, D> run(Vector<S, D> v, S h) {
+    for (int i = 0; i < std::numeric_limits<S>::digits && nonzero_below(v, h); ++i) v += v;
+    return v;
+  }
+};
+
 /// Fixed point: v doubled until some coefficient reaches h (exact: no doubling rounds, none
 /// can saturate below h ≤ max/2); v itself when it is zero or already that long.
 template <typename S, int D>
-inline Vector<S, D> doubled_up_to(Vector<S, D> v, S h) {
-  for (int i = 0; i < std::numeric_limits<S>::digits && nonzero_below(v, h); ++i) v += v;
-  return v;
+inline Vector<S, D> doubled_up_to(const Vector<S, D>& v, S h) {
+  return DoubledUpToImpl<S, D>::run(v, h);
 }
 }  // namespace detail
 
