@@ -984,8 +984,8 @@ TEST_CASE("fixed point: unit vectors by one reciprocal are within 0.5 + 2^-14 LS
 }
 
 TEST_CASE("fixed point: doubling a vector up to a threshold in one shift is the doubling loop") {
-  // math::detail::doubled_up_to (the normal of an ellipse, short unit vectors, ROAM's
-  // difference of directions) shifts once instead of doubling in a loop: the same vector, for
+  // math::detail::doubled_up_to (the normal of an ellipse, short unit vectors, the difference
+  // of two tangents in ROAM's far intersection) shifts once instead of doubling in a loop: the same vector, for
   // every magnitude and sign and the thresholds core uses, and v itself where the loop does
   // nothing (zero, already long enough, h ≤ 0).
   roam::reset_fixed_point_overflows();
